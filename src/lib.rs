@@ -1,0 +1,21 @@
+//! powerpack: an exact-predicate computational geometry engine (power diagrams of
+//! weighted points that never break on degenerate input) and, on top of it, a dense
+//! multi-sized particle sampler for 2D shapes.
+//!
+//! Layers, each depending only on those above it:
+//! - [`predicates`]: exact signs (orientation, in-circle, power tests), symbolic
+//!   perturbation, the input domain.
+//!
+//! ```
+//! use powerpack::predicates::{power_test, Sign, WeightedPoint};
+//! let a = WeightedPoint::new(0.0, 0.0, 0.0);
+//! let b = WeightedPoint::new(1.0, 0.0, 0.0);
+//! let c = WeightedPoint::new(0.0, 1.0, 0.0);
+//! // (1, 1) is on the circle through a, b, c; a positive weight pulls it inside.
+//! assert_eq!(power_test(&a, &b, &c, &WeightedPoint::new(1.0, 1.0, 0.0)), Sign::Zero);
+//! assert_eq!(power_test(&a, &b, &c, &WeightedPoint::new(1.0, 1.0, 0.5)), Sign::Positive);
+//! ```
+
+#![forbid(unsafe_code)]
+
+pub mod predicates;

@@ -1,0 +1,144 @@
+//! The exact fallback: every predicate as an integer determinant.
+//!
+//! All inputs of one call are scaled by a common power of two ([`common_shift`]) so they
+//! become integers; the determinant is then evaluated exactly in [`BigInt`]. Scaling by
+//! `2^s` (coordinates) and `2^(2s)` (weights) multiplies each determinant by a positive
+//! power of two, so the sign is unchanged.
+
+use super::bigint::{common_shift, BigInt};
+use super::{Point2, Point3, Sign, WeightedPoint};
+
+fn int(v: f64, shift: i32) -> BigInt {
+    BigInt::from_f64_scaled(v, shift)
+}
+
+/// `a*d - b*c`.
+fn det2(a: &BigInt, b: &BigInt, c: &BigInt, d: &BigInt) -> BigInt {
+    a.mul(d).sub(&b.mul(c))
+}
+
+/// Determinant of a 3x3 matrix given by rows.
+fn det3(m: &[[BigInt; 3]; 3]) -> BigInt {
+    let c0 = det2(&m[1][1], &m[1][2], &m[2][1], &m[2][2]);
+    let c1 = det2(&m[1][0], &m[1][2], &m[2][0], &m[2][2]);
+    let c2 = det2(&m[1][0], &m[1][1], &m[2][0], &m[2][1]);
+    m[0][0]
+        .mul(&c0)
+        .sub(&m[0][1].mul(&c1))
+        .add(&m[0][2].mul(&c2))
+}
+
+/// Determinant of a 4x4 matrix given by rows, by cofactors along the last column.
+fn det4(m: &[[BigInt; 4]; 4]) -> BigInt {
+    let mut total = BigInt::ZERO;
+    for skip in 0..4 {
+        let mut minor = [[BigInt::ZERO; 3]; 3];
+        let mut r = 0;
+        for (i, row) in m.iter().enumerate() {
+            if i == skip {
+                continue;
+            }
+            minor[r] = [row[0], row[1], row[2]];
+            r += 1;
+        }
+        let term = m[skip][3].mul(&det3(&minor));
+        // Cofactor sign (-1)^(skip + 3).
+        total = if (skip + 3) % 2 == 0 {
+            total.add(&term)
+        } else {
+            total.sub(&term)
+        };
+    }
+    total
+}
+
+fn sign(v: &BigInt) -> Sign {
+    Sign::of_i32(v.signum())
+}
+
+pub(crate) fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
+    let s = common_shift(&[a.x, a.y, b.x, b.y, c.x, c.y], &[]);
+    let (cx, cy) = (int(c.x, s), int(c.y, s));
+    let acx = int(a.x, s).sub(&cx);
+    let acy = int(a.y, s).sub(&cy);
+    let bcx = int(b.x, s).sub(&cx);
+    let bcy = int(b.y, s).sub(&cy);
+    sign(&det2(&acx, &acy, &bcx, &bcy))
+}
+
+pub(crate) fn orient3d(a: &Point3, b: &Point3, c: &Point3, d: &Point3) -> Sign {
+    let s = common_shift(
+        &[a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z],
+        &[],
+    );
+    let row = |p: &Point3| {
+        [
+            int(p.x, s).sub(&int(d.x, s)),
+            int(p.y, s).sub(&int(d.y, s)),
+            int(p.z, s).sub(&int(d.z, s)),
+        ]
+    };
+    sign(&det3(&[row(a), row(b), row(c)]))
+}
+
+pub(crate) fn insphere(a: &Point3, b: &Point3, c: &Point3, d: &Point3, e: &Point3) -> Sign {
+    let s = common_shift(
+        &[
+            a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z, e.x, e.y, e.z,
+        ],
+        &[],
+    );
+    let row = |p: &Point3| {
+        let x = int(p.x, s).sub(&int(e.x, s));
+        let y = int(p.y, s).sub(&int(e.y, s));
+        let z = int(p.z, s).sub(&int(e.z, s));
+        let lift = x.mul(&x).add(&y.mul(&y)).add(&z.mul(&z));
+        [x, y, z, lift]
+    };
+    // With rows (p - e, |p - e|^2) this determinant is positive when e is inside the
+    // sphere of a, b, c, d oriented positively in Shewchuk's sense, as `robust` returns.
+    sign(&det4(&[row(a), row(b), row(c), row(d)]))
+}
+
+/// The power determinant of [`super::power_test`], exactly.
+pub(crate) fn power_test(
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+    d: &WeightedPoint,
+) -> Sign {
+    let s = common_shift(
+        &[a.x, a.y, b.x, b.y, c.x, c.y, d.x, d.y],
+        &[a.w, b.w, c.w, d.w],
+    );
+    let (dx, dy, dw) = (int(d.x, s), int(d.y, s), int(d.w, 2 * s));
+    let row = |p: &WeightedPoint| {
+        let x = int(p.x, s).sub(&dx);
+        let y = int(p.y, s).sub(&dy);
+        let lift = x.mul(&x).add(&y.mul(&y)).sub(&int(p.w, 2 * s).sub(&dw));
+        [x, y, lift]
+    };
+    sign(&det3(&[row(a), row(b), row(c)]))
+}
+
+/// `orient2d` of the lifted points `(t, x^2 + y^2 - w)` along a line, where `t` is `x`
+/// (`use_y == false`) or `y`. Returns the sign of the orientation.
+pub(crate) fn lifted_line_orient(
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+    use_y: bool,
+) -> Sign {
+    let s = common_shift(&[a.x, a.y, b.x, b.y, c.x, c.y], &[a.w, b.w, c.w]);
+    let lift = |p: &WeightedPoint| {
+        let x = int(p.x, s);
+        let y = int(p.y, s);
+        x.mul(&x).add(&y.mul(&y)).sub(&int(p.w, 2 * s))
+    };
+    let t = |p: &WeightedPoint| int(if use_y { p.y } else { p.x }, s);
+    let (ta, tb, tc) = (t(a), t(b), t(c));
+    let (za, zb, zc) = (lift(a), lift(b), lift(c));
+    // (tb - ta)(zc - za) - (zb - za)(tc - ta)
+    let v = det2(&tb.sub(&ta), &zb.sub(&za), &tc.sub(&ta), &zc.sub(&za));
+    sign(&v)
+}
