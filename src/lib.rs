@@ -18,4 +18,6 @@
 
 #![forbid(unsafe_code)]
 
+pub mod hull3d;
+pub mod power;
 pub mod predicates;

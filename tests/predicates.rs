@@ -2,8 +2,8 @@
 //! perturbation laws, and (with `--features gmp`) agreement with the GMP oracle.
 
 use powerpack::predicates::{
-    incircle, insphere, orient2d, orient3d, perturbed, power_test, power_test_collinear,
-    Point2, Point3, Sign, WeightedPoint,
+    incircle, insphere, orient2d, orient3d, perturbed, power_test, power_test_collinear, Point2,
+    Point3, Sign, WeightedPoint,
 };
 use proptest::prelude::*;
 
@@ -88,8 +88,14 @@ fn quad() -> impl Strategy<Value = [WeightedPoint; 4]> {
             t.map(|t| WeightedPoint::new(cx + r * t.cos(), cy + r * t.sin(), w))
         });
     // A cocircular integer square nudged by a few ulps in one coordinate.
-    let nudged = (-1000i32..1000, -1000i32..1000, 1i32..50, 0usize..8, -3i32..4).prop_map(
-        |(x, y, s, which, ulps)| {
+    let nudged = (
+        -1000i32..1000,
+        -1000i32..1000,
+        1i32..50,
+        0usize..8,
+        -3i32..4,
+    )
+        .prop_map(|(x, y, s, which, ulps)| {
             let (x, y, s) = (x as f64, y as f64, s as f64);
             let mut q = [
                 WeightedPoint::new(x, y, 0.0),
@@ -110,18 +116,13 @@ fn quad() -> impl Strategy<Value = [WeightedPoint; 4]> {
                 };
             }
             q
-        },
-    );
+        });
     let scaled = |k: f64| {
         prop_oneof![
             proptest::array::uniform4((-1.0f64..1.0, -1.0f64..1.0, 0.0f64..0.5))
                 .prop_map(move |a| a.map(|(x, y, w)| WeightedPoint::new(x * k, y * k, w * k * k))),
             proptest::array::uniform4((-6i32..6, -6i32..6, 0i32..3)).prop_map(move |a| a
-                .map(|(x, y, w)| WeightedPoint::new(
-                    x as f64 * k,
-                    y as f64 * k,
-                    w as f64 * k * k
-                ))),
+                .map(|(x, y, w)| WeightedPoint::new(x as f64 * k, y as f64 * k, w as f64 * k * k))),
         ]
     };
     prop_oneof![

@@ -39,7 +39,11 @@ impl std::fmt::Display for Field {
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum InputError {
     #[error("point {index}: {field} is {value}, but every value must be finite")]
-    NotFinite { index: usize, field: Field, value: f64 },
+    NotFinite {
+        index: usize,
+        field: Field,
+        value: f64,
+    },
     #[error(
         "point {index}: {field} = {value:e} is outside the input domain \
          (0 or magnitude in [{min:e}, {max:e}])"

@@ -18,8 +18,7 @@ pub fn power_test(
     c: &WeightedPoint,
     d: &WeightedPoint,
 ) -> Option<Sign> {
-    if weighted_in_band(a) && weighted_in_band(b) && weighted_in_band(c) && weighted_in_band(d)
-    {
+    if weighted_in_band(a) && weighted_in_band(b) && weighted_in_band(c) && weighted_in_band(d) {
         power_test_in_band(a, b, c, d)
     } else {
         None

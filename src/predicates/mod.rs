@@ -132,9 +132,7 @@ pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
 /// it, where "below" means `a, b, c` appear counterclockwise seen from above (Shewchuk's
 /// convention); `Zero` when coplanar.
 pub fn orient3d(a: &Point3, b: &Point3, c: &Point3, d: &Point3) -> Sign {
-    if all_in_band(&[
-        a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z,
-    ]) {
+    if all_in_band(&[a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z]) {
         Sign::of(robust::orient3d(rc3(a), rc3(b), rc3(c), rc3(d)))
     } else {
         exact::orient3d(a, b, c, d)
@@ -184,8 +182,7 @@ pub fn power_test(
     c: &WeightedPoint,
     d: &WeightedPoint,
 ) -> Sign {
-    if weighted_in_band(a) && weighted_in_band(b) && weighted_in_band(c) && weighted_in_band(d)
-    {
+    if weighted_in_band(a) && weighted_in_band(b) && weighted_in_band(c) && weighted_in_band(d) {
         power_test_in_band(a, b, c, d)
     } else {
         exact::power_test(a, b, c, d)
@@ -235,7 +232,13 @@ mod tests {
             let (a, b, c, d, e) = (p3(), p3(), p3(), p3(), p3());
             let o = Sign::of(robust::orient3d(rc3(&a), rc3(&b), rc3(&c), rc3(&d)));
             assert_eq!(exact::orient3d(&a, &b, &c, &d), o);
-            let s = Sign::of(robust::insphere(rc3(&a), rc3(&b), rc3(&c), rc3(&d), rc3(&e)));
+            let s = Sign::of(robust::insphere(
+                rc3(&a),
+                rc3(&b),
+                rc3(&c),
+                rc3(&d),
+                rc3(&e),
+            ));
             assert_eq!(exact::insphere(&a, &b, &c, &d, &e), s);
             let p2 = |p: Point3| Point2::new(p.x, p.y);
             let (a2, b2, c2, d2) = (p2(a), p2(b), p2(c), p2(d));

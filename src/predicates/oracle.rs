@@ -22,8 +22,7 @@ fn det3(m: [[Rational; 3]; 3]) -> Rational {
     let c0 = det2(&m[1][1], &m[1][2], &m[2][1], &m[2][2]);
     let c1 = det2(&m[1][0], &m[1][2], &m[2][0], &m[2][2]);
     let c2 = det2(&m[1][0], &m[1][1], &m[2][0], &m[2][1]);
-    Rational::from(&m[0][0] * &c0) - Rational::from(&m[0][1] * &c1)
-        + Rational::from(&m[0][2] * &c2)
+    Rational::from(&m[0][0] * &c0) - Rational::from(&m[0][1] * &c1) + Rational::from(&m[0][2] * &c2)
 }
 
 /// Exact [`super::orient2d`].
@@ -59,13 +58,7 @@ pub fn insphere(a: &Point3, b: &Point3, c: &Point3, d: &Point3, e: &Point3) -> S
     };
     // Orientation of four points as the 3x3 determinant of differences to the last.
     let o3 = |p: [&Point3; 4]| {
-        let row = |r: &Point3| {
-            [
-                q(r.x) - q(p[3].x),
-                q(r.y) - q(p[3].y),
-                q(r.z) - q(p[3].z),
-            ]
-        };
+        let row = |r: &Point3| [q(r.x) - q(p[3].x), q(r.y) - q(p[3].y), q(r.z) - q(p[3].z)];
         det3([row(p[0]), row(p[1]), row(p[2])])
     };
     // det [x y z lift 1] = sum_i (-1)^(i+4) lift_i * det [x y z 1]_(without i), where
@@ -88,7 +81,12 @@ pub fn insphere(a: &Point3, b: &Point3, c: &Point3, d: &Point3, e: &Point3) -> S
 }
 
 /// Exact [`super::power_test`], through the 4x4 lifted determinant with a column of ones.
-pub fn power_test(a: &WeightedPoint, b: &WeightedPoint, c: &WeightedPoint, d: &WeightedPoint) -> Sign {
+pub fn power_test(
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+    d: &WeightedPoint,
+) -> Sign {
     let z = |p: &WeightedPoint| {
         let (x, y) = (q(p.x), q(p.y));
         Rational::from(&x * &x) + Rational::from(&y * &y) - q(p.w)

@@ -98,15 +98,9 @@ mod tests {
             wp(0.0, 1.0, 0.0),
         );
         // d has the smallest index: it is the heaviest, so it conflicts.
-        assert_eq!(
-            power_test([&a, &b, &c, &d], [1, 2, 3, 0]),
-            Sign::Positive
-        );
+        assert_eq!(power_test([&a, &b, &c, &d], [1, 2, 3, 0]), Sign::Positive);
         // d has the largest index: a (index 0) is heaviest; d sits above the plane.
-        assert_eq!(
-            power_test([&a, &b, &c, &d], [0, 1, 2, 3]),
-            Sign::Negative
-        );
+        assert_eq!(power_test([&a, &b, &c, &d], [0, 1, 2, 3]), Sign::Negative);
     }
 
     #[test]
@@ -128,7 +122,10 @@ mod tests {
         let m = wp(1.0, 0.0, -1.0);
         assert_eq!(super::super::power_test_collinear(&a, &b, &m), Sign::Zero);
         // m first: heaviest, below the chord.
-        assert_eq!(power_test_collinear([&a, &b, &m], [1, 2, 0]), Sign::Positive);
+        assert_eq!(
+            power_test_collinear([&a, &b, &m], [1, 2, 0]),
+            Sign::Positive
+        );
         // a first: a is the heaviest, its lift drops, the chord drops below m.
         let s = power_test_collinear([&a, &b, &m], [0, 1, 2]);
         assert_eq!(s, Sign::Negative);

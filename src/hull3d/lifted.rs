@@ -1,0 +1,86 @@
+//! The lifting oracle: weighted 2D points as the 3D points `(x, y, x^2 + y^2 - w)`, plus an
+//! infinite vertex straight up. The hull of these is the regular triangulation on its
+//! lower side; faces holding the infinite vertex stand on the convex-hull edges.
+//!
+//! Vertex id 0 is the infinite vertex; id `i + 1` is input point `i`, and perturbation
+//! ranks follow the input index (see [`crate::predicates::perturbed`]).
+
+use super::{Oracle, VertexId};
+use crate::predicates::{
+    orient2d, perturbed, power_test_in_band, weighted_in_band, Sign, WeightedPoint,
+};
+
+/// The infinite vertex.
+pub const INFINITE: VertexId = 0;
+
+/// Visibility of lifted faces from lifted points.
+pub struct LiftedOracle<'a> {
+    /// Input points; vertex id `v` is `points[v - 1]`.
+    pub points: &'a [WeightedPoint],
+    /// Whether every point lies in the filter's fast band (checked once, not per call).
+    pub all_in_band: bool,
+}
+
+impl<'a> LiftedOracle<'a> {
+    pub fn new(points: &'a [WeightedPoint]) -> Self {
+        LiftedOracle {
+            points,
+            all_in_band: points.iter().all(weighted_in_band),
+        }
+    }
+
+    #[inline]
+    pub fn point(&self, v: VertexId) -> &WeightedPoint {
+        &self.points[v as usize - 1]
+    }
+
+    /// The perturbed power test of `p` against the finite counterclockwise face `f`:
+    /// `Positive` when `p` conflicts with it.
+    #[inline]
+    pub fn power(&self, f: [VertexId; 3], p: VertexId) -> Sign {
+        let [a, b, c] = f.map(|v| self.point(v));
+        let d = self.point(p);
+        let s = if self.all_in_band {
+            power_test_in_band(a, b, c, d)
+        } else {
+            crate::predicates::power_test(a, b, c, d)
+        };
+        if s.is_zero() {
+            perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| v as usize - 1))
+        } else {
+            s
+        }
+    }
+
+    /// Conflict of `p` with the infinite face whose finite edge is `u -> v` (the face lies
+    /// to the left of `u -> v`, outside the convex hull): `p` strictly beyond the edge, or
+    /// on its line and below the lifted chord of `u`, `v`.
+    #[inline]
+    pub fn beyond_edge(&self, u: VertexId, v: VertexId, p: VertexId) -> bool {
+        let (pu, pv, pp) = (self.point(u), self.point(v), self.point(p));
+        match orient2d(&pu.position(), &pv.position(), &pp.position()) {
+            Sign::Positive => true,
+            Sign::Negative => false,
+            Sign::Zero => perturbed::power_test_collinear(
+                [pu, pv, pp],
+                [u as usize - 1, v as usize - 1, p as usize - 1],
+            )
+            .is_positive(),
+        }
+    }
+}
+
+impl Oracle for LiftedOracle<'_> {
+    #[inline]
+    fn visible(&self, f: [VertexId; 3], p: VertexId) -> bool {
+        if f[0] == INFINITE {
+            self.beyond_edge(f[1], f[2], p)
+        } else if f[1] == INFINITE {
+            self.beyond_edge(f[2], f[0], p)
+        } else if f[2] == INFINITE {
+            self.beyond_edge(f[0], f[1], p)
+        } else {
+            self.power(f, p).is_positive()
+        }
+    }
+}

@@ -1,0 +1,786 @@
+//! The regular triangulation of weighted points: the lower hull of their lifts, built by
+//! the incremental hull of [`crate::hull3d`] with the lifting oracle.
+
+use super::spatial_sort::brio_order;
+use crate::hull3d::lifted::{LiftedOracle, INFINITE};
+use crate::hull3d::{FaceId, Hull, Oracle, VertexId, NO_FACE};
+use crate::predicates::{
+    domain, orient2d, perturbed, power_test, power_test_collinear, InputError, Point2, Sign,
+    WeightedPoint,
+};
+
+/// What became of one input site.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SiteStatus {
+    /// A vertex of the triangulation.
+    Vertex,
+    /// Redundant: its lift is on or above the lower hull of the others, so its power cell
+    /// is empty.
+    Hidden,
+    /// At the same position as a heavier site (or an equally heavy earlier one).
+    Duplicate,
+}
+
+/// Where a query point lies in the triangulation (exact).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Location {
+    /// No vertices at all.
+    Empty,
+    /// Outside the convex hull of the vertices.
+    Outside,
+    /// At the position of this vertex.
+    Vertex(usize),
+    /// In the relative interior of this edge.
+    Edge(usize, usize),
+    /// Strictly inside this counterclockwise triangle.
+    Triangle([usize; 3]),
+}
+
+/// Counters of one build, for `--stats` and benchmarks.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BuildStats {
+    /// Triangles visited while locating insertions.
+    pub walk_steps: u64,
+    /// Faces created in total.
+    pub faces_created: u64,
+}
+
+/// A failed [`RegularTriangulation::validate`]: always a bug, never a user error.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("invalid regular triangulation (this is a bug): {0}")]
+pub struct ValidationError(pub String);
+
+/// The regular triangulation (weighted Delaunay triangulation) of weighted points.
+///
+/// Every decision uses exact, symbolically perturbed predicates (weights perturbed by
+/// input index, see [`crate::predicates::perturbed`]), so any finite input in the
+/// domain — grids, cocircular sets, collinear sets, duplicates — gives a valid result.
+#[derive(Clone, Debug)]
+pub struct RegularTriangulation {
+    points: Vec<WeightedPoint>,
+    status: Vec<SiteStatus>,
+    dimension: i32,
+    /// The lifted hull, vertex id = input index + 1, id 0 infinite (dimension 2).
+    hull: Hull,
+    all_in_band: bool,
+    /// Vertices in order along the line (dimension 1), or the one vertex (dimension 0).
+    chain: Vec<u32>,
+    hint: FaceId,
+    walk_seed: u64,
+    stats: BuildStats,
+}
+
+#[inline]
+fn vid(i: u32) -> VertexId {
+    i + 1
+}
+
+#[inline]
+fn idx(v: VertexId) -> usize {
+    (v - 1) as usize
+}
+
+impl RegularTriangulation {
+    /// Triangulates `points`; the result's indices are positions in `points`.
+    ///
+    /// # Errors
+    /// [`InputError`] naming the first point outside the input domain (NaN, infinite,
+    /// out of range).
+    pub fn new(points: &[WeightedPoint]) -> Result<Self, InputError> {
+        domain::validate_weighted_points(points)?;
+        let mut t = RegularTriangulation {
+            points: points.to_vec(),
+            status: vec![SiteStatus::Hidden; points.len()],
+            dimension: -1,
+            hull: Hull::with_vertices(points.len() + 1),
+            all_in_band: true,
+            chain: Vec::new(),
+            hint: NO_FACE,
+            walk_seed: 0x9e37_79b9_7f4a_7c15,
+            stats: BuildStats::default(),
+        };
+        let all: Vec<u32> = (0..points.len() as u32).collect();
+        t.rebuild(&all);
+        Ok(t)
+    }
+
+    /// Adds one point and returns its index.
+    ///
+    /// # Errors
+    /// [`InputError`] if the point is outside the input domain; the triangulation is then
+    /// unchanged.
+    pub fn insert(&mut self, p: WeightedPoint) -> Result<usize, InputError> {
+        let i = self.points.len();
+        domain::validate_weighted(i, &p)?;
+        self.points.push(p);
+        self.status.push(SiteStatus::Hidden);
+        self.hull.reserve_vertices(self.points.len() + 1);
+        if self.dimension == 2 {
+            self.all_in_band &= crate::predicates::weighted_in_band(&p);
+            self.insert_2d(i as u32);
+        } else {
+            let mut ids: Vec<u32> = (0..i as u32)
+                .filter(|&k| self.status[k as usize] == SiteStatus::Vertex)
+                .collect();
+            ids.push(i as u32);
+            self.rebuild(&ids);
+        }
+        Ok(i)
+    }
+
+    /// Builds from scratch over `ids`; sites not in `ids` keep their status.
+    fn rebuild(&mut self, ids: &[u32]) {
+        self.all_in_band = self.points.iter().all(crate::predicates::weighted_in_band);
+        let reps = self.dedupe(ids);
+        self.chain.clear();
+        self.hint = NO_FACE;
+        match reps.len() {
+            0 => {
+                self.dimension = -1;
+                return;
+            }
+            1 => {
+                self.dimension = 0;
+                self.status[reps[0] as usize] = SiteStatus::Vertex;
+                self.chain.push(reps[0]);
+                return;
+            }
+            _ => {}
+        }
+        let order = brio_order(&self.points, &reps);
+        let (a, b) = (order[0], order[1]);
+        let (pa, pb) = (
+            self.points[a as usize].position(),
+            self.points[b as usize].position(),
+        );
+        let third = order[2..]
+            .iter()
+            .position(|&c| !orient2d(&pa, &pb, &self.points[c as usize].position()).is_zero());
+        let Some(k) = third else {
+            self.build_1d(&reps);
+            return;
+        };
+        let c = order[2 + k];
+        self.dimension = 2;
+        let pc = self.points[c as usize].position();
+        let (b, c) = if orient2d(&pa, &pb, &pc) == Sign::Positive {
+            (b, c)
+        } else {
+            (c, b)
+        };
+        self.hull
+            .init_tetrahedron([vid(a), vid(b), vid(c), INFINITE]);
+        for v in [a, b, c] {
+            self.status[v as usize] = SiteStatus::Vertex;
+        }
+        self.hint = 0;
+        self.stats.faces_created += 4;
+        for &p in order[2..].iter() {
+            if p != c && p != b {
+                self.insert_2d(p);
+            }
+        }
+    }
+
+    /// Marks all but one site per position as duplicates; returns the survivors.
+    fn dedupe(&mut self, ids: &[u32]) -> Vec<u32> {
+        let pts = &self.points;
+        let mut sorted = ids.to_vec();
+        sorted.sort_unstable_by(|&i, &j| {
+            let (p, q) = (&pts[i as usize], &pts[j as usize]);
+            p.x.total_cmp(&q.x)
+                .then(p.y.total_cmp(&q.y))
+                .then(q.w.total_cmp(&p.w))
+                .then(i.cmp(&j))
+        });
+        let mut reps = Vec::with_capacity(sorted.len());
+        let mut last: Option<u32> = None;
+        for &i in &sorted {
+            let p = &pts[i as usize];
+            match last {
+                // -0.0 == 0.0 here: positions compare as numbers.
+                Some(l) if pts[l as usize].x == p.x && pts[l as usize].y == p.y => {
+                    self.status[i as usize] = SiteStatus::Duplicate;
+                }
+                _ => {
+                    reps.push(i);
+                    last = Some(i);
+                }
+            }
+        }
+        reps.sort_unstable();
+        reps
+    }
+
+    /// All positions collinear: the lower chain of the lifts along the line.
+    fn build_1d(&mut self, reps: &[u32]) {
+        let pts = &self.points;
+        let mut sorted = reps.to_vec();
+        let vertical = pts[sorted[0] as usize].x == pts[sorted[1] as usize].x;
+        sorted.sort_unstable_by(|&i, &j| {
+            let (p, q) = (&pts[i as usize], &pts[j as usize]);
+            if vertical {
+                p.y.total_cmp(&q.y)
+            } else {
+                p.x.total_cmp(&q.x)
+            }
+        });
+        let mut chain: Vec<u32> = Vec::with_capacity(sorted.len());
+        for &p in &sorted {
+            while chain.len() >= 2 {
+                let (a, b) = (chain[chain.len() - 2], chain[chain.len() - 1]);
+                let s = perturbed::power_test_collinear(
+                    [&pts[a as usize], &pts[p as usize], &pts[b as usize]],
+                    [a as usize, p as usize, b as usize],
+                );
+                if s == Sign::Negative {
+                    chain.pop();
+                    self.status[b as usize] = SiteStatus::Hidden;
+                } else {
+                    break;
+                }
+            }
+            chain.push(p);
+            self.status[p as usize] = SiteStatus::Vertex;
+        }
+        self.dimension = 1;
+        self.chain = chain;
+    }
+
+    fn oracle(&self) -> LiftedOracle<'_> {
+        LiftedOracle {
+            points: &self.points,
+            all_in_band: self.all_in_band,
+        }
+    }
+
+    /// Inserts input `i` into the 2D structure.
+    fn insert_2d(&mut self, i: u32) {
+        let p = vid(i);
+        let q = self.points[i as usize].position();
+        let seed = match self.walk(&q, self.hint) {
+            Walk::Outside(g) => g,
+            Walk::Face(f) => {
+                if self.oracle().visible(self.hull.face(f), p) {
+                    f
+                } else {
+                    self.status[i as usize] = SiteStatus::Hidden;
+                    return;
+                }
+            }
+            Walk::Vertex(f, v) => {
+                let heavier = perturbed::heavier(
+                    &self.points[i as usize],
+                    i as usize,
+                    &self.points[idx(v)],
+                    idx(v),
+                );
+                if heavier != Sign::Positive {
+                    self.status[i as usize] = SiteStatus::Duplicate;
+                    return;
+                }
+                self.status[idx(v)] = SiteStatus::Duplicate;
+                f
+            }
+        };
+        let oracle = LiftedOracle {
+            points: &self.points,
+            all_in_band: self.all_in_band,
+        };
+        let ins = self.hull.insert(&oracle, p, seed);
+        for v in ins.swallowed {
+            debug_assert_ne!(v, INFINITE, "the infinite vertex cannot be hidden (bug)");
+            if self.status[idx(v)] == SiteStatus::Vertex {
+                self.status[idx(v)] = SiteStatus::Hidden;
+            }
+        }
+        self.status[i as usize] = SiteStatus::Vertex;
+        self.hint = ins.new_face;
+        self.stats.faces_created += 1;
+    }
+
+    #[inline]
+    fn pos(&self, v: VertexId) -> Point2 {
+        self.points[idx(v)].position()
+    }
+
+    fn next_random(&mut self) -> u64 {
+        // xorshift64*: a cheap, deterministic choice of the first edge to test.
+        let mut x = self.walk_seed;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.walk_seed = x;
+        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// Visibility walk towards `q` from `start`, with exact orientations.
+    fn walk(&mut self, q: &Point2, start: FaceId) -> Walk {
+        let mut f = if start == NO_FACE || !self.hull.is_alive(start) {
+            self.hull
+                .live_faces()
+                .next()
+                .expect("a 2D triangulation has faces")
+        } else {
+            start
+        };
+        if let Some(k) = self.hull.face(f).iter().position(|&v| v == INFINITE) {
+            f = self.hull.neighbours(f)[k];
+        }
+        let mut came_from = NO_FACE;
+        'walk: loop {
+            self.stats.walk_steps += 1;
+            let v = self.hull.face(f);
+            let adj = self.hull.neighbours(f);
+            let r = (self.next_random() % 3) as usize;
+            let mut zeros = [false; 3];
+            for k in 0..3 {
+                let i = (r + k) % 3;
+                if adj[i] == came_from {
+                    continue;
+                }
+                let s = orient2d(&self.pos(v[(i + 1) % 3]), &self.pos(v[(i + 2) % 3]), q);
+                match s {
+                    Sign::Negative => {
+                        let g = adj[i];
+                        if self.hull.face(g).contains(&INFINITE) {
+                            return Walk::Outside(g);
+                        }
+                        came_from = f;
+                        f = g;
+                        continue 'walk;
+                    }
+                    Sign::Zero => zeros[i] = true,
+                    Sign::Positive => {}
+                }
+            }
+            // Inside or on the boundary. The edge we came through was not tested: q is
+            // on its inner side or on it, so test it for zero only.
+            if let Some(i) = (0..3).find(|&i| adj[i] == came_from) {
+                zeros[i] =
+                    orient2d(&self.pos(v[(i + 1) % 3]), &self.pos(v[(i + 2) % 3]), q).is_zero();
+            }
+            let nz = zeros.iter().filter(|&&z| z).count();
+            if nz >= 2 {
+                let k = (0..3).find(|&k| !zeros[k]).expect("two zeros leave one");
+                return Walk::Vertex(f, v[k]);
+            }
+            return Walk::Face(f);
+        }
+    }
+
+    /// The dimension of the triangulation: 2, 1 (all vertices collinear), 0 (one vertex),
+    /// or -1 (no points).
+    pub fn dimension(&self) -> i32 {
+        self.dimension
+    }
+
+    /// Number of input sites (vertices, hidden and duplicates).
+    pub fn num_sites(&self) -> usize {
+        self.points.len()
+    }
+
+    /// The input sites.
+    pub fn sites(&self) -> &[WeightedPoint] {
+        &self.points
+    }
+
+    /// What became of site `i`.
+    pub fn status(&self, i: usize) -> SiteStatus {
+        self.status[i]
+    }
+
+    /// Indices of the vertices, ascending.
+    pub fn vertices(&self) -> Vec<usize> {
+        (0..self.points.len())
+            .filter(|&i| self.status[i] == SiteStatus::Vertex)
+            .collect()
+    }
+
+    /// Indices of hidden sites and duplicates, ascending.
+    pub fn hidden(&self) -> Vec<usize> {
+        (0..self.points.len())
+            .filter(|&i| self.status[i] != SiteStatus::Vertex)
+            .collect()
+    }
+
+    /// The finite triangles, counterclockwise (empty below dimension 2).
+    pub fn triangles(&self) -> Vec<[usize; 3]> {
+        if self.dimension < 2 {
+            return Vec::new();
+        }
+        self.hull
+            .live_faces()
+            .map(|f| self.hull.face(f))
+            .filter(|v| !v.contains(&INFINITE))
+            .map(|v| v.map(idx))
+            .collect()
+    }
+
+    /// The edges of the triangulation as index pairs `(i, j)` with `i < j`, sorted.
+    pub fn edges(&self) -> Vec<(usize, usize)> {
+        let mut out: Vec<(usize, usize)> = match self.dimension {
+            2 => self
+                .hull
+                .live_faces()
+                .flat_map(|f| {
+                    let v = self.hull.face(f);
+                    (0..3).map(move |i| (v[i], v[(i + 1) % 3]))
+                })
+                .filter(|&(a, b)| a != INFINITE && b != INFINITE && a < b)
+                .map(|(a, b)| (idx(a), idx(b)))
+                .collect(),
+            1 => self
+                .chain
+                .windows(2)
+                .map(|w| (w[0].min(w[1]) as usize, w[0].max(w[1]) as usize))
+                .collect(),
+            _ => Vec::new(),
+        };
+        out.sort_unstable();
+        out
+    }
+
+    /// The vertices adjacent to vertex `i` (counterclockwise in dimension 2, the infinite
+    /// vertex omitted); empty for hidden sites.
+    pub fn vertex_neighbours(&self, i: usize) -> Vec<usize> {
+        if self.status[i] != SiteStatus::Vertex {
+            return Vec::new();
+        }
+        match self.dimension {
+            2 => self
+                .star(vid(i as u32))
+                .into_iter()
+                .map(|f| {
+                    let v = self.hull.face(f);
+                    let k = v.iter().position(|&x| x == vid(i as u32)).unwrap();
+                    v[(k + 1) % 3]
+                })
+                .filter(|&v| v != INFINITE)
+                .map(idx)
+                .collect(),
+            1 => {
+                let k = self.chain.iter().position(|&c| c as usize == i).unwrap();
+                let mut n = Vec::new();
+                if k > 0 {
+                    n.push(self.chain[k - 1] as usize);
+                }
+                if k + 1 < self.chain.len() {
+                    n.push(self.chain[k + 1] as usize);
+                }
+                n
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// The faces around vertex `v`, counterclockwise.
+    pub(crate) fn star(&self, v: VertexId) -> Vec<FaceId> {
+        let start = self.hull.vertex_face(v);
+        let mut out = Vec::new();
+        let mut f = start;
+        loop {
+            out.push(f);
+            let fv = self.hull.face(f);
+            let k = fv.iter().position(|&x| x == v).expect("star face holds v");
+            // The next face counterclockwise around v shares the edge fv[k+2] -> v, which
+            // is opposite fv[k+1].
+            f = self.hull.neighbours(f)[(k + 1) % 3];
+            if f == start {
+                return out;
+            }
+        }
+    }
+
+    /// The convex hull: vertex indices counterclockwise, collinear hull vertices included.
+    pub fn convex_hull(&self) -> Vec<usize> {
+        match self.dimension {
+            2 => {
+                // Each infinite face (.., u, v, INF in rotation) stands on the hull edge
+                // v -> u, traversed counterclockwise.
+                let mut next = std::collections::HashMap::new();
+                for f in self.star(INFINITE) {
+                    let v = self.hull.face(f);
+                    let k = v.iter().position(|&x| x == INFINITE).unwrap();
+                    next.insert(idx(v[(k + 2) % 3]), idx(v[(k + 1) % 3]));
+                }
+                let start = *next.keys().min().expect("a 2D hull has edges");
+                let mut out = vec![start];
+                let mut cur = next[&start];
+                while cur != start {
+                    out.push(cur);
+                    cur = next[&cur];
+                }
+                out
+            }
+            1 => vec![
+                self.chain[0] as usize,
+                self.chain[self.chain.len() - 1] as usize,
+            ],
+            0 => vec![self.chain[0] as usize],
+            _ => Vec::new(),
+        }
+    }
+
+    /// Locates `q` exactly.
+    pub fn locate(&self, q: &Point2) -> Location {
+        let mut me = self.clone_for_walk();
+        me.locate_mut(q)
+    }
+
+    fn clone_for_walk(&self) -> RegularTriangulation {
+        // Walking only mutates the random state and counters; a clone keeps `locate`
+        // usable through `&self`. Cheap relative to a walk for typical sizes is not true
+        // for huge inputs, so internal callers use `locate_mut`.
+        self.clone()
+    }
+
+    fn locate_mut(&mut self, q: &Point2) -> Location {
+        match self.dimension {
+            -1 => Location::Empty,
+            0 => {
+                let p = self.points[self.chain[0] as usize].position();
+                if p == *q {
+                    Location::Vertex(self.chain[0] as usize)
+                } else {
+                    Location::Outside
+                }
+            }
+            1 => self.locate_1d(q),
+            _ => match self.walk(q, self.hint) {
+                Walk::Outside(_) => Location::Outside,
+                Walk::Vertex(_, v) => Location::Vertex(idx(v)),
+                Walk::Face(f) => {
+                    let v = self.hull.face(f);
+                    for i in 0..3 {
+                        let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                        if orient2d(&self.pos(a), &self.pos(b), q).is_zero() {
+                            return Location::Edge(idx(a), idx(b));
+                        }
+                    }
+                    Location::Triangle(v.map(idx))
+                }
+            },
+        }
+    }
+
+    fn locate_1d(&self, q: &Point2) -> Location {
+        let c = &self.chain;
+        let (a, b) = (
+            self.points[c[0] as usize].position(),
+            self.points[c[c.len() - 1] as usize].position(),
+        );
+        if !orient2d(&a, &b, q).is_zero() {
+            return Location::Outside;
+        }
+        let vertical = a.x == b.x;
+        let t = |p: &Point2| if vertical { p.y } else { p.x };
+        let tq = t(q);
+        let ts: Vec<f64> = c
+            .iter()
+            .map(|&i| t(&self.points[i as usize].position()))
+            .collect();
+        let increasing = ts[0] < ts[ts.len() - 1];
+        let k = ts.partition_point(|&x| if increasing { x < tq } else { x > tq });
+        if k < ts.len() && ts[k] == tq {
+            return Location::Vertex(c[k] as usize);
+        }
+        if k == 0 || k == ts.len() {
+            return Location::Outside;
+        }
+        Location::Edge(c[k - 1] as usize, c[k] as usize)
+    }
+
+    /// Counters of the build so far.
+    pub fn stats(&self) -> BuildStats {
+        self.stats
+    }
+
+    /// Checks everything with exact, unperturbed predicates: mesh topology and Euler's
+    /// formula, counterclockwise triangles, every interior edge locally regular, a convex
+    /// hull, every vertex's status, and every hidden site redundant (its lift on or above
+    /// the triangulation's lifted surface).
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        let err = |s: String| Err(ValidationError(s));
+        let n = self.points.len();
+        match self.dimension {
+            -1 => {
+                if n > 0 && self.status.iter().any(|&s| s == SiteStatus::Vertex) {
+                    return err("dimension -1 with vertices".into());
+                }
+                if n > 0 {
+                    return err("dimension -1 but there are sites".into());
+                }
+                return Ok(());
+            }
+            0 => {
+                let v = self.chain[0] as usize;
+                for i in 0..n {
+                    if i != v && self.status[i] == SiteStatus::Vertex {
+                        return err(format!("dimension 0 but site {i} is a vertex too"));
+                    }
+                    let (p, q) = (&self.points[i], &self.points[v]);
+                    if (p.x, p.y) != (q.x, q.y) || p.w > q.w {
+                        return err(format!("site {i} is not a lighter copy of vertex {v}"));
+                    }
+                }
+                return Ok(());
+            }
+            1 => return self.validate_1d(),
+            _ => {}
+        }
+        self.hull.check_topology().map_err(ValidationError)?;
+        let mut vertex_seen = vec![false; n];
+        for f in self.hull.live_faces() {
+            let v = self.hull.face(f);
+            for &x in &v {
+                if x != INFINITE {
+                    vertex_seen[idx(x)] = true;
+                }
+            }
+            if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
+                return err(format!("face {f} has the infinite vertex twice"));
+            }
+            if v.contains(&INFINITE) {
+                continue;
+            }
+            let [a, b, c] = v.map(|x| self.pos(x));
+            if orient2d(&a, &b, &c) != Sign::Positive {
+                return err(format!("triangle {:?} is not counterclockwise", v.map(idx)));
+            }
+            // Local regularity across each edge with a finite neighbour.
+            for i in 0..3 {
+                let g = self.hull.neighbours(f)[i];
+                let w = self.hull.face(g);
+                if w.contains(&INFINITE) {
+                    continue;
+                }
+                let k = (0..3)
+                    .find(|&k| !v.contains(&w[k]))
+                    .expect("neighbour has an apex");
+                let [pa, pb, pc] = v.map(|x| &self.points[idx(x)]);
+                if power_test(pa, pb, pc, &self.points[idx(w[k])]) == Sign::Positive {
+                    return err(format!(
+                        "edge {}-{} is not locally regular",
+                        idx(v[(i + 1) % 3]),
+                        idx(v[(i + 2) % 3])
+                    ));
+                }
+            }
+        }
+        for i in 0..n {
+            let is_vertex = self.status[i] == SiteStatus::Vertex;
+            if is_vertex != vertex_seen[i] {
+                return err(format!(
+                    "site {i} is {:?} but {} in the mesh",
+                    self.status[i],
+                    if vertex_seen[i] {
+                        "appears"
+                    } else {
+                        "does not appear"
+                    }
+                ));
+            }
+        }
+        // Convex hull: left turns, and collinear hull vertices not above their chord.
+        let hull = self.convex_hull();
+        let h = hull.len();
+        for k in 0..h {
+            let (a, b, c) = (hull[k], hull[(k + 1) % h], hull[(k + 2) % h]);
+            let (pa, pb, pc) = (&self.points[a], &self.points[b], &self.points[c]);
+            match orient2d(&pa.position(), &pb.position(), &pc.position()) {
+                Sign::Negative => return err(format!("hull turns right at {b}")),
+                Sign::Zero => {
+                    if power_test_collinear(pa, pc, pb) == Sign::Negative {
+                        return err(format!("hull vertex {b} lies above its chord"));
+                    }
+                }
+                Sign::Positive => {}
+            }
+        }
+        // Hidden sites are redundant.
+        let mut me = self.clone_for_walk();
+        for i in 0..n {
+            if self.status[i] == SiteStatus::Vertex {
+                continue;
+            }
+            let p = self.points[i];
+            match me.walk(&p.position(), self.hint) {
+                Walk::Outside(_) => return err(format!("hidden site {i} is outside the hull")),
+                Walk::Vertex(_, v) => {
+                    if self.points[idx(v)].w < p.w {
+                        return err(format!(
+                            "site {i} is heavier than the vertex at its position"
+                        ));
+                    }
+                }
+                Walk::Face(f) => {
+                    let [a, b, c] = self.hull.face(f).map(|x| &self.points[idx(x)]);
+                    if power_test(a, b, c, &p) == Sign::Positive {
+                        return err(format!("hidden site {i} is below the lifted surface"));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_1d(&self) -> Result<(), ValidationError> {
+        let err = |s: String| Err(ValidationError(s));
+        let c = &self.chain;
+        if c.len() < 2 {
+            return err("dimension 1 with fewer than two vertices".into());
+        }
+        let (a, b) = (
+            self.points[c[0] as usize].position(),
+            self.points[c[c.len() - 1] as usize].position(),
+        );
+        for (i, p) in self.points.iter().enumerate() {
+            if !orient2d(&a, &b, &p.position()).is_zero() {
+                return err(format!("dimension 1 but site {i} is off the line"));
+            }
+        }
+        for w in c.windows(3) {
+            let [pa, pb, pc] = [w[0], w[1], w[2]].map(|k| &self.points[k as usize]);
+            if power_test_collinear(pa, pc, pb) == Sign::Negative {
+                return err(format!("chain vertex {} lies above its chord", w[1]));
+            }
+        }
+        for i in 0..self.points.len() {
+            let on_chain = c.contains(&(i as u32));
+            if on_chain != (self.status[i] == SiteStatus::Vertex) {
+                return err(format!("site {i} status disagrees with the chain"));
+            }
+            if on_chain {
+                continue;
+            }
+            let p = &self.points[i];
+            match self.locate_1d(&p.position()) {
+                Location::Vertex(v) => {
+                    if self.points[v].w < p.w {
+                        return err(format!(
+                            "site {i} is heavier than the vertex at its position"
+                        ));
+                    }
+                }
+                Location::Edge(u, v) => {
+                    if power_test_collinear(&self.points[u], &self.points[v], p) == Sign::Positive {
+                        return err(format!("hidden site {i} is below the lifted chain"));
+                    }
+                }
+                _ => return err(format!("hidden site {i} is outside the chain")),
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where a walk ended.
+enum Walk {
+    /// An infinite face that the point sees strictly.
+    Outside(FaceId),
+    /// A finite face holding the point (inside or on its boundary).
+    Face(FaceId),
+    /// A finite face with a vertex at the point's position.
+    Vertex(FaceId, VertexId),
+}
