@@ -19,5 +19,6 @@
 #![forbid(unsafe_code)]
 
 pub mod hull3d;
+pub mod io;
 pub mod power;
 pub mod predicates;

@@ -1,12 +1,160 @@
 //! The `powerpack` command-line tool.
 
-use clap::Parser;
+use clap::{Parser, Subcommand};
+use powerpack::io::{points, triangulation_text::TriangulationText};
+use powerpack::power::RegularTriangulation;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
 
 /// Exact power diagrams and dense multi-sized particle packings.
 #[derive(Parser)]
 #[command(version, about)]
-struct Cli {}
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-fn main() {
-    let _ = Cli::parse();
+#[derive(Subcommand)]
+enum Command {
+    /// Regular triangulation of weighted points (`x y w` per line), written in the
+    /// canonical text format (sorted, counterclockwise faces, smallest index first).
+    Triangulate {
+        /// Weighted points file; `-` reads standard input.
+        #[arg(long, short)]
+        input: PathBuf,
+        /// Output file (default: standard output). Written whole or not at all.
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+        /// Print counts and timings to standard error.
+        #[arg(long)]
+        stats: bool,
+        /// Skip the exact self-check before writing (for benchmarks).
+        #[arg(long)]
+        no_validate: bool,
+    },
+}
+
+/// A failure the user can act on: printed as one message, exit status 2.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: {source}")]
+    Points {
+        path: String,
+        source: points::PointsError,
+    },
+    #[error("{0}")]
+    Input(#[from] powerpack::predicates::InputError),
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Bug(#[from] powerpack::power::ValidationError),
+}
+
+fn read_input(path: &Path) -> Result<String, CliError> {
+    let name = path.display().to_string();
+    if name == "-" {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+            .map_err(|source| CliError::Read { path: name, source })?;
+        return Ok(s);
+    }
+    std::fs::read_to_string(path).map_err(|source| CliError::Read { path: name, source })
+}
+
+/// Writes `text` to `path` atomically (a temporary file renamed into place), so a failed
+/// run never leaves a partial file. Non-regular targets such as `/dev/null` are written
+/// directly.
+fn write_output(path: Option<&Path>, text: &str) -> Result<(), CliError> {
+    let Some(path) = path else {
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(text.as_bytes())
+            .map_err(|source| CliError::Write {
+                path: "standard output".into(),
+                source,
+            });
+    };
+    let err = |source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    };
+    if path.exists() && !path.is_file() {
+        return std::fs::write(path, text).map_err(err);
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
+    tmp.write_all(text.as_bytes()).map_err(err)?;
+    tmp.persist(path).map_err(|e| err(e.error))?;
+    Ok(())
+}
+
+fn triangulate(
+    input: &Path,
+    output: Option<&Path>,
+    stats: bool,
+    validate: bool,
+) -> Result<(), CliError> {
+    let text = read_input(input)?;
+    let t0 = Instant::now();
+    let pts = points::parse(&text).map_err(|source| CliError::Points {
+        path: input.display().to_string(),
+        source,
+    })?;
+    let parse_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let t = RegularTriangulation::new(&pts)?;
+    let build_s = t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
+    if validate {
+        t.validate()?;
+    }
+    let validate_s = t2.elapsed().as_secs_f64();
+    let out = TriangulationText::of(&t);
+    if stats {
+        let s = t.stats();
+        eprintln!("sites {}", t.num_sites());
+        eprintln!("dimension {}", t.dimension());
+        eprintln!("vertices {}", out.vertices.len());
+        eprintln!("hidden {}", out.hidden.len());
+        eprintln!("faces {}", out.faces.len());
+        eprintln!("walk_steps {}", s.walk_steps);
+        eprintln!("parse_seconds {parse_s:.6}");
+        eprintln!("build_seconds {build_s:.6}");
+        if validate {
+            eprintln!("validate_seconds {validate_s:.6}");
+        }
+    }
+    write_output(output, &out.to_string())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Triangulate {
+            input,
+            output,
+            stats,
+            no_validate,
+        } => triangulate(input, output.as_deref(), *stats, !*no_validate),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("powerpack: error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }

@@ -6,9 +6,7 @@
 //! ranks follow the input index (see [`crate::predicates::perturbed`]).
 
 use super::{Oracle, VertexId};
-use crate::predicates::{
-    orient2d, perturbed, power_test_in_band, weighted_in_band, Sign, WeightedPoint,
-};
+use crate::predicates::{orient2d, perturbed, power_test, Sign, WeightedPoint};
 
 /// The infinite vertex.
 pub const INFINITE: VertexId = 0;
@@ -17,16 +15,11 @@ pub const INFINITE: VertexId = 0;
 pub struct LiftedOracle<'a> {
     /// Input points; vertex id `v` is `points[v - 1]`.
     pub points: &'a [WeightedPoint],
-    /// Whether every point lies in the filter's fast band (checked once, not per call).
-    pub all_in_band: bool,
 }
 
 impl<'a> LiftedOracle<'a> {
     pub fn new(points: &'a [WeightedPoint]) -> Self {
-        LiftedOracle {
-            points,
-            all_in_band: points.iter().all(weighted_in_band),
-        }
+        LiftedOracle { points }
     }
 
     #[inline]
@@ -40,11 +33,7 @@ impl<'a> LiftedOracle<'a> {
     pub fn power(&self, f: [VertexId; 3], p: VertexId) -> Sign {
         let [a, b, c] = f.map(|v| self.point(v));
         let d = self.point(p);
-        let s = if self.all_in_band {
-            power_test_in_band(a, b, c, d)
-        } else {
-            crate::predicates::power_test(a, b, c, d)
-        };
+        let s = power_test(a, b, c, d);
         if s.is_zero() {
             perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| v as usize - 1))
         } else {

@@ -36,7 +36,7 @@ fn hilbert_key(mut x: u32, mut y: u32) -> u64 {
 /// The insertion order for `ids` (indices into `points`), deterministic for a given input.
 pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
     let mut order = ids.to_vec();
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(0x5eed_0f_b210 ^ ids.len() as u64);
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(0x005e_ed0f_b210 ^ ids.len() as u64);
     order.shuffle(&mut rng);
     if order.is_empty() {
         return order;

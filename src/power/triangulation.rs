@@ -62,7 +62,6 @@ pub struct RegularTriangulation {
     dimension: i32,
     /// The lifted hull, vertex id = input index + 1, id 0 infinite (dimension 2).
     hull: Hull,
-    all_in_band: bool,
     /// Vertices in order along the line (dimension 1), or the one vertex (dimension 0).
     chain: Vec<u32>,
     hint: FaceId,
@@ -93,7 +92,6 @@ impl RegularTriangulation {
             status: vec![SiteStatus::Hidden; points.len()],
             dimension: -1,
             hull: Hull::with_vertices(points.len() + 1),
-            all_in_band: true,
             chain: Vec::new(),
             hint: NO_FACE,
             walk_seed: 0x9e37_79b9_7f4a_7c15,
@@ -116,7 +114,6 @@ impl RegularTriangulation {
         self.status.push(SiteStatus::Hidden);
         self.hull.reserve_vertices(self.points.len() + 1);
         if self.dimension == 2 {
-            self.all_in_band &= crate::predicates::weighted_in_band(&p);
             self.insert_2d(i as u32);
         } else {
             let mut ids: Vec<u32> = (0..i as u32)
@@ -130,7 +127,6 @@ impl RegularTriangulation {
 
     /// Builds from scratch over `ids`; sites not in `ids` keep their status.
     fn rebuild(&mut self, ids: &[u32]) {
-        self.all_in_band = self.points.iter().all(crate::predicates::weighted_in_band);
         let reps = self.dedupe(ids);
         self.chain.clear();
         self.hint = NO_FACE;
@@ -248,10 +244,7 @@ impl RegularTriangulation {
     }
 
     fn oracle(&self) -> LiftedOracle<'_> {
-        LiftedOracle {
-            points: &self.points,
-            all_in_band: self.all_in_band,
-        }
+        LiftedOracle::new(&self.points)
     }
 
     /// Inserts input `i` into the 2D structure.
@@ -283,10 +276,7 @@ impl RegularTriangulation {
                 f
             }
         };
-        let oracle = LiftedOracle {
-            points: &self.points,
-            all_in_band: self.all_in_band,
-        };
+        let oracle = LiftedOracle::new(&self.points);
         let ins = self.hull.insert(&oracle, p, seed);
         for v in ins.swallowed {
             debug_assert_ne!(v, INFINITE, "the infinite vertex cannot be hidden (bug)");
@@ -605,7 +595,7 @@ impl RegularTriangulation {
         let n = self.points.len();
         match self.dimension {
             -1 => {
-                if n > 0 && self.status.iter().any(|&s| s == SiteStatus::Vertex) {
+                if n > 0 && self.status.contains(&SiteStatus::Vertex) {
                     return err("dimension -1 with vertices".into());
                 }
                 if n > 0 {
@@ -668,9 +658,9 @@ impl RegularTriangulation {
                 }
             }
         }
-        for i in 0..n {
+        for (i, &seen) in vertex_seen.iter().enumerate() {
             let is_vertex = self.status[i] == SiteStatus::Vertex;
-            if is_vertex != vertex_seen[i] {
+            if is_vertex != seen {
                 return err(format!(
                     "site {i} is {:?} but {} in the mesh",
                     self.status[i],

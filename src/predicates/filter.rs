@@ -1,25 +1,34 @@
 //! Float filters: a fast float evaluation with a proven error bound. Each returns the
 //! sign when the bound certifies it and `None` when the exact fallback must decide.
 
-use super::{weighted_in_band, Sign, WeightedPoint};
+use super::{Point2, Sign, WeightedPoint};
 
 /// Unit roundoff of `f64`, 2^-53.
 const U: f64 = f64::EPSILON / 2.0;
 
-/// Relative error bound of the power determinant, derived in [`power_test_in_band`]:
+/// Relative error bound of the power determinant, derived in [`power_test`]:
 /// `gamma_12 / (1 - gamma_12)` plus room for rounding the bound itself.
 const POWER_ERR_COEF: f64 = (12.0 + 512.0 * U) * U;
 
-/// The filter of [`super::power_test`], or `None` when it cannot certify the sign or an
-/// input lies outside the band where the filter's error analysis holds.
-pub fn power_test(
-    a: &WeightedPoint,
-    b: &WeightedPoint,
-    c: &WeightedPoint,
-    d: &WeightedPoint,
-) -> Option<Sign> {
-    if weighted_in_band(a) && weighted_in_band(b) && weighted_in_band(c) && weighted_in_band(d) {
-        power_test_in_band(a, b, c, d)
+/// Slack for gradual underflow: a rounding in the subnormal range may add an absolute
+/// error of 2^-1075 instead of a relative one.
+const UNDERFLOW_SLACK: f64 = 1.0e-321; // about 2^-1066, several times 2^-1075
+
+/// The filter of [`super::orient2d`], or `None` when it cannot certify the sign.
+#[inline]
+pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Option<Sign> {
+    let l = (a.x - c.x) * (b.y - c.y);
+    let r = (a.y - c.y) * (b.x - c.x);
+    let det = l - r;
+    // Shewchuk's first-stage bound for orient2d, (3 + 16u) u (|l| + |r|), plus the
+    // underflow slack (each of the two products may underflow once).
+    let bound = (3.0 + 16.0 * U) * U * (l.abs() + r.abs()) + UNDERFLOW_SLACK;
+    if !bound.is_finite() {
+        None
+    } else if det > bound {
+        Some(Sign::Positive)
+    } else if -det > bound {
+        Some(Sign::Negative)
     } else {
         None
     }
@@ -33,11 +42,16 @@ pub fn power_test(
 /// So |computed - exact| <= gamma_12 * P, where P is the same sum of products taken with
 /// absolute values. The computed permanent P* has no cancellation, so P <= P* / (1 -
 /// gamma_12), and the bound below covers gamma_12 / (1 - gamma_12) * P* with its own
-/// rounding. Inputs in the band make every intermediate a normal float or zero (the lowest
-/// set bit of any nonzero intermediate is at least 2^-924), so no underflow breaks it, and
-/// magnitudes stay below 2^600, so nothing overflows.
+/// rounding.
+///
+/// Underflow: in the subnormal range a rounding adds an absolute error of at most 2^-1075
+/// instead of a relative one (additions there are exact). Such an error in a minor is
+/// multiplied by its lift, one in a lift by its minor, so the total is below
+/// 2^-1072 * (sum of lifts + sum of minors + 1), which the bound adds. Overflow: if any
+/// intermediate overflowed, the permanent is infinite or NaN, and the filter declines.
+/// The filter of [`super::power_test`], or `None` when it cannot certify the sign.
 #[inline]
-pub(crate) fn power_test_in_band(
+pub fn power_test(
     a: &WeightedPoint,
     b: &WeightedPoint,
     c: &WeightedPoint,
@@ -70,8 +84,14 @@ pub(crate) fn power_test_in_band(
     let permanent = (asq + awd.abs()) * (bdxcdy.abs() + cdxbdy.abs())
         + (bsq + bwd.abs()) * (cdxady.abs() + adxcdy.abs())
         + (csq + cwd.abs()) * (adxbdy.abs() + bdxady.abs());
-    let bound = POWER_ERR_COEF * permanent;
-    if det > bound {
+    let lifts = (asq + awd.abs()) + (bsq + bwd.abs()) + (csq + cwd.abs());
+    let minors = (bdxcdy.abs() + cdxbdy.abs())
+        + (cdxady.abs() + adxcdy.abs())
+        + (adxbdy.abs() + bdxady.abs());
+    let bound = POWER_ERR_COEF * permanent + UNDERFLOW_SLACK * (lifts + minors + 1.0);
+    if !bound.is_finite() {
+        None
+    } else if det > bound {
         Some(Sign::Positive)
     } else if -det > bound {
         Some(Sign::Negative)

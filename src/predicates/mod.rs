@@ -100,11 +100,6 @@ fn all_in_band(coords: &[f64]) -> bool {
 }
 
 #[inline]
-pub(crate) fn weighted_in_band(p: &WeightedPoint) -> bool {
-    in_band(p.x, 1) && in_band(p.y, 1) && in_band(p.w, 2)
-}
-
-#[inline]
 fn rc(p: &Point2) -> robust::Coord<f64> {
     robust::Coord { x: p.x, y: p.y }
 }
@@ -120,7 +115,11 @@ fn rc3(p: &Point3) -> robust::Coord3D<f64> {
 
 /// Orientation of the triangle `a, b, c`: `Positive` when counterclockwise (`c` left of
 /// the directed line `a -> b`), `Negative` when clockwise, `Zero` when collinear.
+#[inline]
 pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
+    if let Some(s) = filter::orient2d(a, b, c) {
+        return s;
+    }
     if all_in_band(&[a.x, a.y, b.x, b.y, c.x, c.y]) {
         Sign::of(robust::orient2d(rc(a), rc(b), rc(c)))
     } else {
@@ -176,28 +175,14 @@ pub fn insphere(a: &Point3, b: &Point3, c: &Point3, d: &Point3, e: &Point3) -> S
 /// regular once `d` is added), `Negative` above, `Zero` on it. With zero weights it is
 /// [`incircle`]. The determinant is evaluated from `x, y, w` directly, never from a
 /// rounded lifted coordinate.
+#[inline]
 pub fn power_test(
     a: &WeightedPoint,
     b: &WeightedPoint,
     c: &WeightedPoint,
     d: &WeightedPoint,
 ) -> Sign {
-    if weighted_in_band(a) && weighted_in_band(b) && weighted_in_band(c) && weighted_in_band(d) {
-        power_test_in_band(a, b, c, d)
-    } else {
-        exact::power_test(a, b, c, d)
-    }
-}
-
-/// [`power_test`] for inputs already known to be in the band (see [`BAND_EXP`]).
-#[inline]
-pub(crate) fn power_test_in_band(
-    a: &WeightedPoint,
-    b: &WeightedPoint,
-    c: &WeightedPoint,
-    d: &WeightedPoint,
-) -> Sign {
-    match filter::power_test_in_band(a, b, c, d) {
+    match filter::power_test(a, b, c, d) {
         Some(s) => s,
         None => exact::power_test(a, b, c, d),
     }

@@ -1,0 +1,8 @@
+//! File formats (see DESIGN.md): weighted points in, triangulation text out.
+//!
+//! - [`points`]: the `x y w` per line format, with errors that name the line;
+//! - [`triangulation_text`]: the canonical text of a triangulation, as CGAL's harness
+//!   writes it.
+
+pub mod points;
+pub mod triangulation_text;

@@ -1,0 +1,93 @@
+//! Weighted points: one `x y w` per line, whitespace separated; `#` starts a comment;
+//! blank lines are ignored. The weight may be omitted (`x y` means weight 0).
+
+use crate::predicates::{domain, InputError, WeightedPoint};
+
+/// A malformed points file.
+#[derive(Debug, thiserror::Error)]
+pub enum PointsError {
+    #[error("line {line}: expected `x y [w]`, found {found} field(s)")]
+    FieldCount { line: usize, found: usize },
+    #[error("line {line}: `{text}` is not a number")]
+    NotANumber { line: usize, text: String },
+    #[error("line {line}: {source}")]
+    Domain { line: usize, source: InputError },
+}
+
+/// Parses the points format. The error names the first bad line (1-based).
+pub fn parse(text: &str) -> Result<Vec<WeightedPoint>, PointsError> {
+    let mut out = Vec::new();
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let content = raw.split('#').next().unwrap_or("").trim();
+        if content.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = content.split_whitespace().collect();
+        if !(2..=3).contains(&fields.len()) {
+            return Err(PointsError::FieldCount {
+                line,
+                found: fields.len(),
+            });
+        }
+        let mut v = [0.0f64; 3];
+        for (slot, f) in v.iter_mut().zip(&fields) {
+            *slot = f.parse().map_err(|_| PointsError::NotANumber {
+                line,
+                text: f.to_string(),
+            })?;
+        }
+        let p = WeightedPoint::new(v[0], v[1], v[2]);
+        domain::validate_weighted(out.len(), &p)
+            .map_err(|source| PointsError::Domain { line, source })?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+/// Writes points in the same format, shortest round-trip decimals.
+pub fn write(points: &[WeightedPoint]) -> String {
+    let mut s = String::new();
+    for p in points {
+        s.push_str(&format!("{:?} {:?} {:?}\n", p.x, p.y, p.w));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_comments_blanks_and_optional_weight() {
+        let pts = parse("# header\n1 2 3\n\n 4.5 -6 # no weight\n").unwrap();
+        assert_eq!(
+            pts,
+            vec![
+                WeightedPoint::new(1.0, 2.0, 3.0),
+                WeightedPoint::new(4.5, -6.0, 0.0)
+            ]
+        );
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let e = parse("1 2 3\n1 2 3 4\n").unwrap_err();
+        assert!(matches!(e, PointsError::FieldCount { line: 2, found: 4 }));
+        let e = parse("1 2 3\n\n1 x 3\n").unwrap_err();
+        assert!(e.to_string().starts_with("line 3:"), "{e}");
+        let e = parse("1 2 NaN\n").unwrap_err();
+        assert!(matches!(e, PointsError::Domain { line: 1, .. }), "{e}");
+        let e = parse("1 1e200 0\n").unwrap_err();
+        assert!(e.to_string().contains("outside the input domain"), "{e}");
+    }
+
+    #[test]
+    fn write_round_trips() {
+        let pts = vec![
+            WeightedPoint::new(0.1, 1e-100, -3.0),
+            WeightedPoint::new(1.0 / 3.0, 2.0, 0.0),
+        ];
+        assert_eq!(parse(&write(&pts)).unwrap(), pts);
+    }
+}

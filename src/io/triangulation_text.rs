@@ -1,0 +1,156 @@
+//! The canonical triangulation text (DESIGN.md): sorted sections, indices into the input,
+//! counterclockwise faces rotated so the smallest index comes first, faces sorted.
+//!
+//! ```text
+//! n_input N
+//! dimension D
+//! vertices K      (K lines, ascending)
+//! hidden H        (H lines, ascending)
+//! faces F         (F lines "a b c")
+//! ```
+
+use crate::power::RegularTriangulation;
+use std::fmt;
+
+/// The content of a triangulation text file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TriangulationText {
+    pub n_input: usize,
+    pub dimension: i32,
+    pub vertices: Vec<usize>,
+    pub hidden: Vec<usize>,
+    pub faces: Vec<[usize; 3]>,
+}
+
+/// A malformed triangulation text.
+#[derive(Debug, thiserror::Error)]
+#[error("triangulation text, line {line}: {message}")]
+pub struct TextError {
+    pub line: usize,
+    pub message: String,
+}
+
+/// Rotates a counterclockwise triangle so its smallest index comes first.
+pub fn canonical_face([a, b, c]: [usize; 3]) -> [usize; 3] {
+    if a <= b && a <= c {
+        [a, b, c]
+    } else if b <= a && b <= c {
+        [b, c, a]
+    } else {
+        [c, a, b]
+    }
+}
+
+impl TriangulationText {
+    /// The canonical text of a triangulation.
+    pub fn of(t: &RegularTriangulation) -> Self {
+        let mut faces: Vec<[usize; 3]> = t.triangles().into_iter().map(canonical_face).collect();
+        faces.sort_unstable();
+        TriangulationText {
+            n_input: t.num_sites(),
+            dimension: t.dimension(),
+            vertices: t.vertices(),
+            hidden: t.hidden(),
+            faces,
+        }
+    }
+
+    /// Parses the text format.
+    pub fn parse(text: &str) -> Result<Self, TextError> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let mut header = |name: &str| -> Result<(usize, i64), TextError> {
+            let (k, l) = lines.next().ok_or(TextError {
+                line: 0,
+                message: format!("missing `{name}`"),
+            })?;
+            let mut it = l.split_whitespace();
+            let bad = || TextError {
+                line: k + 1,
+                message: format!("expected `{name} <count>`, found `{l}`"),
+            };
+            if it.next() != Some(name) {
+                return Err(bad());
+            }
+            let v = it.next().and_then(|s| s.parse().ok()).ok_or_else(bad)?;
+            Ok((k + 1, v))
+        };
+        let (_, n_input) = header("n_input")?;
+        let (_, dimension) = header("dimension")?;
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty())
+            .skip(2);
+        let mut list = |name: &str, width: usize| -> Result<Vec<Vec<usize>>, TextError> {
+            let (k, l) = lines.next().ok_or(TextError {
+                line: 0,
+                message: format!("missing `{name}`"),
+            })?;
+            let mut it = l.split_whitespace();
+            let count: usize = match (it.next(), it.next().and_then(|s| s.parse().ok())) {
+                (Some(n), Some(c)) if n == name => c,
+                _ => {
+                    return Err(TextError {
+                        line: k + 1,
+                        message: format!("expected `{name} <count>`"),
+                    })
+                }
+            };
+            let mut out = Vec::with_capacity(count);
+            for _ in 0..count {
+                let (k, l) = lines.next().ok_or(TextError {
+                    line: 0,
+                    message: format!("`{name}` ends early"),
+                })?;
+                let row: Option<Vec<usize>> =
+                    l.split_whitespace().map(|s| s.parse().ok()).collect();
+                match row {
+                    Some(r) if r.len() == width => out.push(r),
+                    _ => {
+                        return Err(TextError {
+                            line: k + 1,
+                            message: format!("expected {width} indices"),
+                        })
+                    }
+                }
+            }
+            Ok(out)
+        };
+        let vertices = list("vertices", 1)?.into_iter().map(|r| r[0]).collect();
+        let hidden = list("hidden", 1)?.into_iter().map(|r| r[0]).collect();
+        let faces = list("faces", 3)?
+            .into_iter()
+            .map(|r| [r[0], r[1], r[2]])
+            .collect();
+        Ok(TriangulationText {
+            n_input: n_input as usize,
+            dimension: dimension as i32,
+            vertices,
+            hidden,
+            faces,
+        })
+    }
+}
+
+impl fmt::Display for TriangulationText {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "n_input {}", self.n_input)?;
+        writeln!(f, "dimension {}", self.dimension)?;
+        writeln!(f, "vertices {}", self.vertices.len())?;
+        for v in &self.vertices {
+            writeln!(f, "{v}")?;
+        }
+        writeln!(f, "hidden {}", self.hidden.len())?;
+        for v in &self.hidden {
+            writeln!(f, "{v}")?;
+        }
+        writeln!(f, "faces {}", self.faces.len())?;
+        for [a, b, c] in &self.faces {
+            writeln!(f, "{a} {b} {c}")?;
+        }
+        Ok(())
+    }
+}
