@@ -56,6 +56,8 @@ fn sign(v: &BigInt) -> Sign {
     Sign::of_i32(v.signum())
 }
 
+#[cold]
+#[inline(never)]
 pub(crate) fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
     let s = common_shift(&[a.x, a.y, b.x, b.y, c.x, c.y], &[]);
     let (cx, cy) = (int(c.x, s), int(c.y, s));
@@ -66,6 +68,8 @@ pub(crate) fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
     sign(&det2(&acx, &acy, &bcx, &bcy))
 }
 
+#[cold]
+#[inline(never)]
 pub(crate) fn orient3d(a: &Point3, b: &Point3, c: &Point3, d: &Point3) -> Sign {
     let s = common_shift(
         &[a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z],
@@ -81,6 +85,8 @@ pub(crate) fn orient3d(a: &Point3, b: &Point3, c: &Point3, d: &Point3) -> Sign {
     sign(&det3(&[row(a), row(b), row(c)]))
 }
 
+#[cold]
+#[inline(never)]
 pub(crate) fn insphere(a: &Point3, b: &Point3, c: &Point3, d: &Point3, e: &Point3) -> Sign {
     let s = common_shift(
         &[
@@ -101,6 +107,8 @@ pub(crate) fn insphere(a: &Point3, b: &Point3, c: &Point3, d: &Point3, e: &Point
 }
 
 /// The power determinant of [`super::power_test`], exactly.
+#[cold]
+#[inline(never)]
 pub(crate) fn power_test(
     a: &WeightedPoint,
     b: &WeightedPoint,
@@ -123,6 +131,8 @@ pub(crate) fn power_test(
 
 /// `orient2d` of the lifted points `(t, x^2 + y^2 - w)` along a line, where `t` is `x`
 /// (`use_y == false`) or `y`. Returns the sign of the orientation.
+#[cold]
+#[inline(never)]
 pub(crate) fn lifted_line_orient(
     a: &WeightedPoint,
     b: &WeightedPoint,

@@ -7,12 +7,12 @@ use super::{Point2, Sign, WeightedPoint};
 const U: f64 = f64::EPSILON / 2.0;
 
 /// Relative error bound of the power determinant, derived in [`power_test`]:
-/// `gamma_12 / (1 - gamma_12)` plus room for rounding the bound itself.
-const POWER_ERR_COEF: f64 = (12.0 + 512.0 * U) * U;
+/// `gamma_12 / (1 - gamma_12)` plus room for rounding and underflow, rounded up to 13 u.
+const POWER_ERR_COEF: f64 = 13.0 * U;
 
-/// Slack for gradual underflow: a rounding in the subnormal range may add an absolute
-/// error of 2^-1075 instead of a relative one.
-const UNDERFLOW_SLACK: f64 = 1.0e-321; // about 2^-1066, several times 2^-1075
+/// 2^1000. Magnitudes are compared after multiplying by it rather than adding a tiny
+/// slack, because arithmetic on subnormal floats is very slow on common hardware.
+const TWO_1000: f64 = 1.0715086071862673e301;
 
 /// The filter of [`super::orient2d`], or `None` when it cannot certify the sign.
 #[inline]
@@ -20,10 +20,12 @@ pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Option<Sign> {
     let l = (a.x - c.x) * (b.y - c.y);
     let r = (a.y - c.y) * (b.x - c.x);
     let det = l - r;
-    // Shewchuk's first-stage bound for orient2d, (3 + 16u) u (|l| + |r|), plus the
-    // underflow slack (each of the two products may underflow once).
-    let bound = (3.0 + 16.0 * U) * U * (l.abs() + r.abs()) + UNDERFLOW_SLACK;
-    if !bound.is_finite() {
+    // Shewchuk's first-stage bound for orient2d is (3 + 16u) u (|l| + |r|). Each product
+    // may also underflow once, adding at most 2^-1075; requiring |l| + |r| >= 2^-1000
+    // makes that below 2^-74 (|l| + |r|), covered by rounding the coefficient up to 4u.
+    let sum = l.abs() + r.abs();
+    let bound = 4.0 * U * sum;
+    if !bound.is_finite() || sum * TWO_1000 < 1.0 {
         None
     } else if det > bound {
         Some(Sign::Positive)
@@ -47,8 +49,10 @@ pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Option<Sign> {
 /// Underflow: in the subnormal range a rounding adds an absolute error of at most 2^-1075
 /// instead of a relative one (additions there are exact). Such an error in a minor is
 /// multiplied by its lift, one in a lift by its minor, so the total is below
-/// 2^-1072 * (sum of lifts + sum of minors + 1), which the bound adds. Overflow: if any
-/// intermediate overflowed, the permanent is infinite or NaN, and the filter declines.
+/// 2^-1072 * S with S = sum of lifts + sum of minors + 1. The filter requires
+/// P* >= 2^-1000 S, which makes that at most 2^-19 u P*, covered by rounding the
+/// coefficient up from 12 u to 13 u. Overflow: if any intermediate overflowed, the
+/// permanent is infinite or NaN, and the filter declines.
 /// The filter of [`super::power_test`], or `None` when it cannot certify the sign.
 #[inline]
 pub fn power_test(
@@ -88,8 +92,8 @@ pub fn power_test(
     let minors = (bdxcdy.abs() + cdxbdy.abs())
         + (cdxady.abs() + adxcdy.abs())
         + (adxbdy.abs() + bdxady.abs());
-    let bound = POWER_ERR_COEF * permanent + UNDERFLOW_SLACK * (lifts + minors + 1.0);
-    if !bound.is_finite() {
+    let bound = POWER_ERR_COEF * permanent;
+    if !bound.is_finite() || permanent * TWO_1000 < lifts + minors + 1.0 {
         None
     } else if det > bound {
         Some(Sign::Positive)
