@@ -22,12 +22,13 @@ Case classes (column 3 of manifest.tsv; the name prefix says the same):
                 the hidden set may legitimately differ from CGAL's.
 
 Only the Python standard library is used, and no platform-dependent float
-function (no libm: no sin/cos/exp/log), so the files are byte-identical on every
+function (no sin/cos/exp/log; only sqrt, which IEEE 754 rounds correctly), so the files are byte-identical on every
 machine: a SplitMix64 generator, IEEE + - * / (correctly rounded), Fraction,
 and repr() (shortest round-trip) for writing.
 """
 
 import argparse
+import math
 import os
 import sys
 from fractions import Fraction
@@ -75,20 +76,16 @@ class Rng:
 # Building blocks. Every generator returns a list of (x, y, w) float triples.
 
 def isqrt_spacing(n):
-    """Typical point spacing for n uniform points in the unit square: 1/sqrt(n),
-    computed without libm as the float nearest to it (Fraction-exact Newton)."""
+    """Typical point spacing for n uniform points in the unit square: 1/sqrt(n).
+    (IEEE sqrt and division are correctly rounded, so this is portable.)"""
     if n <= 0:
         return 1.0
-    x = Fraction(1, 1)
-    target = Fraction(1, n)
-    for _ in range(60):
-        x = (x + target / x) / 2
-    return float(x)
+    return 1.0 / math.sqrt(n)
 
 
 # Weight models relative to the point spacing h (see calibration in README).
-R2_FRACTION = 0.6       # w = (0.6 h u)^2, u ~ U[0,1)  -> about 1% hidden
-HEAVY_FRACTION = 2.0    # w = (2.0 h u)^2              -> about 40% hidden
+R2_FRACTION = 0.45      # w = (0.45 h u)^2, u ~ U[0,1) -> about 1% hidden
+HEAVY_FRACTION = 2.0     # w = (2.0 h u)^2              -> about 50% hidden
 
 
 def uniform_points(rng, n, weights, lo=0.0, hi=1.0):
@@ -332,12 +329,12 @@ def fixed_cases():
         add("gp_uniform_w0_n%d" % n, "uniform in [0,1)^2, zero weights (Delaunay)",
             uniform_points(Rng(1000 + n), n, "zero"))
         add("gp_uniform_r2_n%d" % n,
-            "uniform in [0,1)^2, w=(%.1f h u)^2, h=1/sqrt(n): about 1%% hidden" % R2_FRACTION,
+            "uniform in [0,1)^2, w=(%g h u)^2, h=1/sqrt(n), u~U[0,1): about 1%% hidden" % R2_FRACTION,
             uniform_points(Rng(2000 + n), n, "r2"))
         add("gp_heavy_hidden_n%d" % n,
-            "uniform in [0,1)^2, w=(%.1f h u)^2: heavy weights, many hidden" % HEAVY_FRACTION,
+            "uniform in [0,1)^2, w=(%g h u)^2: heavy weights, about half hidden" % HEAVY_FRACTION,
             uniform_points(Rng(3000 + n), n, "heavy"))
-    add("gp_negative_weights_n500", "uniform, w=-(0.6 h u)^2 (all weights <= 0)",
+    add("gp_negative_weights_n500", "uniform, w=-(%g h u)^2 (all weights <= 0)" % R2_FRACTION,
         uniform_points(Rng(41), 500, "negative"))
     add("gp_mixed_sign_weights_n500", "uniform, w uniform in [-(1.2h)^2, (1.2h)^2]",
         uniform_points(Rng(42), 500, "mixed_sign"))

@@ -184,8 +184,10 @@ impl RegularTriangulation {
         let mut sorted = ids.to_vec();
         sorted.sort_unstable_by(|&i, &j| {
             let (p, q) = (&pts[i as usize], &pts[j as usize]);
-            p.x.total_cmp(&q.x)
-                .then(p.y.total_cmp(&q.y))
+            // `+ 0.0` turns -0.0 into 0.0 so that equal positions sort together.
+            (p.x + 0.0)
+                .total_cmp(&(q.x + 0.0))
+                .then((p.y + 0.0).total_cmp(&(q.y + 0.0)))
                 .then(q.w.total_cmp(&p.w))
                 .then(i.cmp(&j))
         });

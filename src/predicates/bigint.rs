@@ -9,8 +9,10 @@
 
 use std::cmp::Ordering;
 
-/// Limbs of 64 bits. 96 limbs = 6144 bits; `insphere` at the domain extremes needs about
-/// 5300 (five factors of at most 1052 bits each, plus carries).
+/// Limbs of 64 bits. 96 limbs = 6144 bits. On the domain a scaled coordinate has at most
+/// 500 + 600 + 52 = 1152 bits (a weight's lowest bit, down to 2^-1074, needs a smaller
+/// shift than that), so `insphere`, the largest determinant (a 2304-bit lift times a
+/// 3456-bit orientation, plus carries), stays below 5800 bits.
 const CAP: usize = 96;
 
 /// A signed integer `(-1)^neg * sum(limbs[i] * 2^(64 i))`, `len` limbs in use.

@@ -8,12 +8,13 @@ use super::{Point2, Point3, WeightedPoint};
 
 /// Largest accepted magnitude of a coordinate: 2^500 ≈ 3.27e150.
 pub const MAX_COORD: f64 = 3.273_390_607_896_142e150;
-/// Smallest accepted nonzero magnitude of a coordinate: 2^-500 ≈ 3.05e-151.
-pub const MIN_COORD: f64 = 3.054_936_363_499_605e-151;
+/// Smallest accepted nonzero magnitude of a coordinate: 2^-600 ≈ 2.41e-181.
+pub const MIN_COORD: f64 = 2.409_919_865_102_884e-181;
 /// Largest accepted magnitude of a weight: 2^1000 = MAX_COORD².
 pub const MAX_WEIGHT: f64 = MAX_COORD * MAX_COORD;
-/// Smallest accepted nonzero magnitude of a weight: 2^-1000 = MIN_COORD².
-pub const MIN_WEIGHT: f64 = MIN_COORD * MIN_COORD;
+/// Weights have no lower bound: any finite weight of magnitude at most [`MAX_WEIGHT`],
+/// subnormal ones included, keeps the exact fallback within its capacity.
+pub const MIN_WEIGHT: f64 = 0.0;
 
 /// Which component of an input point was rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,9 +124,8 @@ mod tests {
     #[test]
     fn constants_are_the_documented_powers_of_two() {
         assert_eq!(MAX_COORD, 2f64.powi(500));
-        assert_eq!(MIN_COORD, 2f64.powi(-500));
+        assert_eq!(MIN_COORD, 2f64.powi(-600));
         assert_eq!(MAX_WEIGHT, 2f64.powi(1000));
-        assert_eq!(MIN_WEIGHT, 2f64.powi(-1000));
     }
 
     #[test]
@@ -154,6 +154,7 @@ mod tests {
             }
         ));
         assert!(validate_weighted(0, &WeightedPoint::new(1e-200, 0.0, 0.0)).is_err());
+        assert!(validate_weighted(0, &WeightedPoint::new(1e-170, 0.0, 1e-320)).is_ok());
         assert!(validate_weighted(0, &WeightedPoint::new(1e150, -1e-150, 1e300)).is_ok());
     }
 }

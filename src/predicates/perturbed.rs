@@ -1,21 +1,29 @@
 //! Symbolic perturbation of the power tests.
 //!
-//! Scheme: every weighted point with index `i` has its weight replaced by
-//! `w_i + eps^(i + 1)` for an infinitesimal `eps > 0`. Lower indices receive larger
-//! perturbations, so among exact duplicates the first one is the heaviest and wins.
-//! Positions are not perturbed: collinearity is real and the callers handle it as a
-//! named case ([`power_test_collinear`]). The perturbation is a genuine change of the
-//! weights, so every answer is the exact answer for one fixed nearby weighted point set,
-//! and answers to different queries are consistent with each other.
+//! Scheme: the weight of the point with index `i` becomes
+//! `w_i - eps1 * (x_i^2 + y_i^2) + eps2^(i + 1)` for infinitesimals `eps1 >> eps2 > 0`.
 //!
-//! The power determinant is linear in each lifted coordinate `z_i = x_i^2 + y_i^2 - w_i`,
-//! so the perturbed determinant is `D - sum_i eps^(i+1) * cofactor_i`. When `D` is zero
-//! its sign is the sign of the first nonzero cofactor term in index order; each cofactor
-//! is an exact `orient2d` (or a difference along a line). The result is never `Zero` when
-//! `a, b, c` are not collinear (the cofactor of `d` is `orient2d(a, b, c)`), and for the
-//! collinear test never `Zero` when the three positions are not all equal.
+//! - The `eps1` term lifts onto a slightly steeper paraboloid. A tie of the power test is
+//!   then decided by the unweighted `incircle` of the same points: a site whose lift lies
+//!   exactly on the lower hull (its power cell has zero area) stays a vertex. This is the
+//!   choice CGAL's `Regular_triangulation_2` makes, so vertex sets agree with it.
+//! - The `eps2` term breaks the remaining ties (cocircular points, exact duplicates) by
+//!   input index: lower indices receive larger weights, so among exact duplicates the
+//!   first one wins.
+//!
+//! Positions are not perturbed: collinearity is real and callers handle it as a named
+//! case ([`power_test_collinear`]). The perturbation is a genuine change of the weights,
+//! so every answer is exact for one fixed nearby weighted point set, and answers to
+//! different queries are consistent with each other.
+//!
+//! The power determinant is linear in each lifted coordinate `z_i = x_i^2 + y_i^2 - w_i`.
+//! Its `eps1` coefficient is the determinant with lifts `x^2 + y^2`, i.e. `incircle`; its
+//! `eps2^(i+1)` coefficients are signed cofactors, each an exact `orient2d`. The result is
+//! never `Zero` when `a, b, c` are not collinear (the cofactor of `d` is
+//! `orient2d(a, b, c)`), and for the collinear test never `Zero` when the three positions
+//! are not all equal.
 
-use super::{orient2d, power_test as exact_power, Point2, Sign, WeightedPoint};
+use super::{incircle, orient2d, power_test as exact_power, Point2, Sign, WeightedPoint};
 
 /// First nonzero coefficient in increasing index order.
 fn leading<const N: usize>(mut terms: [(usize, Sign); N]) -> Sign {
@@ -41,6 +49,10 @@ pub fn power_test(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
 /// The tie-break of [`power_test`] once the unperturbed determinant is known to be zero.
 pub(crate) fn resolve_power(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
     let [a, b, c, d] = p.map(|q| q.position());
+    let delaunay = incircle(&a, &b, &c, &d);
+    if !delaunay.is_zero() {
+        return delaunay;
+    }
     let o = |x: &Point2, y: &Point2, z: &Point2| orient2d(x, y, z);
     // z_i -> z_i - eps_i; D = za O(bcd) - zb O(acd) + zc O(abd) - zd O(abc).
     leading([
@@ -58,6 +70,11 @@ pub fn power_test_collinear(p: [&WeightedPoint; 3], ids: [usize; 3]) -> Sign {
     let s = super::power_test_collinear(a, b, c);
     if !s.is_zero() {
         return s;
+    }
+    let unweighted = |q: &WeightedPoint| WeightedPoint::new(q.x, q.y, 0.0);
+    let steeper = super::power_test_collinear(&unweighted(a), &unweighted(b), &unweighted(c));
+    if !steeper.is_zero() {
+        return steeper;
     }
     let use_y = a.x == b.x;
     let t = |q: &WeightedPoint| if use_y { q.y } else { q.x };
@@ -87,6 +104,19 @@ mod tests {
 
     fn wp(x: f64, y: f64, w: f64) -> WeightedPoint {
         WeightedPoint::new(x, y, w)
+    }
+
+    #[test]
+    fn zero_area_cells_are_kept() {
+        // d inside triangle abc with its lift exactly on the plane: a tie that the
+        // steeper paraboloid resolves as a conflict, whatever the indices.
+        let (a, b, c) = (wp(0.0, 0.0, 0.0), wp(4.0, 0.0, 0.0), wp(0.0, 4.0, 0.0));
+        // Plane through the lifts is z = 4x + 4y; d = (1, 1) has x^2 + y^2 - w = 8 for w = -6.
+        let d = wp(1.0, 1.0, -6.0);
+        assert_eq!(super::super::power_test(&a, &b, &c, &d), Sign::Zero);
+        for ids in [[0, 1, 2, 3], [3, 2, 1, 0], [1, 3, 0, 2]] {
+            assert_eq!(power_test([&a, &b, &c, &d], ids), Sign::Positive);
+        }
     }
 
     #[test]
@@ -121,15 +151,26 @@ mod tests {
         let b = wp(2.0, 0.0, 0.0);
         let m = wp(1.0, 0.0, -1.0);
         assert_eq!(super::super::power_test_collinear(&a, &b, &m), Sign::Zero);
-        // m first: heaviest, below the chord.
+        // Between a and b the steeper paraboloid puts m below the chord: m stays a vertex,
+        // whatever the indices.
         assert_eq!(
             power_test_collinear([&a, &b, &m], [1, 2, 0]),
             Sign::Positive
         );
-        // a first: a is the heaviest, its lift drops, the chord drops below m.
-        let s = power_test_collinear([&a, &b, &m], [0, 1, 2]);
-        assert_eq!(s, Sign::Negative);
-        // Swapping a and b does not change the answer (same configuration).
-        assert_eq!(power_test_collinear([&b, &a, &m], [1, 0, 2]), s);
+        assert_eq!(
+            power_test_collinear([&a, &b, &m], [0, 1, 2]),
+            Sign::Positive
+        );
+        assert_eq!(
+            power_test_collinear([&b, &a, &m], [1, 0, 2]),
+            Sign::Positive
+        );
+        // Beyond b on its chord: above after perturbation.
+        let far = wp(3.0, 0.0, 3.0);
+        assert_eq!(super::super::power_test_collinear(&a, &b, &far), Sign::Zero);
+        assert_eq!(
+            power_test_collinear([&a, &b, &far], [0, 1, 2]),
+            Sign::Negative
+        );
     }
 }
