@@ -222,13 +222,14 @@ proptest! {
     /// Collinear perturbed test: nonzero unless positions coincide, symmetric in a, b.
     #[test]
     fn collinear_perturbation_laws(
-        t in proptest::array::uniform3(-20i32..20), w in proptest::array::uniform3(-3i32..3),
+        t0 in -20i32..20, gap in 1i32..20, flip in proptest::bool::ANY, t2 in -20i32..20,
+        w in proptest::array::uniform3(-3i32..3),
         dir in 0usize..3, ids in Just([0usize, 1, 2]).prop_shuffle(),
     ) {
+        let t = [t0, if flip { t0 - gap } else { t0 + gap }, t2];
         let (ux, uy) = [(1.0, 0.0), (0.0, 1.0), (1.0, -2.0)][dir];
         let p = |i: usize| WeightedPoint::new(t[i] as f64 * ux, t[i] as f64 * uy, w[i] as f64);
         let (a, b, c) = (p(0), p(1), p(2));
-        prop_assume!(t[0] != t[1]);
         let s = perturbed::power_test_collinear([&a, &b, &c], ids);
         prop_assert!(!s.is_zero());
         prop_assert_eq!(perturbed::power_test_collinear([&b, &a, &c], [ids[1], ids[0], ids[2]]), s);
