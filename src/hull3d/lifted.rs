@@ -2,8 +2,9 @@
 //! infinite vertex straight up. The hull of these is the regular triangulation on its
 //! lower side; faces holding the infinite vertex stand on the convex-hull edges.
 //!
-//! Vertex id 0 is the infinite vertex; id `i + 1` is input point `i`, and perturbation
-//! ranks follow the input index (see [`crate::predicates::perturbed`]).
+//! Vertex id 0 is the infinite vertex. Vertex ids follow insertion order, so that points
+//! used together sit together in memory; perturbation ranks follow the input index
+//! `rank[v]` (see [`crate::predicates::perturbed`]).
 
 use super::{Oracle, VertexId};
 use crate::predicates::{orient2d, perturbed, power_test, Sign, WeightedPoint};
@@ -13,18 +14,25 @@ pub const INFINITE: VertexId = 0;
 
 /// Visibility of lifted faces from lifted points.
 pub struct LiftedOracle<'a> {
-    /// Input points; vertex id `v` is `points[v - 1]`.
+    /// Points by vertex id (entry 0, the infinite vertex, is unused).
     pub points: &'a [WeightedPoint],
+    /// Input index of each vertex id: its perturbation rank.
+    pub rank: &'a [u32],
 }
 
 impl<'a> LiftedOracle<'a> {
-    pub fn new(points: &'a [WeightedPoint]) -> Self {
-        LiftedOracle { points }
+    pub fn new(points: &'a [WeightedPoint], rank: &'a [u32]) -> Self {
+        LiftedOracle { points, rank }
     }
 
     #[inline]
     pub fn point(&self, v: VertexId) -> &WeightedPoint {
-        &self.points[v as usize - 1]
+        &self.points[v as usize]
+    }
+
+    #[inline]
+    fn rank(&self, v: VertexId) -> usize {
+        self.rank[v as usize] as usize
     }
 
     /// The perturbed power test of `p` against the finite counterclockwise face `f`:
@@ -52,7 +60,7 @@ impl<'a> LiftedOracle<'a> {
             Sign::Negative => false,
             Sign::Zero => perturbed::power_test_collinear(
                 [pu, pv, pp],
-                [u as usize - 1, v as usize - 1, p as usize - 1],
+                [self.rank(u), self.rank(v), self.rank(p)],
             )
             .is_positive(),
         }

@@ -37,19 +37,27 @@ pub struct Insertion {
     pub new_face: FaceId,
 }
 
+/// One face: its vertices, its neighbours, and a mark (search epoch, or [`DEAD`]).
+/// Kept together so that visiting a face touches one cache line.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FaceRecord {
+    pub(crate) v: [VertexId; 3],
+    pub(crate) n: [FaceId; 3],
+    mark: u32,
+}
+
+/// Mark of a free face slot.
+const DEAD: u32 = u32::MAX;
+
 /// A triangulated sphere under incremental insertion.
 #[derive(Clone, Debug, Default)]
 pub struct Hull {
-    /// Vertex ids of each face, counterclockwise seen from outside.
-    pub(crate) faces: Vec<[VertexId; 3]>,
-    /// Neighbour across the edge opposite each vertex.
-    pub(crate) adjacent: Vec<[FaceId; 3]>,
-    pub(crate) alive: Vec<bool>,
+    /// Faces, vertices consistently oriented (counterclockwise seen from outside).
+    pub(crate) faces: Vec<FaceRecord>,
     free: Vec<FaceId>,
     /// One incident live face per vertex (`NO_FACE` if none).
     pub(crate) vertex_face: Vec<FaceId>,
     // Scratch state reused by every insertion, so inserting allocates nothing once warm.
-    face_mark: Vec<u32>,
     vertex_mark: Vec<u32>,
     epoch: u32,
     stack: Vec<FaceId>,
@@ -81,23 +89,26 @@ impl Hull {
         }
     }
 
+    /// Reserves room for about `faces` faces.
+    pub fn reserve_faces(&mut self, faces: usize) {
+        self.faces.reserve(faces.saturating_sub(self.faces.len()));
+    }
+
     /// Starts the mesh as the two-sided "tetrahedron" of four vertices: `(a, b, c)` and
     /// the three faces joining its edges to `d`. The caller guarantees `a, b, c` is
     /// counterclockwise seen from the side away from `d`.
     pub fn init_tetrahedron(&mut self, [a, b, c, d]: [VertexId; 4]) {
         self.faces.clear();
-        self.adjacent.clear();
-        self.alive.clear();
         self.free.clear();
-        self.face_mark.clear();
         self.vertex_face.iter_mut().for_each(|f| *f = NO_FACE);
         // f0 = abc, f1 = bad, f2 = cbd, f3 = acd.
-        self.faces
-            .extend([[a, b, c], [b, a, d], [c, b, d], [a, c, d]]);
-        self.adjacent
-            .extend([[2, 3, 1], [3, 2, 0], [1, 3, 0], [2, 1, 0]]);
-        self.alive.extend([true; 4]);
-        self.face_mark.extend([0; 4]);
+        let rec = |v, n| FaceRecord { v, n, mark: 0 };
+        self.faces.extend([
+            rec([a, b, c], [2, 3, 1]),
+            rec([b, a, d], [3, 2, 0]),
+            rec([c, b, d], [1, 3, 0]),
+            rec([a, c, d], [2, 1, 0]),
+        ]);
         self.vertex_face[a as usize] = 0;
         self.vertex_face[b as usize] = 0;
         self.vertex_face[c as usize] = 0;
@@ -111,22 +122,22 @@ impl Hull {
 
     /// Iterator over live face ids.
     pub fn live_faces(&self) -> impl Iterator<Item = FaceId> + '_ {
-        (0..self.faces.len() as FaceId).filter(move |&f| self.alive[f as usize])
+        (0..self.faces.len() as FaceId).filter(move |&f| self.faces[f as usize].mark != DEAD)
     }
 
     #[inline]
     pub fn face(&self, f: FaceId) -> [VertexId; 3] {
-        self.faces[f as usize]
+        self.faces[f as usize].v
     }
 
     #[inline]
     pub fn neighbours(&self, f: FaceId) -> [FaceId; 3] {
-        self.adjacent[f as usize]
+        self.faces[f as usize].n
     }
 
     #[inline]
     pub fn is_alive(&self, f: FaceId) -> bool {
-        self.alive[f as usize]
+        self.faces[f as usize].mark != DEAD
     }
 
     #[inline]
@@ -136,25 +147,28 @@ impl Hull {
 
     fn next_epoch(&mut self) -> u32 {
         self.epoch = self.epoch.wrapping_add(2);
-        if self.epoch < 2 {
+        if self.epoch < 2 || self.epoch >= DEAD - 2 {
             // Wrapped: clear the marks once every 2^31 insertions.
-            self.face_mark.iter_mut().for_each(|m| *m = 0);
+            for f in self.faces.iter_mut().filter(|f| f.mark != DEAD) {
+                f.mark = 0;
+            }
             self.vertex_mark.iter_mut().for_each(|m| *m = 0);
             self.epoch = 2;
         }
         self.epoch
     }
 
-    fn new_face(&mut self, v: [VertexId; 3]) -> FaceId {
+    fn new_face(&mut self, v: [VertexId; 3], mark: u32) -> FaceId {
+        let rec = FaceRecord {
+            v,
+            n: [NO_FACE; 3],
+            mark,
+        };
         if let Some(f) = self.free.pop() {
-            self.faces[f as usize] = v;
-            self.alive[f as usize] = true;
+            self.faces[f as usize] = rec;
             f
         } else {
-            self.faces.push(v);
-            self.adjacent.push([NO_FACE; 3]);
-            self.alive.push(true);
-            self.face_mark.push(0);
+            self.faces.push(rec);
             (self.faces.len() - 1) as FaceId
         }
     }
@@ -167,30 +181,24 @@ impl Hull {
         self.stack.clear();
         self.cavity.clear();
         self.horizon.clear();
-        self.face_mark[seed as usize] = inside;
+        self.faces[seed as usize].mark = inside;
         self.stack.push(seed);
         while let Some(f) = self.stack.pop() {
             self.cavity.push(f);
-            for g in self.adjacent[f as usize] {
-                let m = self.face_mark[g as usize];
-                if m == inside || m == outside {
+            let rec = self.faces[f as usize];
+            for i in 0..3 {
+                let g = rec.n[i];
+                let gm = self.faces[g as usize].mark;
+                if gm == inside {
                     continue;
                 }
-                if oracle.visible(self.faces[g as usize], p) {
-                    self.face_mark[g as usize] = inside;
+                if gm != outside && oracle.visible(self.faces[g as usize].v, p) {
+                    self.faces[g as usize].mark = inside;
                     self.stack.push(g);
                 } else {
-                    self.face_mark[g as usize] = outside;
-                }
-            }
-        }
-        // Boundary edges, oriented as in the removed face, with the face beyond them.
-        for &f in &self.cavity {
-            let v = self.faces[f as usize];
-            let adj = self.adjacent[f as usize];
-            for i in 0..3 {
-                if self.face_mark[adj[i] as usize] != inside {
-                    self.horizon.push((v[(i + 1) % 3], v[(i + 2) % 3], adj[i]));
+                    self.faces[g as usize].mark = outside;
+                    // Boundary edge, oriented as in the removed face, with the face beyond.
+                    self.horizon.push((rec.v[(i + 1) % 3], rec.v[(i + 2) % 3], g));
                 }
             }
         }
@@ -200,7 +208,7 @@ impl Hull {
             self.vertex_mark[a as usize] = inside;
         }
         for &f in &self.cavity {
-            for v in self.faces[f as usize] {
+            for v in self.faces[f as usize].v {
                 if self.vertex_mark[v as usize] != inside {
                     self.vertex_mark[v as usize] = inside;
                     self.vertex_face[v as usize] = NO_FACE;
@@ -210,32 +218,32 @@ impl Hull {
         }
         for i in 0..self.cavity.len() {
             let f = self.cavity[i];
-            self.alive[f as usize] = false;
+            self.faces[f as usize].mark = DEAD;
             self.free.push(f);
         }
         // Cone the boundary to p; each boundary vertex starts and ends exactly one edge.
         for i in 0..self.horizon.len() {
             let (a, b, outer) = self.horizon[i];
-            let f = self.new_face([a, b, p]);
+            let f = self.new_face([a, b, p], outside);
             self.starts_at[a as usize] = f;
             self.ends_at[b as usize] = f;
-            self.adjacent[f as usize][2] = outer;
-            let ov = self.faces[outer as usize];
+            self.faces[f as usize].n[2] = outer;
+            let ov = self.faces[outer as usize].v;
             let k = (0..3)
                 .find(|&k| ov[(k + 1) % 3] == b && ov[(k + 2) % 3] == a)
                 .expect("boundary edge has a twin (bug)");
-            self.adjacent[outer as usize][k] = f;
+            self.faces[outer as usize].n[k] = f;
             self.vertex_face[a as usize] = f;
-            self.vertex_face[b as usize] = f;
             out.new_face = f;
         }
         for i in 0..self.horizon.len() {
             let (a, b, _) = self.horizon[i];
             let f = self.starts_at[a as usize];
             // Opposite a: edge b -> p, shared with the face starting at b.
-            self.adjacent[f as usize][0] = self.starts_at[b as usize];
             // Opposite b: edge p -> a, shared with the face ending at a.
-            self.adjacent[f as usize][1] = self.ends_at[a as usize];
+            let n = &mut self.faces[f as usize].n;
+            n[0] = self.starts_at[b as usize];
+            n[1] = self.ends_at[a as usize];
         }
         self.vertex_face[p as usize] = out.new_face;
         out
@@ -247,20 +255,20 @@ impl Hull {
         let mut live = 0usize;
         for f in self.live_faces() {
             live += 1;
-            let v = self.faces[f as usize];
+            let v = self.faces[f as usize].v;
             if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
                 return Err(format!("face {f} repeats a vertex: {v:?}"));
             }
             for i in 0..3 {
-                let g = self.adjacent[f as usize][i];
-                if g as usize >= self.faces.len() || !self.alive[g as usize] {
+                let g = self.faces[f as usize].n[i];
+                if g as usize >= self.faces.len() || !self.is_alive(g) {
                     return Err(format!("face {f} has a dead neighbour {g}"));
                 }
                 let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
-                let w = self.faces[g as usize];
+                let w = self.faces[g as usize].v;
                 let k = (0..3).find(|&k| w[(k + 1) % 3] == b && w[(k + 2) % 3] == a);
                 match k {
-                    Some(k) if self.adjacent[g as usize][k] == f => {}
+                    Some(k) if self.faces[g as usize].n[k] == f => {}
                     _ => return Err(format!("edge {a}-{b} of face {f} has no twin in {g}")),
                 }
             }
@@ -271,7 +279,7 @@ impl Hull {
                 continue;
             }
             vertices += 1;
-            if !self.alive[f as usize] || !self.faces[f as usize].contains(&(v as VertexId)) {
+            if !self.is_alive(f) || !self.faces[f as usize].v.contains(&(v as VertexId)) {
                 return Err(format!(
                     "vertex {v} points at face {f}, which does not hold it"
                 ));

@@ -60,8 +60,14 @@ pub struct RegularTriangulation {
     points: Vec<WeightedPoint>,
     status: Vec<SiteStatus>,
     dimension: i32,
-    /// The lifted hull, vertex id = input index + 1, id 0 infinite (dimension 2).
+    /// The lifted hull (dimension 2); vertex id 0 is infinite.
     hull: Hull,
+    /// Points by vertex id, in insertion order (entry 0 unused).
+    by_vertex: Vec<WeightedPoint>,
+    /// Input index of each vertex id.
+    input_of: Vec<u32>,
+    /// Vertex id of each input index (0: not in the hull).
+    vertex_of: Vec<u32>,
     /// Vertices in order along the line (dimension 1), or the one vertex (dimension 0).
     chain: Vec<u32>,
     hint: FaceId,
@@ -69,15 +75,6 @@ pub struct RegularTriangulation {
     stats: BuildStats,
 }
 
-#[inline]
-fn vid(i: u32) -> VertexId {
-    i + 1
-}
-
-#[inline]
-fn idx(v: VertexId) -> usize {
-    (v - 1) as usize
-}
 
 impl RegularTriangulation {
     /// Triangulates `points`; the result's indices are positions in `points`.
@@ -92,6 +89,9 @@ impl RegularTriangulation {
             status: vec![SiteStatus::Hidden; points.len()],
             dimension: -1,
             hull: Hull::with_vertices(points.len() + 1),
+            by_vertex: Vec::new(),
+            input_of: Vec::new(),
+            vertex_of: vec![0; points.len()],
             chain: Vec::new(),
             hint: NO_FACE,
             walk_seed: 0x9e37_79b9_7f4a_7c15,
@@ -112,6 +112,7 @@ impl RegularTriangulation {
         domain::validate_weighted(i, &p)?;
         self.points.push(p);
         self.status.push(SiteStatus::Hidden);
+        self.vertex_of.push(0);
         self.hull.reserve_vertices(self.points.len() + 1);
         if self.dimension == 2 {
             self.insert_2d(i as u32);
@@ -158,6 +159,18 @@ impl RegularTriangulation {
         };
         let c = order[2 + k];
         self.dimension = 2;
+        // Vertex ids in insertion order: the three seeds first, then the rest.
+        self.by_vertex.clear();
+        self.input_of.clear();
+        self.by_vertex.push(WeightedPoint::default());
+        self.input_of.push(u32::MAX);
+        self.vertex_of.iter_mut().for_each(|v| *v = 0);
+        for &i in [a, b, c].iter().chain(order[2..].iter().filter(|&&i| i != c)) {
+            self.vertex_of[i as usize] = self.by_vertex.len() as u32;
+            self.by_vertex.push(self.points[i as usize]);
+            self.input_of.push(i);
+        }
+        self.hull.reserve_faces(2 * reps.len() + 8);
         let pc = self.points[c as usize].position();
         let (b, c) = if orient2d(&pa, &pb, &pc) == Sign::Positive {
             (b, c)
@@ -165,7 +178,7 @@ impl RegularTriangulation {
             (c, b)
         };
         self.hull
-            .init_tetrahedron([vid(a), vid(b), vid(c), INFINITE]);
+            .init_tetrahedron([self.vid(a), self.vid(b), self.vid(c), INFINITE]);
         for v in [a, b, c] {
             self.status[v as usize] = SiteStatus::Vertex;
         }
@@ -246,12 +259,29 @@ impl RegularTriangulation {
     }
 
     fn oracle(&self) -> LiftedOracle<'_> {
-        LiftedOracle::new(&self.points)
+        LiftedOracle::new(&self.by_vertex, &self.input_of)
+    }
+
+    /// Input index of a finite vertex id.
+    #[inline]
+    fn idx(&self, v: VertexId) -> usize {
+        self.input_of[v as usize] as usize
+    }
+
+    /// Vertex id of an input index that has one.
+    #[inline]
+    fn vid(&self, i: u32) -> VertexId {
+        self.vertex_of[i as usize]
     }
 
     /// Inserts input `i` into the 2D structure.
     fn insert_2d(&mut self, i: u32) {
-        let p = vid(i);
+        if self.vertex_of[i as usize] == 0 {
+            self.vertex_of[i as usize] = self.by_vertex.len() as u32;
+            self.by_vertex.push(self.points[i as usize]);
+            self.input_of.push(i);
+        }
+        let p = self.vid(i);
         let q = self.points[i as usize].position();
         let seed = match self.walk(&q, self.hint) {
             Walk::Outside(g) => g,
@@ -267,23 +297,25 @@ impl RegularTriangulation {
                 let heavier = perturbed::heavier(
                     &self.points[i as usize],
                     i as usize,
-                    &self.points[idx(v)],
-                    idx(v),
+                    &self.points[self.idx(v)],
+                    self.idx(v),
                 );
                 if heavier != Sign::Positive {
                     self.status[i as usize] = SiteStatus::Duplicate;
                     return;
                 }
-                self.status[idx(v)] = SiteStatus::Duplicate;
+                let old = self.idx(v);
+                self.status[old] = SiteStatus::Duplicate;
                 f
             }
         };
-        let oracle = LiftedOracle::new(&self.points);
+        let oracle = LiftedOracle::new(&self.by_vertex, &self.input_of);
         let ins = self.hull.insert(&oracle, p, seed);
         for v in ins.swallowed {
             debug_assert_ne!(v, INFINITE, "the infinite vertex cannot be hidden (bug)");
-            if self.status[idx(v)] == SiteStatus::Vertex {
-                self.status[idx(v)] = SiteStatus::Hidden;
+            let old = self.idx(v);
+            if self.status[old] == SiteStatus::Vertex {
+                self.status[old] = SiteStatus::Hidden;
             }
         }
         self.status[i as usize] = SiteStatus::Vertex;
@@ -293,7 +325,7 @@ impl RegularTriangulation {
 
     #[inline]
     fn pos(&self, v: VertexId) -> Point2 {
-        self.points[idx(v)].position()
+        self.by_vertex[v as usize].position()
     }
 
     fn next_random(&mut self) -> u64 {
@@ -405,7 +437,7 @@ impl RegularTriangulation {
             .live_faces()
             .map(|f| self.hull.face(f))
             .filter(|v| !v.contains(&INFINITE))
-            .map(|v| v.map(idx))
+            .map(|v| v.map(|x| self.idx(x)))
             .collect()
     }
 
@@ -420,7 +452,7 @@ impl RegularTriangulation {
                     (0..3).map(move |i| (v[i], v[(i + 1) % 3]))
                 })
                 .filter(|&(a, b)| a != INFINITE && b != INFINITE && a < b)
-                .map(|(a, b)| (idx(a), idx(b)))
+                .map(|(a, b)| (self.idx(a), self.idx(b)))
                 .collect(),
             1 => self
                 .chain
@@ -441,15 +473,15 @@ impl RegularTriangulation {
         }
         match self.dimension {
             2 => self
-                .star(vid(i as u32))
+                .star(self.vid(i as u32))
                 .into_iter()
                 .map(|f| {
                     let v = self.hull.face(f);
-                    let k = v.iter().position(|&x| x == vid(i as u32)).unwrap();
+                    let k = v.iter().position(|&x| x == self.vid(i as u32)).unwrap();
                     v[(k + 1) % 3]
                 })
                 .filter(|&v| v != INFINITE)
-                .map(idx)
+                .map(|x| self.idx(x))
                 .collect(),
             1 => {
                 let k = self.chain.iter().position(|&c| c as usize == i).unwrap();
@@ -494,7 +526,7 @@ impl RegularTriangulation {
                 for f in self.star(INFINITE) {
                     let v = self.hull.face(f);
                     let k = v.iter().position(|&x| x == INFINITE).unwrap();
-                    next.insert(idx(v[(k + 2) % 3]), idx(v[(k + 1) % 3]));
+                    next.insert(self.idx(v[(k + 2) % 3]), self.idx(v[(k + 1) % 3]));
                 }
                 let start = *next.keys().min().expect("a 2D hull has edges");
                 let mut out = vec![start];
@@ -541,16 +573,16 @@ impl RegularTriangulation {
             1 => self.locate_1d(q),
             _ => match self.walk(q, self.hint) {
                 Walk::Outside(_) => Location::Outside,
-                Walk::Vertex(_, v) => Location::Vertex(idx(v)),
+                Walk::Vertex(_, v) => Location::Vertex(self.idx(v)),
                 Walk::Face(f) => {
                     let v = self.hull.face(f);
                     for i in 0..3 {
                         let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
                         if orient2d(&self.pos(a), &self.pos(b), q).is_zero() {
-                            return Location::Edge(idx(a), idx(b));
+                            return Location::Edge(self.idx(a), self.idx(b));
                         }
                     }
-                    Location::Triangle(v.map(idx))
+                    Location::Triangle(v.map(|x| self.idx(x)))
                 }
             },
         }
@@ -627,7 +659,7 @@ impl RegularTriangulation {
             let v = self.hull.face(f);
             for &x in &v {
                 if x != INFINITE {
-                    vertex_seen[idx(x)] = true;
+                    vertex_seen[self.idx(x)] = true;
                 }
             }
             if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
@@ -638,7 +670,7 @@ impl RegularTriangulation {
             }
             let [a, b, c] = v.map(|x| self.pos(x));
             if orient2d(&a, &b, &c) != Sign::Positive {
-                return err(format!("triangle {:?} is not counterclockwise", v.map(idx)));
+                return err(format!("triangle {:?} is not counterclockwise", v.map(|x| self.idx(x))));
             }
             // Local regularity across each edge with a finite neighbour.
             for i in 0..3 {
@@ -650,12 +682,12 @@ impl RegularTriangulation {
                 let k = (0..3)
                     .find(|&k| !v.contains(&w[k]))
                     .expect("neighbour has an apex");
-                let [pa, pb, pc] = v.map(|x| &self.points[idx(x)]);
-                if power_test(pa, pb, pc, &self.points[idx(w[k])]) == Sign::Positive {
+                let [pa, pb, pc] = v.map(|x| &self.points[self.idx(x)]);
+                if power_test(pa, pb, pc, &self.points[self.idx(w[k])]) == Sign::Positive {
                     return err(format!(
                         "edge {}-{} is not locally regular",
-                        idx(v[(i + 1) % 3]),
-                        idx(v[(i + 2) % 3])
+                        self.idx(v[(i + 1) % 3]),
+                        self.idx(v[(i + 2) % 3])
                     ));
                 }
             }
@@ -700,14 +732,14 @@ impl RegularTriangulation {
             match me.walk(&p.position(), self.hint) {
                 Walk::Outside(_) => return err(format!("hidden site {i} is outside the hull")),
                 Walk::Vertex(_, v) => {
-                    if self.points[idx(v)].w < p.w {
+                    if self.points[self.idx(v)].w < p.w {
                         return err(format!(
                             "site {i} is heavier than the vertex at its position"
                         ));
                     }
                 }
                 Walk::Face(f) => {
-                    let [a, b, c] = self.hull.face(f).map(|x| &self.points[idx(x)]);
+                    let [a, b, c] = self.hull.face(f).map(|x| &self.points[self.idx(x)]);
                     if power_test(a, b, c, &p) == Sign::Positive {
                         return err(format!("hidden site {i} is below the lifted surface"));
                     }
