@@ -8,7 +8,10 @@ use std::time::Instant;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
+    let n: usize = args
+        .get(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
     let grid = args.get(2).map(|s| s == "grid").unwrap_or(false);
     let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
     let spacing = 1.0 / (n as f64).sqrt();
@@ -28,5 +31,10 @@ fn main() {
     let t0 = Instant::now();
     let t = RegularTriangulation::new(&pts).unwrap();
     let s = t0.elapsed().as_secs_f64();
-    println!("n {} build_seconds {s:.3} hidden {} faces {}", pts.len(), t.hidden().len(), t.triangles().len());
+    println!(
+        "n {} build_seconds {s:.3} hidden {} faces {}",
+        pts.len(),
+        t.hidden().len(),
+        t.triangles().len()
+    );
 }

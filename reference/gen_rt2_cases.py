@@ -342,7 +342,7 @@ def fixed_cases():
         uniform_points(Rng(43), 500, "r2", 1e6, 1e6 + 1.0))
     add("gp_tiny_w0_n300", "uniform in [0,1e-150)^2, zero weights",
         uniform_points(Rng(44), 300, "zero", 0.0, 1e-150))
-    add("gp_tiny_r2_n300", "uniform in [0,1e-150)^2, r2 weights (~1e-303)",
+    add("gp_tiny_r2_n300", "uniform in [0,1e-150)^2, r2 weights (~1e-303, one of them subnormal)",
         uniform_points(Rng(45), 300, "r2", 0.0, 1e-150))
     add("gp_huge_w0_n300", "uniform in [-1e150,1e150)^2, zero weights",
         uniform_points(Rng(46), 300, "zero", -1e150, 1e150))

@@ -35,9 +35,13 @@
 // that ranks points lexicographically by (x, y) -- not by input index -- so in
 // degenerate inputs (cocircular grids, ...) its faces can legitimately differ
 // from powerpack's. Sites whose power cell is non-empty but of zero area
-// ("borderline") can be kept or hidden by either side; CGAL keeps such a site
-// when it lies on a convex-hull edge or when the triangulation is 1-dimensional
-// (those tests are not perturbed), and otherwise decides by the perturbation.
+// ("borderline") could be kept or hidden by a valid perturbation scheme. CGAL
+// keeps them: on a convex-hull edge and in dimension 1 its tests are not
+// perturbed and a zero result means "insert"; inside a face the perturbation
+// also keeps the point (it cannot be the lexicographic maximum of the face).
+// Only on an interior edge, or when a later insertion makes an existing vertex
+// borderline, could the perturbation hide one; in 6000 random degenerate
+// small-integer inputs that never happened (borderline_hidden was always 0).
 // `--degeneracy` counts these situations exactly (see report_degeneracy).
 //
 // Usage: rt2 [FILE|-] [-o OUT] [--time] [--degeneracy] [--validate] [--raw]
@@ -118,13 +122,15 @@ Input parse_input(const std::string& text, const std::string& name) {
   size_t pos = 0, lineno = 0;
   const size_t n = text.size();
   while (pos < n) {
-    size_t eol = text.find('\n', pos);
-    if (eol == std::string::npos) eol = n;
+    const char* line = text.data() + pos;
+    const char* nl = static_cast<const char*>(std::memchr(line, '\n', n - pos));
+    const size_t eol = nl ? size_t(nl - text.data()) : n;
     ++lineno;
-    size_t end = text.find('#', pos);
-    if (end == std::string::npos || end > eol) end = eol;
-    const char* p = text.data() + pos;
-    const char* q = text.data() + end;
+    // Search for '#' within this line only (searching the rest of the text
+    // would make parsing quadratic).
+    const char* hash = static_cast<const char*>(std::memchr(line, '#', eol - pos));
+    const char* p = line;
+    const char* q = hash ? hash : text.data() + eol;
     const char* tb[4];
     const char* te[4];
     int ntok = 0;

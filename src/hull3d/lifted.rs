@@ -43,7 +43,7 @@ impl<'a> LiftedOracle<'a> {
         let d = self.point(p);
         let s = power_test(a, b, c, d);
         if s.is_zero() {
-            perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| v as usize - 1))
+            perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| self.rank(v)))
         } else {
             s
         }

@@ -198,7 +198,8 @@ impl Hull {
                 } else {
                     self.faces[g as usize].mark = outside;
                     // Boundary edge, oriented as in the removed face, with the face beyond.
-                    self.horizon.push((rec.v[(i + 1) % 3], rec.v[(i + 2) % 3], g));
+                    self.horizon
+                        .push((rec.v[(i + 1) % 3], rec.v[(i + 2) % 3], g));
                 }
             }
         }

@@ -75,7 +75,6 @@ pub struct RegularTriangulation {
     stats: BuildStats,
 }
 
-
 impl RegularTriangulation {
     /// Triangulates `points`; the result's indices are positions in `points`.
     ///
@@ -128,36 +127,45 @@ impl RegularTriangulation {
 
     /// Builds from scratch over `ids`; sites not in `ids` keep their status.
     fn rebuild(&mut self, ids: &[u32]) {
-        let reps = self.dedupe(ids);
         self.chain.clear();
         self.hint = NO_FACE;
-        match reps.len() {
-            0 => {
-                self.dimension = -1;
-                return;
-            }
-            1 => {
+        if ids.is_empty() {
+            self.dimension = -1;
+            return;
+        }
+        // Seeds: the first point, the first at another position, the first off their line.
+        // Duplicates elsewhere are resolved during insertion (the walk finds them).
+        let order = brio_order(&self.points, ids);
+        let a = order[0];
+        let pa = self.points[a as usize].position();
+        let at = |i: u32| self.points[i as usize].position();
+        let seeds = order.iter().position(|&b| at(b) != pa).and_then(|kb| {
+            let b = order[kb];
+            let pb = at(b);
+            order[kb + 1..]
+                .iter()
+                .position(|&c| !orient2d(&pa, &pb, &at(c)).is_zero())
+                .map(|kc| (kb, kb + 1 + kc))
+        });
+        let Some((kb, kc)) = seeds else {
+            // Dimension 0 or 1: deduplicate, then a chain along the line.
+            let reps = self.dedupe(ids);
+            if reps.len() == 1 {
                 self.dimension = 0;
                 self.status[reps[0] as usize] = SiteStatus::Vertex;
                 self.chain.push(reps[0]);
-                return;
+            } else {
+                self.build_1d(&reps);
             }
-            _ => {}
-        }
-        let order = brio_order(&self.points, &reps);
-        let (a, b) = (order[0], order[1]);
-        let (pa, pb) = (
-            self.points[a as usize].position(),
-            self.points[b as usize].position(),
-        );
-        let third = order[2..]
-            .iter()
-            .position(|&c| !orient2d(&pa, &pb, &self.points[c as usize].position()).is_zero());
-        let Some(k) = third else {
-            self.build_1d(&reps);
             return;
         };
-        let c = order[2 + k];
+        let (b, c) = (order[kb], order[kc]);
+        let rest: Vec<u32> = order
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| k != 0 && k != kb && k != kc)
+            .map(|(_, &i)| i)
+            .collect();
         self.dimension = 2;
         // Vertex ids in insertion order: the three seeds first, then the rest.
         self.by_vertex.clear();
@@ -165,13 +173,13 @@ impl RegularTriangulation {
         self.by_vertex.push(WeightedPoint::default());
         self.input_of.push(u32::MAX);
         self.vertex_of.iter_mut().for_each(|v| *v = 0);
-        for &i in [a, b, c].iter().chain(order[2..].iter().filter(|&&i| i != c)) {
+        for &i in [a, b, c].iter().chain(rest.iter()) {
             self.vertex_of[i as usize] = self.by_vertex.len() as u32;
             self.by_vertex.push(self.points[i as usize]);
             self.input_of.push(i);
         }
-        self.hull.reserve_faces(2 * reps.len() + 8);
-        let pc = self.points[c as usize].position();
+        self.hull.reserve_faces(2 * ids.len() + 8);
+        let (pb, pc) = (at(b), at(c));
         let (b, c) = if orient2d(&pa, &pb, &pc) == Sign::Positive {
             (b, c)
         } else {
@@ -184,10 +192,8 @@ impl RegularTriangulation {
         }
         self.hint = 0;
         self.stats.faces_created += 4;
-        for &p in order[2..].iter() {
-            if p != c && p != b {
-                self.insert_2d(p);
-            }
+        for &p in &rest {
+            self.insert_2d(p);
         }
     }
 
@@ -670,7 +676,10 @@ impl RegularTriangulation {
             }
             let [a, b, c] = v.map(|x| self.pos(x));
             if orient2d(&a, &b, &c) != Sign::Positive {
-                return err(format!("triangle {:?} is not counterclockwise", v.map(|x| self.idx(x))));
+                return err(format!(
+                    "triangle {:?} is not counterclockwise",
+                    v.map(|x| self.idx(x))
+                ));
             }
             // Local regularity across each edge with a finite neighbour.
             for i in 0..3 {
