@@ -5,11 +5,71 @@
 //! `2^s` (coordinates) and `2^(2s)` (weights) multiplies each determinant by a positive
 //! power of two, so the sign is unchanged.
 
-use super::bigint::{common_shift, BigInt};
+use super::bigint::{common_shift, decompose, BigInt};
 use super::{Point2, Point3, Sign, WeightedPoint};
 
 fn int(v: f64, shift: i32) -> BigInt {
     BigInt::from_f64_scaled(v, shift)
+}
+
+/// `v * 2^shift` as an `i64` when it is an integer of magnitude below `2^bits`.
+#[inline]
+fn small(v: f64, shift: i32, bits: i32) -> Option<i64> {
+    if v == 0.0 {
+        return Some(0);
+    }
+    let (m, e) = decompose(v);
+    let e = e + shift;
+    // m is odd and below 2^53, so the value has 64 - lz(m) + e bits.
+    let width = 64 - m.leading_zeros() as i32 + e;
+    if e < 0 || width > bits {
+        return None;
+    }
+    let mag = (m << e) as i64;
+    Some(if v < 0.0 { -mag } else { mag })
+}
+
+/// The power determinant in `i128` when every scaled coordinate is below 2^28 and every
+/// scaled weight below 2^56: differences stay below 2^29, lifts below 2^60, minors below
+/// 2^59, products below 2^119 and the sum of three below 2^121. This covers integer and
+/// coarse dyadic grids, where ties (and so exact evaluations) are most frequent.
+fn power_test_small(p: [&WeightedPoint; 4], s: i32) -> Option<Sign> {
+    let mut q = [[0i64; 3]; 4];
+    for (row, pt) in q.iter_mut().zip(p) {
+        *row = [
+            small(pt.x, s, 28)?,
+            small(pt.y, s, 28)?,
+            small(pt.w, 2 * s, 56)?,
+        ];
+    }
+    let d = q[3];
+    let row = |r: [i64; 3]| {
+        let (x, y) = ((r[0] - d[0]) as i128, (r[1] - d[1]) as i128);
+        [x, y, x * x + y * y - (r[2] - d[2]) as i128]
+    };
+    let (a, b, c) = (row(q[0]), row(q[1]), row(q[2]));
+    let det = a[2] * (b[0] * c[1] - c[0] * b[1])
+        + b[2] * (c[0] * a[1] - a[0] * c[1])
+        + c[2] * (a[0] * b[1] - b[0] * a[1]);
+    Some(Sign::of_i32(det.signum() as i32))
+}
+
+/// Whether [`orient2d`] would take its `i128` path (all scaled coordinates below 2^60).
+pub(crate) fn orient2d_is_small(a: &Point2, b: &Point2, c: &Point2) -> bool {
+    let s = common_shift(&[a.x, a.y, b.x, b.y, c.x, c.y], &[]);
+    [a.x, a.y, b.x, b.y, c.x, c.y]
+        .iter()
+        .all(|&v| small(v, s, 60).is_some())
+}
+
+/// `orient2d` in `i128` when every scaled coordinate is below 2^60.
+fn orient2d_small(p: [&Point2; 3], s: i32) -> Option<Sign> {
+    let mut q = [[0i128; 2]; 3];
+    for (row, pt) in q.iter_mut().zip(p) {
+        *row = [small(pt.x, s, 60)? as i128, small(pt.y, s, 60)? as i128];
+    }
+    let det = (q[0][0] - q[2][0]) * (q[1][1] - q[2][1]) - (q[0][1] - q[2][1]) * (q[1][0] - q[2][0]);
+    Some(Sign::of_i32(det.signum() as i32))
 }
 
 /// `a*d - b*c`.
@@ -60,6 +120,9 @@ fn sign(v: &BigInt) -> Sign {
 #[inline(never)]
 pub(crate) fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
     let s = common_shift(&[a.x, a.y, b.x, b.y, c.x, c.y], &[]);
+    if let Some(sign) = orient2d_small([a, b, c], s) {
+        return sign;
+    }
     let (cx, cy) = (int(c.x, s), int(c.y, s));
     let acx = int(a.x, s).sub(&cx);
     let acy = int(a.y, s).sub(&cy);
@@ -119,6 +182,9 @@ pub(crate) fn power_test(
         &[a.x, a.y, b.x, b.y, c.x, c.y, d.x, d.y],
         &[a.w, b.w, c.w, d.w],
     );
+    if let Some(sign) = power_test_small([a, b, c, d], s) {
+        return sign;
+    }
     let (dx, dy, dw) = (int(d.x, s), int(d.y, s), int(d.w, 2 * s));
     let row = |p: &WeightedPoint| {
         let x = int(p.x, s).sub(&dx);

@@ -120,6 +120,11 @@ pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
     if let Some(s) = filter::orient2d(a, b, c) {
         return s;
     }
+    // Near-collinear or collinear: the exact integer path is cheap for grid-like values
+    // and handles everything outside robust's band.
+    if !all_in_band(&[a.x, a.y, b.x, b.y, c.x, c.y]) || exact::orient2d_is_small(a, b, c) {
+        return exact::orient2d(a, b, c);
+    }
     if all_in_band(&[a.x, a.y, b.x, b.y, c.x, c.y]) {
         Sign::of(robust::orient2d(rc(a), rc(b), rc(c)))
     } else {

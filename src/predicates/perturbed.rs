@@ -49,9 +49,13 @@ pub fn power_test(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
 /// The tie-break of [`power_test`] once the unperturbed determinant is known to be zero.
 pub(crate) fn resolve_power(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
     let [a, b, c, d] = p.map(|q| q.position());
-    let delaunay = incircle(&a, &b, &c, &d);
-    if !delaunay.is_zero() {
-        return delaunay;
+    // With equal weights the power determinant is the incircle one, already zero.
+    let equal_weights = p[1..].iter().all(|q| q.w == p[0].w);
+    if !equal_weights {
+        let delaunay = incircle(&a, &b, &c, &d);
+        if !delaunay.is_zero() {
+            return delaunay;
+        }
     }
     let o = |x: &Point2, y: &Point2, z: &Point2| orient2d(x, y, z);
     // z_i -> z_i - eps_i; D = za O(bcd) - zb O(acd) + zc O(abd) - zd O(abc).
