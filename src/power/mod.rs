@@ -1,9 +1,12 @@
 //! Regular triangulations and power diagrams of weighted points.
 //!
 //! - [`RegularTriangulation`]: the triangulation, its queries and `validate()`;
+//! - [`PowerCell`]: the power cell of a site, from the triangulation's dual;
 //! - [`spatial_sort`]: the BRIO insertion order.
 
+mod cells;
 pub mod spatial_sort;
 mod triangulation;
 
+pub use cells::{power_center_approx, HalfPlane, PowerCell};
 pub use triangulation::{BuildStats, Location, RegularTriangulation, SiteStatus, ValidationError};

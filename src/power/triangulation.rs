@@ -522,6 +522,21 @@ impl RegularTriangulation {
         }
     }
 
+    /// The faces around vertex site `i`, counterclockwise, each as the pair of its other
+    /// two vertices in order (`None` for the infinite vertex). Dimension 2 only.
+    pub(crate) fn star_of_site(&self, i: usize) -> Vec<(Option<usize>, Option<usize>)> {
+        let v = self.vid(i as u32);
+        let site = |x: VertexId| (x != INFINITE).then(|| self.idx(x));
+        self.star(v)
+            .into_iter()
+            .map(|f| {
+                let w = self.hull.face(f);
+                let k = w.iter().position(|&x| x == v).expect("star face holds v");
+                (site(w[(k + 1) % 3]), site(w[(k + 2) % 3]))
+            })
+            .collect()
+    }
+
     /// The convex hull: vertex indices counterclockwise, collinear hull vertices included.
     pub fn convex_hull(&self) -> Vec<usize> {
         match self.dimension {
