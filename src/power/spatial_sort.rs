@@ -13,36 +13,37 @@ use rand::SeedableRng;
 /// Smallest round; smaller inputs are one Hilbert-sorted round.
 const FIRST_ROUND: usize = 64;
 
+/// Hilbert curve as a state machine: for each of the four orientations and each quadrant
+/// `(x bit, y bit)`, the quadrant's rank along the curve and the orientation inside it.
+/// Table-driven so the key has no data-dependent branches.
+const HILBERT: [[(u8, u8); 4]; 4] = [
+    // quadrant index = (x_bit << 1) | y_bit
+    [(0, 3), (1, 0), (3, 1), (2, 0)],
+    [(2, 1), (1, 1), (3, 0), (0, 2)],
+    [(2, 2), (3, 3), (1, 2), (0, 1)],
+    [(0, 0), (3, 2), (1, 3), (2, 3)],
+];
+
 /// Position of `(x, y)` (each in `0..2^16`) along the Hilbert curve of order 16.
-fn hilbert_key(mut x: u32, mut y: u32) -> u64 {
+fn hilbert_key(x: u32, y: u32) -> u64 {
     let mut d: u64 = 0;
-    let mut s: u32 = 1 << 15;
-    while s > 0 {
-        let rx = u32::from(x & s > 0);
-        let ry = u32::from(y & s > 0);
-        d += u64::from(s) * u64::from(s) * u64::from((3 * rx) ^ ry);
-        if ry == 0 {
-            if rx == 1 {
-                x = (1 << 16) - 1 - x;
-                y = (1 << 16) - 1 - y;
-            }
-            std::mem::swap(&mut x, &mut y);
-        }
-        s >>= 1;
+    let mut state = 0usize;
+    for bit in (0..16).rev() {
+        let q = ((((x >> bit) & 1) << 1) | ((y >> bit) & 1)) as usize;
+        let (rank, next) = HILBERT[state][q];
+        d = (d << 2) | u64::from(rank);
+        state = next as usize;
     }
     d
 }
 
 /// The insertion order for `ids` (indices into `points`), deterministic for a given input.
 pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
-    let mut order = ids.to_vec();
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(0x005e_ed0f_b210 ^ ids.len() as u64);
-    order.shuffle(&mut rng);
-    if order.is_empty() {
-        return order;
+    if ids.is_empty() {
+        return Vec::new();
     }
     let (mut lo_x, mut lo_y, mut hi_x, mut hi_y) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for &i in &order {
+    for &i in ids {
         let p = &points[i as usize];
         lo_x = lo_x.min(p.x);
         lo_y = lo_y.min(p.y);
@@ -55,19 +56,26 @@ pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
     let q = |v: f64, lo: f64| {
         ((((v * 0.5 - lo * 0.5) * 2.0) / span) * 65535.0).clamp(0.0, 65535.0) as u32
     };
-    let key = |i: u32| {
-        let p = &points[i as usize];
-        hilbert_key(q(p.x, lo_x), q(p.y, lo_y))
-    };
+    // Keys in input order (sequential reads), then shuffle and sort the (key, id) pairs
+    // themselves, so sorting never chases indices into the point array.
+    let mut keyed: Vec<(u64, u32)> = ids
+        .iter()
+        .map(|&i| {
+            let p = &points[i as usize];
+            (hilbert_key(q(p.x, lo_x), q(p.y, lo_y)), i)
+        })
+        .collect();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(0x005e_ed0f_b210 ^ ids.len() as u64);
+    keyed.shuffle(&mut rng);
     // Rounds: [0, 64), [64, 128), [128, 256), ... each sorted along the curve.
     let mut start = 0;
-    let mut end = FIRST_ROUND.min(order.len());
-    while start < order.len() {
-        order[start..end].sort_by_cached_key(|&i| key(i));
+    let mut end = FIRST_ROUND.min(keyed.len());
+    while start < keyed.len() {
+        keyed[start..end].sort_unstable();
         start = end;
-        end = (end * 2).min(order.len());
+        end = (end * 2).min(keyed.len());
     }
-    order
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
 #[cfg(test)]
@@ -82,6 +90,22 @@ mod tests {
         keys.sort_unstable();
         keys.dedup();
         assert_eq!(keys.len(), 64 * 64);
+    }
+
+    #[test]
+    fn consecutive_keys_are_adjacent_cells() {
+        // On a 2^k grid (the top bits of the 16-bit coordinates), cells sorted by key must
+        // form a path of unit steps: the defining property of the Hilbert curve.
+        let k = 5;
+        let side = 1u32 << k;
+        let mut cells: Vec<(u64, u32, u32)> = (0..side)
+            .flat_map(|x| (0..side).map(move |y| (hilbert_key(x << (16 - k), y << (16 - k)), x, y)))
+            .collect();
+        cells.sort_unstable();
+        for w in cells.windows(2) {
+            let (dx, dy) = (w[0].1.abs_diff(w[1].1), w[0].2.abs_diff(w[1].2));
+            assert_eq!(dx + dy, 1, "{:?} -> {:?}", w[0], w[1]);
+        }
     }
 
     #[test]
