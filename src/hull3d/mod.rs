@@ -9,10 +9,12 @@
 //!
 //! - [`Hull`]: the mesh and the insertion step;
 //! - [`Oracle`]: the visibility test the mesh asks;
+//! - [`points3`]: the convex hull of 3D points, with Simulation of Simplicity;
 //! - [`lifted`]: the oracle of weighted 2D points lifted to `(x, y, x^2 + y^2 - w)`, with
 //!   an infinite vertex straight up, whose lower hull is the regular triangulation.
 
 pub mod lifted;
+pub mod points3;
 
 /// Index of a face in the mesh arrays.
 pub type FaceId = u32;
@@ -62,6 +64,7 @@ pub struct Hull {
     epoch: u32,
     stack: Vec<FaceId>,
     cavity: Vec<FaceId>,
+    created: Vec<FaceId>,
     horizon: Vec<(VertexId, VertexId, FaceId)>,
     starts_at: Vec<FaceId>,
     ends_at: Vec<FaceId>,
@@ -180,6 +183,7 @@ impl Hull {
         let outside = inside + 1;
         self.stack.clear();
         self.cavity.clear();
+        self.created.clear();
         self.horizon.clear();
         self.faces[seed as usize].mark = inside;
         self.stack.push(seed);
@@ -226,6 +230,7 @@ impl Hull {
         for i in 0..self.horizon.len() {
             let (a, b, outer) = self.horizon[i];
             let f = self.new_face([a, b, p], outside);
+            self.created.push(f);
             self.starts_at[a as usize] = f;
             self.ends_at[b as usize] = f;
             self.faces[f as usize].n[2] = outer;
@@ -248,6 +253,17 @@ impl Hull {
         }
         self.vertex_face[p as usize] = out.new_face;
         out
+    }
+
+    /// The faces the last insertion removed (their slots may be reused by
+    /// [`Hull::last_created`]).
+    pub fn last_removed(&self) -> &[FaceId] {
+        &self.cavity
+    }
+
+    /// The faces the last insertion created.
+    pub fn last_created(&self) -> &[FaceId] {
+        &self.created
     }
 
     /// Checks the combinatorics: twin links, one face per vertex slot, Euler's formula for

@@ -218,3 +218,14 @@ pub(crate) fn lifted_line_orient(
     let v = det2(&tb.sub(&ta), &zb.sub(&za), &tc.sub(&ta), &zc.sub(&za));
     sign(&v)
 }
+
+/// Sign of the determinant of a 4x4 matrix of floats, exactly (all entries are scaled
+/// by one power of two, which multiplies the determinant by a positive factor).
+#[cold]
+#[inline(never)]
+pub(crate) fn det4_sign(m: &[[f64; 4]; 4]) -> Sign {
+    let flat: Vec<f64> = m.iter().flatten().copied().collect();
+    let s = common_shift(&flat, &[]);
+    let rows = m.map(|r| r.map(|v| int(v, s)));
+    sign(&det4(&rows))
+}

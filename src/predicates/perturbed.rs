@@ -23,7 +23,10 @@
 //! `orient2d(a, b, c)`), and for the collinear test never `Zero` when the three positions
 //! are not all equal.
 
-use super::{incircle, orient2d, power_test as exact_power, Point2, Sign, WeightedPoint};
+use super::{
+    incircle, orient2d, orient3d as exact_orient3d, power_test as exact_power, Point2, Point3,
+    Sign, WeightedPoint,
+};
 
 /// First nonzero coefficient in increasing index order.
 fn leading<const N: usize>(mut terms: [(usize, Sign); N]) -> Sign {
@@ -93,6 +96,67 @@ pub fn power_test_collinear(p: [&WeightedPoint; 3], ids: [usize; 3]) -> Sign {
     -orient.times(Sign::of(tb - ta))
 }
 
+/// Orientation of four 3D points under Simulation of Simplicity (Edelsbrunner and
+/// Mücke): coordinate `c` of the point with index `i` is moved by `eps^(2^(3 i + c))`, so
+/// lower indices and earlier coordinates move more. The sign is that of
+/// [`super::orient3d`] when nonzero; otherwise of the first nonzero coefficient of the
+/// perturbed determinant `det [x y z 1]`, in decreasing order of its monomial. Never
+/// `Zero` for four distinct indices.
+pub fn orient3d(p: [&Point3; 4], ids: [usize; 4]) -> Sign {
+    let s = exact_orient3d(p[0], p[1], p[2], p[3]);
+    if !s.is_zero() {
+        return s;
+    }
+    let base: [[f64; 4]; 4] = p.map(|q| [q.x, q.y, q.z, 1.0]);
+    // Each monomial picks perturbed entries (row, column) in distinct rows and columns;
+    // its coefficient is the determinant with those rows replaced by unit rows.
+    let mut monomials: Vec<(Vec<usize>, Vec<(usize, usize)>)> = Vec::with_capacity(72);
+    let mut pick = Vec::new();
+    collect_matchings(0, 0, &mut pick, &mut |entries| {
+        if !entries.is_empty() {
+            let mut ranks: Vec<usize> = entries.iter().map(|&(r, c)| 3 * ids[r] + c).collect();
+            ranks.sort_unstable_by(|a, b| b.cmp(a));
+            monomials.push((ranks, entries.to_vec()));
+        }
+    });
+    // eps^(sum of 2^rank): larger terms have the lexicographically smaller descending
+    // rank list.
+    monomials.sort();
+    for (_, entries) in &monomials {
+        let mut m = base;
+        for &(r, c) in entries {
+            m[r] = [0.0; 4];
+            m[r][c] = 1.0;
+        }
+        let s = super::exact::det4_sign(&m);
+        if !s.is_zero() {
+            return s;
+        }
+    }
+    Sign::Zero
+}
+
+/// Calls `f` with every partial matching of rows 0..4 to columns 0..3 (as entry lists).
+fn collect_matchings(
+    row: usize,
+    used_cols: u8,
+    pick: &mut Vec<(usize, usize)>,
+    f: &mut impl FnMut(&[(usize, usize)]),
+) {
+    if row == 4 {
+        f(pick);
+        return;
+    }
+    collect_matchings(row + 1, used_cols, pick, f);
+    for c in 0..3 {
+        if used_cols & (1 << c) == 0 {
+            pick.push((row, c));
+            collect_matchings(row + 1, used_cols | (1 << c), pick, f);
+            pick.pop();
+        }
+    }
+}
+
 /// For two weighted points at the same position: `Positive` when `a` is heavier after
 /// perturbation (its lift is lower), `Negative` when `b` is. Never `Zero` for distinct ids.
 pub fn heavier(a: &WeightedPoint, ida: usize, b: &WeightedPoint, idb: usize) -> Sign {
@@ -108,6 +172,27 @@ mod tests {
 
     fn wp(x: f64, y: f64, w: f64) -> WeightedPoint {
         WeightedPoint::new(x, y, w)
+    }
+
+    #[test]
+    fn sos_orient3d_is_never_zero_and_antisymmetric() {
+        let pts = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+            Point3::new(2.0, 2.0, 0.0),
+            Point3::new(0.0, 0.0, 0.0),
+        ];
+        // Coplanar, collinear and duplicate quadruples alike.
+        for q in [[0, 1, 2, 3], [0, 3, 4, 1], [0, 5, 1, 2], [0, 3, 4, 5]] {
+            let s = orient3d(q.map(|i| &pts[i]), q);
+            assert!(!s.is_zero(), "{q:?}");
+            let sw = [q[1], q[0], q[2], q[3]];
+            assert_eq!(orient3d(sw.map(|i| &pts[i]), sw), -s, "{q:?}");
+            let sw = [q[0], q[1], q[3], q[2]];
+            assert_eq!(orient3d(sw.map(|i| &pts[i]), sw), -s, "{q:?}");
+        }
     }
 
     #[test]
