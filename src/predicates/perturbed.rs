@@ -110,7 +110,7 @@ pub fn orient3d(p: [&Point3; 4], ids: [usize; 4]) -> Sign {
     let base: [[f64; 4]; 4] = p.map(|q| [q.x, q.y, q.z, 1.0]);
     // Each monomial picks perturbed entries (row, column) in distinct rows and columns;
     // its coefficient is the determinant with those rows replaced by unit rows.
-    let mut monomials: Vec<(Vec<usize>, Vec<(usize, usize)>)> = Vec::with_capacity(72);
+    let mut monomials: Vec<(Vec<usize>, Entries)> = Vec::with_capacity(72);
     let mut pick = Vec::new();
     collect_matchings(0, 0, &mut pick, &mut |entries| {
         if !entries.is_empty() {
@@ -135,6 +135,9 @@ pub fn orient3d(p: [&Point3; 4], ids: [usize; 4]) -> Sign {
     }
     Sign::Zero
 }
+
+/// Perturbed matrix entries (row, column) chosen by one monomial.
+type Entries = Vec<(usize, usize)>;
 
 /// Calls `f` with every partial matching of rows 0..4 to columns 0..3 (as entry lists).
 fn collect_matchings(
