@@ -5,6 +5,7 @@
 //! Layers, each depending only on those above it:
 //! - [`predicates`]: exact signs (orientation, in-circle, power tests), symbolic
 //!   perturbation, the input domain.
+//! - [`polygon`]: polygon domains with holes: exact validation, containment, shape formats.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -20,5 +21,6 @@
 
 pub mod hull3d;
 pub mod io;
+pub mod polygon;
 pub mod power;
 pub mod predicates;

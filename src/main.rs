@@ -34,6 +34,8 @@ enum Command {
         #[arg(long)]
         no_validate: bool,
     },
+    /// List the embedded shapes (usable by name wherever a polygon is expected).
+    Shapes,
 }
 
 /// A failure the user can act on: printed as one message, exit status 2.
@@ -140,6 +142,16 @@ fn triangulate(
     write_output(output, &out.to_string())
 }
 
+fn shapes() {
+    println!(
+        "{:<8} {:>8} {:>6} {:>14}",
+        "name", "vertices", "holes", "area"
+    );
+    for (name, vertices, holes, area) in powerpack::polygon::embedded_summary() {
+        println!("{name:<8} {vertices:>8} {holes:>6} {area:>14.1}");
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
@@ -149,6 +161,10 @@ fn main() -> ExitCode {
             stats,
             no_validate,
         } => triangulate(input, output.as_deref(), *stats, !*no_validate),
+        Command::Shapes => {
+            shapes();
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
