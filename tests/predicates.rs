@@ -243,7 +243,7 @@ proptest! {
 #[cfg(feature = "gmp")]
 mod against_oracle {
     use super::*;
-    use powerpack::predicates::{filter, naive, oracle};
+    use powerpack::predicates::{self, filter, naive, oracle};
 
     fn p3(p: &WeightedPoint, z: f64) -> Point3 {
         Point3::new(p.x, p.y, z)
@@ -277,8 +277,17 @@ mod against_oracle {
             if bb.x != a.x {
                 prop_assert_eq!(power_test_collinear(&a, &bb, &cc), oracle::power_test_collinear(&a, &bb, &cc));
             }
-            // The naive kernel is allowed to be wrong, but never on a clear-cut case.
             let _ = naive::power_test(&a, &b, &c, &d);
+            // Power comparisons at an input point and at a segment's bisector crossing.
+            prop_assert_eq!(predicates::power_compare(&pd, &a, &b), oracle::power_compare(&pd, &a, &b));
+            let (s0, s1) = (predicates::power_compare(&pc, &a, &b), predicates::power_compare(&pd, &a, &b));
+            // The segment c d crosses the bisector of a and b when the signs differ.
+            if s0 != s1 {
+                prop_assert_eq!(
+                    predicates::power_compare_at_crossing(&pc, &pd, &a, &b, &d),
+                    oracle::power_compare_at_crossing(&pc, &pd, &a, &b, &d)
+                );
+            }
         }
     }
 }

@@ -229,3 +229,67 @@ pub(crate) fn det4_sign(m: &[[f64; 4]; 4]) -> Sign {
     let rows = m.map(|r| r.map(|v| int(v, s)));
     sign(&det4(&rows))
 }
+
+/// `pow_a(q) - pow_b(q)` for scaled integer inputs `(x, y)`, `(x, y, w)`.
+fn power_difference(q: &[BigInt; 2], a: &[BigInt; 3], b: &[BigInt; 3]) -> BigInt {
+    let pow = |p: &[BigInt; 3]| {
+        let dx = q[0].sub(&p[0]);
+        let dy = q[1].sub(&p[1]);
+        dx.mul(&dx).add(&dy.mul(&dy)).sub(&p[2])
+    };
+    pow(a).sub(&pow(b))
+}
+
+fn scaled_sites<const N: usize>(
+    qs: &[&Point2],
+    sites: [&WeightedPoint; N],
+) -> (Vec<[BigInt; 2]>, [[BigInt; 3]; N]) {
+    let mut coords = Vec::with_capacity(2 * (qs.len() + N));
+    for q in qs {
+        coords.extend([q.x, q.y]);
+    }
+    for p in sites {
+        coords.extend([p.x, p.y]);
+    }
+    let weights: Vec<f64> = sites.iter().map(|p| p.w).collect();
+    let s = common_shift(&coords, &weights);
+    let q = qs.iter().map(|q| [int(q.x, s), int(q.y, s)]).collect();
+    let p = sites.map(|p| [int(p.x, s), int(p.y, s), int(p.w, 2 * s)]);
+    (q, p)
+}
+
+/// Sign of `pow_a(q) - pow_b(q)`.
+#[cold]
+#[inline(never)]
+pub(crate) fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
+    let (q, [a, b]) = scaled_sites(&[q], [a, b]);
+    sign(&power_difference(&q[0], &a, &b))
+}
+
+/// Sign of `pow_a(x) - pow_c(x)` at the point `x` where the segment `q0 q1` crosses the
+/// power bisector of `a` and `b` (which it must cross: `pow_a - pow_b` differs in sign at
+/// its ends, or vanishes at one end only).
+#[cold]
+#[inline(never)]
+pub(crate) fn power_compare_at_crossing(
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> Sign {
+    let (q, [a, b, c]) = scaled_sites(&[q0, q1], [a, b, c]);
+    let (fab0, fab1) = (
+        power_difference(&q[0], &a, &b),
+        power_difference(&q[1], &a, &b),
+    );
+    let (fac0, fac1) = (
+        power_difference(&q[0], &a, &c),
+        power_difference(&q[1], &a, &c),
+    );
+    // x = q0 + t (q1 - q0) with t = fab0 / (fab0 - fab1); fac is affine along the segment:
+    // fac(x) (fab0 - fab1) = fac0 (fab0 - fab1) + fab0 (fac1 - fac0).
+    let denom = fab0.sub(&fab1);
+    let num = fac0.mul(&denom).add(&fab0.mul(&fac1.sub(&fac0)));
+    sign(&num).times(sign(&denom))
+}

@@ -16,6 +16,8 @@
 //! - [`orient2d`], [`orient3d`], [`incircle`], [`insphere`]: the classical predicates;
 //! - [`power_test`]: the in-power-circle test of regular triangulations;
 //! - [`power_test_collinear`]: its restriction to three collinear weighted points;
+//! - [`power_compare`], [`power_compare_at_crossing`]: which site is nearer in power
+//!   distance at an input point, or where a segment crosses a power bisector;
 //! - [`perturbed`]: the symbolic perturbation that makes the power tests never zero;
 //! - [`domain`]: input bounds, validators and the [`InputError`] type;
 //! - [`filter`]: the float filters alone, for measuring how often they decide.
@@ -191,6 +193,27 @@ pub fn power_test(
         Some(s) => s,
         None => exact::power_test(a, b, c, d),
     }
+}
+
+/// Which of two weighted points is nearer to `q` in power distance: the sign of
+/// `pow_a(q) - pow_b(q)` with `pow_p(q) = |q - p|^2 - w_p`. `Negative` when `a` is nearer,
+/// `Zero` on their power bisector.
+pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
+    exact::power_compare(q, a, b)
+}
+
+/// [`power_compare`] of `a` and `c` at the point where the segment `q0 q1` crosses the
+/// power bisector of `a` and `b`, decided on the input values (the crossing point is
+/// never rounded). The segment must cross that bisector: `power_compare` of `a` and `b`
+/// must not have the same nonzero sign at both ends, nor be zero at both.
+pub fn power_compare_at_crossing(
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> Sign {
+    exact::power_compare_at_crossing(q0, q1, a, b, c)
 }
 
 /// The power test restricted to a line: for collinear `a, b, c` with `a` and `b` at

@@ -119,3 +119,33 @@ pub fn power_test_collinear(a: &WeightedPoint, b: &WeightedPoint, c: &WeightedPo
     let chord = za.clone() + Rational::from(&(zb - &za) * &(tc - &ta)) / (tb - ta);
     sign(&(chord - zc))
 }
+
+fn pow(qx: &Rational, qy: &Rational, p: &WeightedPoint) -> Rational {
+    let dx = Rational::from(qx - q(p.x));
+    let dy = Rational::from(qy - q(p.y));
+    Rational::from(&dx * &dx) + Rational::from(&dy * &dy) - q(p.w)
+}
+
+/// Exact [`super::power_compare`].
+pub fn power_compare(x: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
+    let (qx, qy) = (q(x.x), q(x.y));
+    sign(&(pow(&qx, &qy, a) - pow(&qx, &qy, b)))
+}
+
+/// Exact [`super::power_compare_at_crossing`], by constructing the crossing point as a
+/// rational.
+pub fn power_compare_at_crossing(
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> Sign {
+    let (x0, y0, x1, y1) = (q(q0.x), q(q0.y), q(q1.x), q(q1.y));
+    let f0 = pow(&x0, &y0, a) - pow(&x0, &y0, b);
+    let f1 = pow(&x1, &y1, a) - pow(&x1, &y1, b);
+    let t = Rational::from(&f0 / Rational::from(&f0 - &f1));
+    let x = Rational::from(&x0 + Rational::from(&t * Rational::from(&x1 - &x0)));
+    let y = Rational::from(&y0 + Rational::from(&t * Rational::from(&y1 - &y0)));
+    sign(&(pow(&x, &y, a) - pow(&x, &y, c)))
+}
