@@ -36,6 +36,22 @@ enum Command {
     },
     /// List the embedded shapes (usable by name wherever a polygon is expected).
     Shapes,
+    /// Power cells of weighted sites restricted to a shape: one CSV row per input site,
+    /// `site,area,cx,cy,pieces,neighbours` (neighbours `;`-separated; empty cells have
+    /// area 0).
+    Cells {
+        /// An embedded shape name (see `powerpack shapes`).
+        name: Option<String>,
+        /// A polygon file (shape JSON, GeoJSON, WKT or SVG) instead of a name.
+        #[arg(long)]
+        polygon: Option<PathBuf>,
+        /// Weighted sites, `x y w` per line.
+        #[arg(long)]
+        sites: PathBuf,
+        /// CSV output file (default: standard output). Written whole or not at all.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
 }
 
 /// A failure the user can act on: printed as one message, exit status 2.
@@ -60,6 +76,10 @@ enum CliError {
     },
     #[error(transparent)]
     Bug(#[from] powerpack::power::ValidationError),
+    #[error("{0}")]
+    Domain(#[from] powerpack::polygon::DomainError),
+    #[error("give a shape name or --polygon FILE (not both)")]
+    ShapeChoice,
 }
 
 fn read_input(path: &Path) -> Result<String, CliError> {
@@ -142,6 +162,59 @@ fn triangulate(
     write_output(output, &out.to_string())
 }
 
+fn load_domain(
+    name: Option<&str>,
+    polygon: Option<&Path>,
+) -> Result<powerpack::polygon::Domain, CliError> {
+    use powerpack::polygon::Domain;
+    match (name, polygon) {
+        (Some(n), None) => Ok(Domain::embedded(n)?),
+        (None, Some(p)) => Ok(Domain::from_file(p)?),
+        _ => Err(CliError::ShapeChoice),
+    }
+}
+
+fn cells(
+    name: Option<&str>,
+    polygon: Option<&Path>,
+    sites: &Path,
+    csv: Option<&Path>,
+) -> Result<(), CliError> {
+    let domain = load_domain(name, polygon)?;
+    let text = read_input(sites)?;
+    let pts = points::parse(&text).map_err(|source| CliError::Points {
+        path: sites.display().to_string(),
+        source,
+    })?;
+    let t = RegularTriangulation::new(&pts)?;
+    t.validate()?;
+    let d = t.restricted_to(&domain);
+    let mut out = String::from("site,area,cx,cy,pieces,neighbours\n");
+    for (i, c) in d.cells.iter().enumerate() {
+        match c {
+            Some(c) => {
+                let n: Vec<String> = c.neighbours.iter().map(|e| e.0.to_string()).collect();
+                out.push_str(&format!(
+                    "{i},{:?},{:?},{:?},{},{}\n",
+                    c.area,
+                    c.centroid_approx.x,
+                    c.centroid_approx.y,
+                    c.rings_approx.len(),
+                    n.join(";")
+                ));
+            }
+            None => out.push_str(&format!("{i},0,,,0,\n")),
+        }
+    }
+    eprintln!(
+        "cells: {} sites, {} non-empty cells, {} clipped",
+        pts.len(),
+        d.cells.iter().flatten().count(),
+        d.clipped_cells
+    );
+    write_output(csv, &out)
+}
+
 fn shapes() {
     println!(
         "{:<8} {:>8} {:>6} {:>14}",
@@ -161,6 +234,12 @@ fn main() -> ExitCode {
             stats,
             no_validate,
         } => triangulate(input, output.as_deref(), *stats, !*no_validate),
+        Command::Cells {
+            name,
+            polygon,
+            sites,
+            csv,
+        } => cells(name.as_deref(), polygon.as_deref(), sites, csv.as_deref()),
         Command::Shapes => {
             shapes();
             Ok(())

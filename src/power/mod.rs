@@ -2,11 +2,14 @@
 //!
 //! - [`RegularTriangulation`]: the triangulation, its queries and `validate()`;
 //! - [`PowerCell`]: the power cell of a site, from the triangulation's dual;
+//! - [`RestrictedDiagram`]: power cells intersected with a polygon domain;
 //! - [`spatial_sort`]: the BRIO insertion order.
 
 mod cells;
+mod restricted;
 pub mod spatial_sort;
 mod triangulation;
 
 pub use cells::{power_center_approx, HalfPlane, PowerCell};
+pub use restricted::{RestrictedCell, RestrictedDiagram};
 pub use triangulation::{BuildStats, Location, RegularTriangulation, SiteStatus, ValidationError};

@@ -103,3 +103,26 @@ pub fn power_test(
         None
     }
 }
+
+/// The filter of [`super::power_compare`]: `pow_a(q) - pow_b(q)` with each term carrying
+/// at most six roundings, so the error is below gamma_6 times the sum of magnitudes
+/// (covered by 7 u); tiny magnitudes, where underflow could break that, decline.
+#[inline]
+pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Option<Sign> {
+    let (dax, day) = (q.x - a.x, q.y - a.y);
+    let (dbx, dby) = (q.x - b.x, q.y - b.y);
+    let (sa, sb) = (dax * dax + day * day, dbx * dbx + dby * dby);
+    let dw = a.w - b.w;
+    let f = (sa - sb) - dw;
+    let magnitude = sa + sb + dw.abs();
+    let bound = 7.0 * U * magnitude;
+    if !bound.is_finite() || magnitude < 1e-290 {
+        None
+    } else if f > bound {
+        Some(Sign::Positive)
+    } else if -f > bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}

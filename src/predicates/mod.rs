@@ -198,8 +198,9 @@ pub fn power_test(
 /// Which of two weighted points is nearer to `q` in power distance: the sign of
 /// `pow_a(q) - pow_b(q)` with `pow_p(q) = |q - p|^2 - w_p`. `Negative` when `a` is nearer,
 /// `Zero` on their power bisector.
+#[inline]
 pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
-    exact::power_compare(q, a, b)
+    filter::power_compare(q, a, b).unwrap_or_else(|| exact::power_compare(q, a, b))
 }
 
 /// [`power_compare`] of `a` and `c` at the point where the segment `q0 q1` crosses the

@@ -121,8 +121,8 @@ pub fn power_test_collinear(a: &WeightedPoint, b: &WeightedPoint, c: &WeightedPo
 }
 
 fn pow(qx: &Rational, qy: &Rational, p: &WeightedPoint) -> Rational {
-    let dx = Rational::from(qx - q(p.x));
-    let dy = Rational::from(qy - q(p.y));
+    let dx: Rational = qx - q(p.x);
+    let dy: Rational = qy - q(p.y);
     Rational::from(&dx * &dx) + Rational::from(&dy * &dy) - q(p.w)
 }
 
@@ -144,8 +144,9 @@ pub fn power_compare_at_crossing(
     let (x0, y0, x1, y1) = (q(q0.x), q(q0.y), q(q1.x), q(q1.y));
     let f0 = pow(&x0, &y0, a) - pow(&x0, &y0, b);
     let f1 = pow(&x1, &y1, a) - pow(&x1, &y1, b);
-    let t = Rational::from(&f0 / Rational::from(&f0 - &f1));
-    let x = Rational::from(&x0 + Rational::from(&t * Rational::from(&x1 - &x0)));
-    let y = Rational::from(&y0 + Rational::from(&t * Rational::from(&y1 - &y0)));
+    let denom = Rational::from(&f0 - &f1);
+    let t = f0 / denom;
+    let x: Rational = &t * Rational::from(&x1 - &x0) + &x0;
+    let y: Rational = &t * Rational::from(&y1 - &y0) + &y0;
     sign(&(pow(&x, &y, a) - pow(&x, &y, c)))
 }

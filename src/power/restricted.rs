@@ -1,0 +1,257 @@
+//! The power diagram restricted to a polygon domain: each site's power cell intersected
+//! with the domain.
+//!
+//! Every ring of the domain is clipped by the half-planes of the cell (Sutherland and
+//! Hodgman). Clipped vertices are kept symbolically — a domain vertex, a domain edge
+//! crossing a bisector, or two bisectors meeting — so every inside/outside decision is an
+//! exact predicate on the input values ([`power_compare`], [`power_compare_at_crossing`],
+//! [`power_test`]); only areas, centroids and lengths are float constructions. Points on a
+//! bisector count as inside (closed half-planes). Clipping a non-convex ring can leave
+//! zero-width bridges along a bisector; they do not change areas or centroids.
+
+use super::cells::power_center_approx;
+use super::triangulation::RegularTriangulation;
+use crate::polygon::Domain;
+use crate::predicates::{
+    orient2d, power_compare, power_compare_at_crossing, power_test, Point2, Sign, WeightedPoint,
+};
+
+/// One site's share of the domain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestrictedCell {
+    pub site: usize,
+    /// Area of the power cell inside the domain (construction).
+    pub area: f64,
+    /// Its centroid (construction); meaningless when the area is zero.
+    pub centroid_approx: Point2,
+    /// The clipped rings: pieces of the outer ring counterclockwise, of holes clockwise.
+    pub rings_approx: Vec<Vec<Point2>>,
+    /// Sites whose restricted cells share boundary with this one, with the shared length.
+    /// Both come from constructions (bridges cancel up to rounding), so a neighbour whose
+    /// shared length is at rounding level may be listed on one side only.
+    pub neighbours: Vec<(usize, f64)>,
+    /// Length of this cell's boundary that lies on the domain boundary (construction).
+    pub boundary_length: f64,
+}
+
+/// The restricted power diagram.
+#[derive(Clone, Debug)]
+pub struct RestrictedDiagram {
+    /// One entry per input site: `None` for hidden sites and cells that miss the domain.
+    pub cells: Vec<Option<RestrictedCell>>,
+    /// How many non-empty cells reach the domain boundary (the others lie wholly inside).
+    /// Every cell is currently clipped against the whole domain; skipping the interior
+    /// ones cheaply is not implemented yet.
+    pub clipped_cells: usize,
+}
+
+/// A vertex of a clipped ring, relative to the cell's site `i`.
+#[derive(Clone, Copy, Debug)]
+enum Vertex {
+    /// An input vertex of the domain.
+    Domain(Point2),
+    /// Where the domain edge `q0 q1` crosses the bisector of `i` and `j`.
+    Crossing { q0: Point2, q1: Point2, j: usize },
+    /// Where the bisectors of `i, j` and `i, k` meet: the power centre of `i, j, k`.
+    Center { j: usize, k: usize },
+}
+
+/// The line an edge of a clipped ring lies on.
+#[derive(Clone, Copy, Debug)]
+enum Support {
+    DomainEdge(Point2, Point2),
+    Bisector(usize),
+}
+
+struct Clipper<'a> {
+    sites: &'a [WeightedPoint],
+    i: usize,
+}
+
+impl Clipper<'_> {
+    /// Side of `v` with respect to the bisector of `i` and `k`: `Negative` inside (nearer
+    /// to `i`), `Zero` on it, `Positive` outside.
+    fn side(&self, v: &Vertex, k: usize) -> Sign {
+        let (si, sk) = (&self.sites[self.i], &self.sites[k]);
+        match *v {
+            Vertex::Domain(q) => power_compare(&q, si, sk),
+            Vertex::Crossing { q0, q1, j } => {
+                if j == k {
+                    Sign::Zero
+                } else {
+                    power_compare_at_crossing(&q0, &q1, si, &self.sites[j], sk)
+                }
+            }
+            Vertex::Center { j, k: l } => {
+                if j == k || l == k {
+                    return Sign::Zero;
+                }
+                // At the power centre c of i, j, l: pow_i(c) - pow_k(c) > 0 exactly when k
+                // conflicts with the triangle, i.e. power_test > 0 for counterclockwise i j l.
+                let (sj, sl) = (&self.sites[j], &self.sites[l]);
+                let o = orient2d(&si.position(), &sj.position(), &sl.position());
+                power_test(si, sj, sl, sk).times(o)
+            }
+        }
+    }
+
+    fn point(&self, v: &Vertex) -> Point2 {
+        let si = &self.sites[self.i];
+        match *v {
+            Vertex::Domain(q) => q,
+            Vertex::Crossing { q0, q1, j } => {
+                let sj = &self.sites[j];
+                let f = |q: &Point2| {
+                    let pa = (q.x - si.x).powi(2) + (q.y - si.y).powi(2) - si.w;
+                    let pb = (q.x - sj.x).powi(2) + (q.y - sj.y).powi(2) - sj.w;
+                    pa - pb
+                };
+                let (f0, f1) = (f(&q0), f(&q1));
+                let t = if f0 == f1 {
+                    0.5
+                } else {
+                    (f0 / (f0 - f1)).clamp(0.0, 1.0)
+                };
+                Point2::new(q0.x + t * (q1.x - q0.x), q0.y + t * (q1.y - q0.y))
+            }
+            Vertex::Center { j, k } => power_center_approx(si, &self.sites[j], &self.sites[k]),
+        }
+    }
+
+    /// Clips a ring (vertex, support of the edge leaving it) by the bisector with `k`.
+    fn clip(&self, ring: &[(Vertex, Support)], k: usize) -> Vec<(Vertex, Support)> {
+        let n = ring.len();
+        let sides: Vec<Sign> = ring.iter().map(|(v, _)| self.side(v, k)).collect();
+        if sides.iter().all(|s| !s.is_positive()) {
+            return ring.to_vec();
+        }
+        let mut out = Vec::with_capacity(n + 2);
+        for m in 0..n {
+            let (a, support) = ring[m];
+            let (sa, sb) = (sides[m], sides[(m + 1) % n]);
+            let crossing = |s: Support| match s {
+                Support::DomainEdge(q0, q1) => Vertex::Crossing { q0, q1, j: k },
+                Support::Bisector(j) => Vertex::Center { j, k },
+            };
+            if !sa.is_positive() {
+                out.push((a, support));
+                if sb.is_positive() {
+                    if sa.is_negative() {
+                        out.push((crossing(support), Support::Bisector(k)));
+                    } else {
+                        // a is on the bisector: leave along it.
+                        out.last_mut().expect("just pushed").1 = Support::Bisector(k);
+                    }
+                }
+            } else if sb.is_negative() {
+                out.push((crossing(support), support));
+            }
+        }
+        out
+    }
+}
+
+impl RegularTriangulation {
+    /// Every site's power cell intersected with `domain`.
+    pub fn restricted_to(&self, domain: &Domain) -> RestrictedDiagram {
+        let sites = self.sites();
+        let rings: Vec<Vec<(Vertex, Support)>> = domain
+            .rings()
+            .map(|r| {
+                (0..r.len())
+                    .map(|m| {
+                        (
+                            Vertex::Domain(r[m]),
+                            Support::DomainEdge(r[m], r[(m + 1) % r.len()]),
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        let cells: Vec<Option<RestrictedCell>> = (0..sites.len())
+            .map(|i| {
+                let cell = self.power_cell(i)?;
+                let clipper = Clipper { sites, i };
+                let mut pieces = Vec::new();
+                for ring in &rings {
+                    let mut cur = ring.clone();
+                    for &k in &cell.neighbours {
+                        cur = clipper.clip(&cur, k);
+                        if cur.is_empty() {
+                            break;
+                        }
+                    }
+                    if !cur.is_empty() {
+                        pieces.push(cur);
+                    }
+                }
+                summarize(&clipper, i, &pieces)
+            })
+            .collect();
+        let clipped_cells = cells
+            .iter()
+            .flatten()
+            .filter(|c| c.boundary_length > 0.0)
+            .count();
+        RestrictedDiagram {
+            cells,
+            clipped_cells,
+        }
+    }
+}
+
+fn summarize(
+    clipper: &Clipper<'_>,
+    site: usize,
+    pieces: &[Vec<(Vertex, Support)>],
+) -> Option<RestrictedCell> {
+    let mut area = 0.0;
+    let (mut cx, mut cy) = (0.0, 0.0);
+    let mut rings_approx = Vec::with_capacity(pieces.len());
+    let mut neighbours: Vec<(usize, f64)> = Vec::new();
+    let mut boundary_length = 0.0;
+    for piece in pieces {
+        let pts: Vec<Point2> = piece.iter().map(|(v, _)| clipper.point(v)).collect();
+        let n = pts.len();
+        // Relative to the first vertex, for accuracy far from the origin.
+        let o = pts[0];
+        for m in 0..n {
+            let (a, b) = (pts[m], pts[(m + 1) % n]);
+            let (ax, ay, bx, by) = (a.x - o.x, a.y - o.y, b.x - o.x, b.y - o.y);
+            let cross = ax * by - ay * bx;
+            area += cross / 2.0;
+            cx += (ax + bx) * cross / 6.0 + o.x * cross / 2.0;
+            cy += (ay + by) * cross / 6.0 + o.y * cross / 2.0;
+            match piece[m].1 {
+                Support::DomainEdge(..) => {
+                    boundary_length += ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt()
+                }
+                Support::Bisector(j) => {
+                    // Signed length along the bisector's counterclockwise direction: a
+                    // zero-width bridge is walked both ways and cancels.
+                    let (si, sj) = (&clipper.sites[site], &clipper.sites[j]);
+                    let (nx, ny) = (sj.x - si.x, sj.y - si.y);
+                    let len = ((b.x - a.x) * -ny + (b.y - a.y) * nx) / nx.hypot(ny);
+                    match neighbours.iter_mut().find(|e| e.0 == j) {
+                        Some(e) => e.1 += len,
+                        None => neighbours.push((j, len)),
+                    }
+                }
+            }
+        }
+        rings_approx.push(pts);
+    }
+    neighbours.retain(|e| e.1 > 0.0);
+    neighbours.sort_by_key(|e| e.0);
+    if area <= 0.0 {
+        return None;
+    }
+    Some(RestrictedCell {
+        site,
+        area,
+        centroid_approx: Point2::new(cx / area, cy / area),
+        rings_approx,
+        neighbours,
+        boundary_length,
+    })
+}
