@@ -4,7 +4,29 @@
 use powerpack::power::RegularTriangulation;
 use powerpack::predicates::WeightedPoint;
 use rand::{Rng, SeedableRng};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
+
+/// Counts live and peak heap bytes, to report the triangulation's own memory.
+struct Counting;
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let now = LIVE.fetch_add(l.size(), Ordering::Relaxed) + l.size();
+        PEAK.fetch_max(now, Ordering::Relaxed);
+        System.alloc(l)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
+        System.dealloc(p, l)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -28,13 +50,18 @@ fn main() {
             })
             .collect()
     };
+    let before = LIVE.load(Ordering::Relaxed);
+    PEAK.store(before, Ordering::Relaxed);
     let t0 = Instant::now();
     let t = RegularTriangulation::new(&pts).unwrap();
     let s = t0.elapsed().as_secs_f64();
+    let peak = PEAK.load(Ordering::Relaxed) - before;
+    let kept = LIVE.load(Ordering::Relaxed) - before;
     println!(
-        "n {} build_seconds {s:.3} hidden {} faces {}",
+        "n {} build_seconds {s:.3} peak_bytes_per_point {:.1} kept_bytes_per_point {:.1} hidden {}",
         pts.len(),
-        t.hidden().len(),
-        t.triangles().len()
+        peak as f64 / pts.len() as f64,
+        kept as f64 / pts.len() as f64,
+        t.hidden().len()
     );
 }
