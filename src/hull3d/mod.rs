@@ -66,8 +66,8 @@ pub struct Hull {
     cavity: Vec<FaceId>,
     created: Vec<FaceId>,
     horizon: Vec<(VertexId, VertexId, FaceId)>,
-    starts_at: Vec<FaceId>,
-    ends_at: Vec<FaceId>,
+    /// Boundary edges' start vertices with their index, sorted, to link the new faces.
+    by_start: Vec<(VertexId, u32)>,
 }
 
 impl Hull {
@@ -76,8 +76,6 @@ impl Hull {
         Hull {
             vertex_face: vec![NO_FACE; vertex_count],
             vertex_mark: vec![0; vertex_count],
-            starts_at: vec![NO_FACE; vertex_count],
-            ends_at: vec![NO_FACE; vertex_count],
             ..Hull::default()
         }
     }
@@ -87,8 +85,6 @@ impl Hull {
         if vertex_count > self.vertex_face.len() {
             self.vertex_face.resize(vertex_count, NO_FACE);
             self.vertex_mark.resize(vertex_count, 0);
-            self.starts_at.resize(vertex_count, NO_FACE);
-            self.ends_at.resize(vertex_count, NO_FACE);
         }
     }
 
@@ -231,8 +227,6 @@ impl Hull {
             let (a, b, outer) = self.horizon[i];
             let f = self.new_face([a, b, p], outside);
             self.created.push(f);
-            self.starts_at[a as usize] = f;
-            self.ends_at[b as usize] = f;
             self.faces[f as usize].n[2] = outer;
             let ov = self.faces[outer as usize].v;
             let k = (0..3)
@@ -242,14 +236,22 @@ impl Hull {
             self.vertex_face[a as usize] = f;
             out.new_face = f;
         }
-        for i in 0..self.horizon.len() {
-            let (a, b, _) = self.horizon[i];
-            let f = self.starts_at[a as usize];
-            // Opposite a: edge b -> p, shared with the face starting at b.
-            // Opposite b: edge p -> a, shared with the face ending at a.
-            let n = &mut self.faces[f as usize].n;
-            n[0] = self.starts_at[b as usize];
-            n[1] = self.ends_at[a as usize];
+        // Each boundary vertex starts exactly one boundary edge. The face on edge a -> b
+        // meets the face on the edge starting at b across b -> p (opposite a, slot 0);
+        // that face meets it back across p -> b (opposite its own b, slot 1).
+        self.by_start.clear();
+        self.by_start
+            .extend(self.horizon.iter().enumerate().map(|(k, e)| (e.0, k as u32)));
+        self.by_start.sort_unstable();
+        for k in 0..self.horizon.len() {
+            let b = self.horizon[k].1;
+            let at = self
+                .by_start
+                .binary_search_by_key(&b, |e| e.0)
+                .expect("the boundary is a cycle (bug)");
+            let (f, g) = (self.created[k], self.created[self.by_start[at].1 as usize]);
+            self.faces[f as usize].n[0] = g;
+            self.faces[g as usize].n[1] = f;
         }
         self.vertex_face[p as usize] = out.new_face;
         out
