@@ -73,11 +73,11 @@ impl RegularTriangulation {
         if self.status(i) != SiteStatus::Vertex {
             return None;
         }
-        let sites = self.sites();
-        let me = &sites[i];
+        let site = |j: usize| self.site_point(j);
+        let me = &site(i);
         let halfplanes = |n: &[usize]| {
             n.iter()
-                .map(|&j| HalfPlane::power_bisector_approx(me, &sites[j]))
+                .map(|&j| HalfPlane::power_bisector_approx(me, &site(j)))
                 .collect::<Vec<_>>()
         };
         if self.dimension() < 2 {
@@ -100,7 +100,7 @@ impl RegularTriangulation {
             None => {
                 for &(a, b) in &ring {
                     let (a, b) = (a.unwrap(), b.unwrap());
-                    vertices.push(power_center_approx(me, &sites[a], &sites[b]));
+                    vertices.push(power_center_approx(me, &site(a), &site(b)));
                     neighbours.push(b);
                 }
                 Some(PowerCell {
@@ -122,7 +122,7 @@ impl RegularTriangulation {
                     .expect("one infinite vertex per face");
                 let pi = me.position();
                 // Hull edge i -> w: its ray leaves outward, to the right of i -> w.
-                let (pw, pu) = (sites[w].position(), sites[u].position());
+                let (pw, pu) = (site(w).position(), site(u).position());
                 let in_dir = Point2::new(pw.y - pi.y, -(pw.x - pi.x));
                 // Hull edge u -> i: outward is to the right of u -> i.
                 let out_dir = Point2::new(pi.y - pu.y, -(pi.x - pu.x));
@@ -130,7 +130,7 @@ impl RegularTriangulation {
                 for step in 2..k {
                     let (a, b) = ring[(first_inf + step) % k];
                     let (a, b) = (a.unwrap(), b.unwrap());
-                    vertices.push(power_center_approx(me, &sites[a], &sites[b]));
+                    vertices.push(power_center_approx(me, &site(a), &site(b)));
                     neighbours.push(b);
                 }
                 Some(PowerCell {

@@ -171,7 +171,7 @@ impl RegularTriangulation {
         let cells: Vec<Option<RestrictedCell>> = (0..sites.len())
             .map(|i| {
                 let cell = self.power_cell(i)?;
-                let clipper = Clipper { sites, i };
+                let clipper = Clipper { sites: &sites, i };
                 let mut pieces = Vec::new();
                 for ring in &rings {
                     let mut cur = ring.clone();

@@ -57,16 +57,16 @@ pub struct ValidationError(pub String);
 /// domain — grids, cocircular sets, collinear sets, duplicates — gives a valid result.
 #[derive(Clone, Debug)]
 pub struct RegularTriangulation {
-    points: Vec<WeightedPoint>,
     status: Vec<SiteStatus>,
     dimension: i32,
     /// The lifted hull (dimension 2); vertex id 0 is infinite.
     hull: Hull,
-    /// Points by vertex id, in insertion order (entry 0 unused).
+    /// Every site by vertex id, in insertion order (entry 0, the infinite vertex, is
+    /// unused); the only copy of the input, so memory stays near 100 bytes per site.
     by_vertex: Vec<WeightedPoint>,
     /// Input index of each vertex id.
     input_of: Vec<u32>,
-    /// Vertex id of each input index (0: not in the hull).
+    /// Vertex id of each input index.
     vertex_of: Vec<u32>,
     /// Vertices in order along the line (dimension 1), or the one vertex (dimension 0).
     chain: Vec<u32>,
@@ -83,21 +83,23 @@ impl RegularTriangulation {
     /// out of range).
     pub fn new(points: &[WeightedPoint]) -> Result<Self, InputError> {
         domain::validate_weighted_points(points)?;
+        let n = points.len();
+        let mut by_vertex = Vec::with_capacity(n + 1);
+        by_vertex.push(WeightedPoint::default());
+        by_vertex.extend_from_slice(points);
         let mut t = RegularTriangulation {
-            points: points.to_vec(),
-            status: vec![SiteStatus::Hidden; points.len()],
+            status: vec![SiteStatus::Hidden; n],
             dimension: -1,
-            hull: Hull::with_vertices(points.len() + 1),
-            by_vertex: Vec::new(),
-            input_of: Vec::new(),
-            vertex_of: vec![0; points.len()],
+            hull: Hull::with_vertices(n + 1),
+            by_vertex,
+            input_of: std::iter::once(u32::MAX).chain(0..n as u32).collect(),
+            vertex_of: (1..=n as u32).collect(),
             chain: Vec::new(),
             hint: NO_FACE,
             walk_seed: 0x9e37_79b9_7f4a_7c15,
             stats: BuildStats::default(),
         };
-        let all: Vec<u32> = (0..points.len() as u32).collect();
-        t.rebuild(&all);
+        t.rebuild((0..n as u32).collect());
         Ok(t)
     }
 
@@ -107,12 +109,13 @@ impl RegularTriangulation {
     /// [`InputError`] if the point is outside the input domain; the triangulation is then
     /// unchanged.
     pub fn insert(&mut self, p: WeightedPoint) -> Result<usize, InputError> {
-        let i = self.points.len();
+        let i = self.vertex_of.len();
         domain::validate_weighted(i, &p)?;
-        self.points.push(p);
+        self.vertex_of.push(self.by_vertex.len() as u32);
+        self.by_vertex.push(p);
+        self.input_of.push(i as u32);
         self.status.push(SiteStatus::Hidden);
-        self.vertex_of.push(0);
-        self.hull.reserve_vertices(self.points.len() + 1);
+        self.hull.reserve_vertices(self.by_vertex.len());
         if self.dimension == 2 {
             self.insert_2d(i as u32);
         } else {
@@ -120,13 +123,13 @@ impl RegularTriangulation {
                 .filter(|&k| self.status[k as usize] == SiteStatus::Vertex)
                 .collect();
             ids.push(i as u32);
-            self.rebuild(&ids);
+            self.rebuild(ids);
         }
         Ok(i)
     }
 
     /// Builds from scratch over `ids`; sites not in `ids` keep their status.
-    fn rebuild(&mut self, ids: &[u32]) {
+    fn rebuild(&mut self, ids: Vec<u32>) {
         self.chain.clear();
         self.hint = NO_FACE;
         if ids.is_empty() {
@@ -135,10 +138,17 @@ impl RegularTriangulation {
         }
         // Seeds: the first point, the first at another position, the first off their line.
         // Duplicates elsewhere are resolved during insertion (the walk finds them).
-        let order = brio_order(&self.points, ids);
+        let count = ids.len();
+        let slots: Vec<u32> = ids.iter().map(|&i| self.vertex_of[i as usize]).collect();
+        drop(ids);
+        let order: Vec<u32> = brio_order(&self.by_vertex, &slots)
+            .into_iter()
+            .map(|v| self.input_of[v as usize])
+            .collect();
+        drop(slots);
         let a = order[0];
-        let pa = self.points[a as usize].position();
-        let at = |i: u32| self.points[i as usize].position();
+        let pa = self.site(a as usize).position();
+        let at = |i: u32| self.site(i as usize).position();
         let seeds = order.iter().position(|&b| at(b) != pa).and_then(|kb| {
             let b = order[kb];
             let pb = at(b);
@@ -149,7 +159,7 @@ impl RegularTriangulation {
         });
         let Some((kb, kc)) = seeds else {
             // Dimension 0 or 1: deduplicate, then a chain along the line.
-            let reps = self.dedupe(ids);
+            let reps = self.dedupe(&order);
             if reps.len() == 1 {
                 self.dimension = 0;
                 self.status[reps[0] as usize] = SiteStatus::Vertex;
@@ -160,49 +170,60 @@ impl RegularTriangulation {
             return;
         };
         let (b, c) = (order[kb], order[kc]);
-        let rest: Vec<u32> = order
-            .iter()
-            .enumerate()
-            .filter(|&(k, _)| k != 0 && k != kb && k != kc)
-            .map(|(_, &i)| i)
-            .collect();
-        self.dimension = 2;
-        // Vertex ids in insertion order: the three seeds first, then the rest.
-        self.by_vertex.clear();
-        self.input_of.clear();
-        self.by_vertex.push(WeightedPoint::default());
-        self.input_of.push(u32::MAX);
-        self.vertex_of.iter_mut().for_each(|v| *v = 0);
-        for &i in [a, b, c].iter().chain(rest.iter()) {
-            self.vertex_of[i as usize] = self.by_vertex.len() as u32;
-            self.by_vertex.push(self.points[i as usize]);
-            self.input_of.push(i);
-        }
-        self.hull.reserve_faces(2 * ids.len() + 8);
         let (pb, pc) = (at(b), at(c));
         let (b, c) = if orient2d(&pa, &pb, &pc) == Sign::Positive {
             (b, c)
         } else {
             (c, b)
         };
-        self.hull
-            .init_tetrahedron([self.vid(a), self.vid(b), self.vid(c), INFINITE]);
+        // Renumber: the three seeds, the rest of `ids` in insertion order, then the sites
+        // outside `ids`, so that vertex ids follow insertion order and points used
+        // together sit together in memory.
+        let mut taking = vec![false; self.vertex_of.len()];
+        let mut new_input_of = Vec::with_capacity(self.by_vertex.len());
+        new_input_of.push(u32::MAX);
+        for &i in [a, b, c].iter().chain(
+            order
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k != 0 && k != kb && k != kc)
+                .map(|(_, i)| i),
+        ) {
+            taking[i as usize] = true;
+            new_input_of.push(i);
+        }
+        drop(order);
+        let inserted = new_input_of.len() - 1;
+        new_input_of.extend((0..self.vertex_of.len() as u32).filter(|&i| !taking[i as usize]));
+        drop(taking);
+        let mut new_points = Vec::with_capacity(self.by_vertex.len());
+        new_points.push(WeightedPoint::default());
+        new_points.extend(new_input_of[1..].iter().map(|&i| *self.site(i as usize)));
+        self.by_vertex = new_points;
+        self.input_of = new_input_of;
+        for (v, &i) in self.input_of.iter().enumerate().skip(1) {
+            self.vertex_of[i as usize] = v as u32;
+        }
+        self.dimension = 2;
+        self.hull.reserve_faces(2 * count + 8);
+        self.hull.init_tetrahedron([1, 2, 3, INFINITE]);
         for v in [a, b, c] {
             self.status[v as usize] = SiteStatus::Vertex;
         }
         self.hint = 0;
         self.stats.faces_created += 4;
-        for &p in &rest {
-            self.insert_2d(p);
+        for v in 4..=inserted {
+            self.insert_2d(self.input_of[v]);
         }
     }
 
     /// Marks all but one site per position as duplicates; returns the survivors.
     fn dedupe(&mut self, ids: &[u32]) -> Vec<u32> {
-        let pts = &self.points;
+        let (by, vo) = (&self.by_vertex, &self.vertex_of);
+        let pts = |i: usize| &by[vo[i] as usize];
         let mut sorted = ids.to_vec();
         sorted.sort_unstable_by(|&i, &j| {
-            let (p, q) = (&pts[i as usize], &pts[j as usize]);
+            let (p, q) = (pts(i as usize), pts(j as usize));
             // `+ 0.0` turns -0.0 into 0.0 so that equal positions sort together.
             (p.x + 0.0)
                 .total_cmp(&(q.x + 0.0))
@@ -213,10 +234,10 @@ impl RegularTriangulation {
         let mut reps = Vec::with_capacity(sorted.len());
         let mut last: Option<u32> = None;
         for &i in &sorted {
-            let p = &pts[i as usize];
+            let p = pts(i as usize);
             match last {
                 // -0.0 == 0.0 here: positions compare as numbers.
-                Some(l) if pts[l as usize].x == p.x && pts[l as usize].y == p.y => {
+                Some(l) if pts(l as usize).x == p.x && pts(l as usize).y == p.y => {
                     self.status[i as usize] = SiteStatus::Duplicate;
                 }
                 _ => {
@@ -231,11 +252,12 @@ impl RegularTriangulation {
 
     /// All positions collinear: the lower chain of the lifts along the line.
     fn build_1d(&mut self, reps: &[u32]) {
-        let pts = &self.points;
+        let (by, vo) = (&self.by_vertex, &self.vertex_of);
+        let pts = |i: usize| &by[vo[i] as usize];
         let mut sorted = reps.to_vec();
-        let vertical = pts[sorted[0] as usize].x == pts[sorted[1] as usize].x;
+        let vertical = pts(sorted[0] as usize).x == pts(sorted[1] as usize).x;
         sorted.sort_unstable_by(|&i, &j| {
-            let (p, q) = (&pts[i as usize], &pts[j as usize]);
+            let (p, q) = (pts(i as usize), pts(j as usize));
             if vertical {
                 p.y.total_cmp(&q.y)
             } else {
@@ -247,7 +269,7 @@ impl RegularTriangulation {
             while chain.len() >= 2 {
                 let (a, b) = (chain[chain.len() - 2], chain[chain.len() - 1]);
                 let s = perturbed::power_test_collinear(
-                    [&pts[a as usize], &pts[p as usize], &pts[b as usize]],
+                    [pts(a as usize), pts(p as usize), pts(b as usize)],
                     [a as usize, p as usize, b as usize],
                 );
                 if s == Sign::Negative {
@@ -268,6 +290,12 @@ impl RegularTriangulation {
         LiftedOracle::new(&self.by_vertex, &self.input_of)
     }
 
+    /// Input site `i`.
+    #[inline]
+    fn site(&self, i: usize) -> &WeightedPoint {
+        &self.by_vertex[self.vertex_of[i] as usize]
+    }
+
     /// Input index of a finite vertex id.
     #[inline]
     fn idx(&self, v: VertexId) -> usize {
@@ -282,13 +310,8 @@ impl RegularTriangulation {
 
     /// Inserts input `i` into the 2D structure.
     fn insert_2d(&mut self, i: u32) {
-        if self.vertex_of[i as usize] == 0 {
-            self.vertex_of[i as usize] = self.by_vertex.len() as u32;
-            self.by_vertex.push(self.points[i as usize]);
-            self.input_of.push(i);
-        }
         let p = self.vid(i);
-        let q = self.points[i as usize].position();
+        let q = self.site(i as usize).position();
         let seed = match self.walk(&q, self.hint) {
             Walk::Outside(g) => g,
             Walk::Face(f) => {
@@ -301,9 +324,9 @@ impl RegularTriangulation {
             }
             Walk::Vertex(f, v) => {
                 let heavier = perturbed::heavier(
-                    &self.points[i as usize],
+                    self.site(i as usize),
                     i as usize,
-                    &self.points[self.idx(v)],
+                    self.site(self.idx(v)),
                     self.idx(v),
                 );
                 if heavier != Sign::Positive {
@@ -407,12 +430,17 @@ impl RegularTriangulation {
 
     /// Number of input sites (vertices, hidden and duplicates).
     pub fn num_sites(&self) -> usize {
-        self.points.len()
+        self.vertex_of.len()
     }
 
-    /// The input sites.
-    pub fn sites(&self) -> &[WeightedPoint] {
-        &self.points
+    /// Input site `i` (a copy).
+    pub fn site_point(&self, i: usize) -> WeightedPoint {
+        *self.site(i)
+    }
+
+    /// The input sites, in input order.
+    pub fn sites(&self) -> Vec<WeightedPoint> {
+        (0..self.vertex_of.len()).map(|i| *self.site(i)).collect()
     }
 
     /// What became of site `i`.
@@ -422,14 +450,14 @@ impl RegularTriangulation {
 
     /// Indices of the vertices, ascending.
     pub fn vertices(&self) -> Vec<usize> {
-        (0..self.points.len())
+        (0..self.vertex_of.len())
             .filter(|&i| self.status[i] == SiteStatus::Vertex)
             .collect()
     }
 
     /// Indices of hidden sites and duplicates, ascending.
     pub fn hidden(&self) -> Vec<usize> {
-        (0..self.points.len())
+        (0..self.vertex_of.len())
             .filter(|&i| self.status[i] != SiteStatus::Vertex)
             .collect()
     }
@@ -584,7 +612,7 @@ impl RegularTriangulation {
         match self.dimension {
             -1 => Location::Empty,
             0 => {
-                let p = self.points[self.chain[0] as usize].position();
+                let p = self.site(self.chain[0] as usize).position();
                 if p == *q {
                     Location::Vertex(self.chain[0] as usize)
                 } else {
@@ -612,8 +640,8 @@ impl RegularTriangulation {
     fn locate_1d(&self, q: &Point2) -> Location {
         let c = &self.chain;
         let (a, b) = (
-            self.points[c[0] as usize].position(),
-            self.points[c[c.len() - 1] as usize].position(),
+            self.site(c[0] as usize).position(),
+            self.site(c[c.len() - 1] as usize).position(),
         );
         if !orient2d(&a, &b, q).is_zero() {
             return Location::Outside;
@@ -623,7 +651,7 @@ impl RegularTriangulation {
         let tq = t(q);
         let ts: Vec<f64> = c
             .iter()
-            .map(|&i| t(&self.points[i as usize].position()))
+            .map(|&i| t(&self.site(i as usize).position()))
             .collect();
         let increasing = ts[0] < ts[ts.len() - 1];
         let k = ts.partition_point(|&x| if increasing { x < tq } else { x > tq });
@@ -647,7 +675,7 @@ impl RegularTriangulation {
     /// the triangulation's lifted surface).
     pub fn validate(&self) -> Result<(), ValidationError> {
         let err = |s: String| Err(ValidationError(s));
-        let n = self.points.len();
+        let n = self.vertex_of.len();
         match self.dimension {
             -1 => {
                 if n > 0 && self.status.contains(&SiteStatus::Vertex) {
@@ -664,7 +692,7 @@ impl RegularTriangulation {
                     if i != v && self.status[i] == SiteStatus::Vertex {
                         return err(format!("dimension 0 but site {i} is a vertex too"));
                     }
-                    let (p, q) = (&self.points[i], &self.points[v]);
+                    let (p, q) = (self.site(i), self.site(v));
                     if (p.x, p.y) != (q.x, q.y) || p.w > q.w {
                         return err(format!("site {i} is not a lighter copy of vertex {v}"));
                     }
@@ -706,8 +734,8 @@ impl RegularTriangulation {
                 let k = (0..3)
                     .find(|&k| !v.contains(&w[k]))
                     .expect("neighbour has an apex");
-                let [pa, pb, pc] = v.map(|x| &self.points[self.idx(x)]);
-                if power_test(pa, pb, pc, &self.points[self.idx(w[k])]) == Sign::Positive {
+                let [pa, pb, pc] = v.map(|x| self.site(self.idx(x)));
+                if power_test(pa, pb, pc, self.site(self.idx(w[k]))) == Sign::Positive {
                     return err(format!(
                         "edge {}-{} is not locally regular",
                         self.idx(v[(i + 1) % 3]),
@@ -735,7 +763,7 @@ impl RegularTriangulation {
         let h = hull.len();
         for k in 0..h {
             let (a, b, c) = (hull[k], hull[(k + 1) % h], hull[(k + 2) % h]);
-            let (pa, pb, pc) = (&self.points[a], &self.points[b], &self.points[c]);
+            let (pa, pb, pc) = (self.site(a), self.site(b), self.site(c));
             match orient2d(&pa.position(), &pb.position(), &pc.position()) {
                 Sign::Negative => return err(format!("hull turns right at {b}")),
                 Sign::Zero => {
@@ -752,18 +780,18 @@ impl RegularTriangulation {
             if self.status[i] == SiteStatus::Vertex {
                 continue;
             }
-            let p = self.points[i];
+            let p = *self.site(i);
             match me.walk(&p.position(), self.hint) {
                 Walk::Outside(_) => return err(format!("hidden site {i} is outside the hull")),
                 Walk::Vertex(_, v) => {
-                    if self.points[self.idx(v)].w < p.w {
+                    if self.site(self.idx(v)).w < p.w {
                         return err(format!(
                             "site {i} is heavier than the vertex at its position"
                         ));
                     }
                 }
                 Walk::Face(f) => {
-                    let [a, b, c] = self.hull.face(f).map(|x| &self.points[self.idx(x)]);
+                    let [a, b, c] = self.hull.face(f).map(|x| self.site(self.idx(x)));
                     if power_test(a, b, c, &p) == Sign::Positive {
                         return err(format!("hidden site {i} is below the lifted surface"));
                     }
@@ -780,21 +808,21 @@ impl RegularTriangulation {
             return err("dimension 1 with fewer than two vertices".into());
         }
         let (a, b) = (
-            self.points[c[0] as usize].position(),
-            self.points[c[c.len() - 1] as usize].position(),
+            self.site(c[0] as usize).position(),
+            self.site(c[c.len() - 1] as usize).position(),
         );
-        for (i, p) in self.points.iter().enumerate() {
-            if !orient2d(&a, &b, &p.position()).is_zero() {
+        for i in 0..self.vertex_of.len() {
+            if !orient2d(&a, &b, &self.site(i).position()).is_zero() {
                 return err(format!("dimension 1 but site {i} is off the line"));
             }
         }
         for w in c.windows(3) {
-            let [pa, pb, pc] = [w[0], w[1], w[2]].map(|k| &self.points[k as usize]);
+            let [pa, pb, pc] = [w[0], w[1], w[2]].map(|k| self.site(k as usize));
             if power_test_collinear(pa, pc, pb) == Sign::Negative {
                 return err(format!("chain vertex {} lies above its chord", w[1]));
             }
         }
-        for i in 0..self.points.len() {
+        for i in 0..self.vertex_of.len() {
             let on_chain = c.contains(&(i as u32));
             if on_chain != (self.status[i] == SiteStatus::Vertex) {
                 return err(format!("site {i} status disagrees with the chain"));
@@ -802,17 +830,17 @@ impl RegularTriangulation {
             if on_chain {
                 continue;
             }
-            let p = &self.points[i];
+            let p = self.site(i);
             match self.locate_1d(&p.position()) {
                 Location::Vertex(v) => {
-                    if self.points[v].w < p.w {
+                    if self.site(v).w < p.w {
                         return err(format!(
                             "site {i} is heavier than the vertex at its position"
                         ));
                     }
                 }
                 Location::Edge(u, v) => {
-                    if power_test_collinear(&self.points[u], &self.points[v], p) == Sign::Positive {
+                    if power_test_collinear(self.site(u), self.site(v), p) == Sign::Positive {
                         return err(format!("hidden site {i} is below the lifted chain"));
                     }
                 }
