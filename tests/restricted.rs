@@ -93,6 +93,30 @@ fn sites_on_domain_vertices_and_a_grid_of_sites() {
 }
 
 #[test]
+fn interior_cells_are_not_clipped() {
+    let domain = Domain::embedded("bunny").unwrap();
+    let sites = random_sites(&domain, 3000, 4, 0.0);
+    let d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let nonempty = d.cells.iter().flatten().count();
+    // Only the cells along the boundary (about the square root of the count) are clipped.
+    assert!(
+        d.clipped_cells * 4 < nonempty,
+        "{} of {nonempty} clipped",
+        d.clipped_cells
+    );
+    for c in d
+        .cells
+        .iter()
+        .flatten()
+        .filter(|c| c.boundary_length == 0.0)
+    {
+        assert_eq!(c.rings_approx.len(), 1, "an interior cell is one polygon");
+    }
+}
+
+#[test]
 fn permuting_sites_changes_nothing() {
     let domain = Domain::embedded("bunny").unwrap();
     let sites = random_sites(&domain, 300, 1, 1000.0);

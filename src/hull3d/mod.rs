@@ -240,8 +240,12 @@ impl Hull {
         // meets the face on the edge starting at b across b -> p (opposite a, slot 0);
         // that face meets it back across p -> b (opposite its own b, slot 1).
         self.by_start.clear();
-        self.by_start
-            .extend(self.horizon.iter().enumerate().map(|(k, e)| (e.0, k as u32)));
+        self.by_start.extend(
+            self.horizon
+                .iter()
+                .enumerate()
+                .map(|(k, e)| (e.0, k as u32)),
+        );
         self.by_start.sort_unstable();
         for k in 0..self.horizon.len() {
             let b = self.horizon[k].1;

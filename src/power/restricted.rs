@@ -13,7 +13,8 @@ use super::cells::power_center_approx;
 use super::triangulation::RegularTriangulation;
 use crate::polygon::Domain;
 use crate::predicates::{
-    orient2d, power_compare, power_compare_at_crossing, power_test, Point2, Sign, WeightedPoint,
+    orient2d, power_center_in_rings, power_compare, power_compare_at_crossing, power_test, Point2,
+    Sign, WeightedPoint,
 };
 
 /// One site's share of the domain.
@@ -39,9 +40,8 @@ pub struct RestrictedCell {
 pub struct RestrictedDiagram {
     /// One entry per input site: `None` for hidden sites and cells that miss the domain.
     pub cells: Vec<Option<RestrictedCell>>,
-    /// How many non-empty cells reach the domain boundary (the others lie wholly inside).
-    /// Every cell is currently clipped against the whole domain; skipping the interior
-    /// ones cheaply is not implemented yet.
+    /// How many non-empty cells the domain boundary touches and that were clipped; the
+    /// others lie wholly inside and are taken unclipped.
     pub clipped_cells: usize,
 }
 
@@ -155,6 +155,8 @@ impl RegularTriangulation {
     /// Every site's power cell intersected with `domain`.
     pub fn restricted_to(&self, domain: &Domain) -> RestrictedDiagram {
         let sites = self.sites();
+        let n = sites.len();
+        let neighbours: Vec<Vec<usize>> = (0..n).map(|i| self.vertex_neighbours(i)).collect();
         let rings: Vec<Vec<(Vertex, Support)>> = domain
             .rings()
             .map(|r| {
@@ -168,35 +170,127 @@ impl RegularTriangulation {
                     .collect()
             })
             .collect();
-        let cells: Vec<Option<RestrictedCell>> = (0..sites.len())
-            .map(|i| {
-                let cell = self.power_cell(i)?;
-                let clipper = Clipper { sites: &sites, i };
-                let mut pieces = Vec::new();
-                for ring in &rings {
-                    let mut cur = ring.clone();
-                    for &k in &cell.neighbours {
-                        cur = clipper.clip(&cur, k);
-                        if cur.is_empty() {
-                            break;
+        let clip_ring = |i: usize, ring: &[(Vertex, Support)]| {
+            let clipper = Clipper { sites: &sites, i };
+            let mut cur = ring.to_vec();
+            for &k in &neighbours[i] {
+                cur = clipper.clip(&cur, k);
+                if cur.is_empty() {
+                    break;
+                }
+            }
+            cur
+        };
+        // Cells the domain boundary touches: trace every domain edge through the
+        // diagram, from the cell holding its start to the neighbours it also meets.
+        let mut on_boundary = vec![false; n];
+        let mut stack = Vec::new();
+        let mut start = self.vertices().first().copied();
+        for (_, _, q0, q1) in domain.edges() {
+            let Some(s0) = start else { break };
+            let c = self.nearest_site(&q0, s0);
+            start = Some(c);
+            let edge = [
+                (Vertex::Domain(q0), Support::DomainEdge(q0, q1)),
+                (Vertex::Domain(q1), Support::DomainEdge(q1, q0)),
+            ];
+            let mut seen = vec![c];
+            stack.push(c);
+            while let Some(i) = stack.pop() {
+                on_boundary[i] = true;
+                for &j in &neighbours[i] {
+                    if !seen.contains(&j) {
+                        seen.push(j);
+                        if !clip_ring(j, &edge).is_empty() {
+                            stack.push(j);
                         }
                     }
-                    if !cur.is_empty() {
-                        pieces.push(cur);
+                }
+            }
+        }
+        // Cells the boundary touches are clipped. Every other cell lies wholly inside or
+        // wholly outside the domain, as does each connected group of them: one exact
+        // containment test of a cell vertex per group decides.
+        let mut cells: Vec<Option<RestrictedCell>> = vec![None; n];
+        for i in (0..n).filter(|&i| on_boundary[i]) {
+            let pieces: Vec<_> = rings
+                .iter()
+                .map(|r| clip_ring(i, r))
+                .filter(|p| !p.is_empty())
+                .collect();
+            cells[i] = summarize(&Clipper { sites: &sites, i }, i, &pieces);
+        }
+        let clipped_cells = cells.iter().flatten().count();
+        let ring_refs: Vec<&[Point2]> = domain.rings().collect();
+        let mut decided = on_boundary.clone();
+        for i in 0..n {
+            if decided[i] || !self.is_vertex(i) {
+                continue;
+            }
+            let inside = match self.power_cell(i) {
+                Some(c) if c.is_bounded() => {
+                    let k = c.neighbours.len();
+                    let (j, l) = (c.neighbours[k - 1], c.neighbours[0]);
+                    power_center_in_rings(&ring_refs, &sites[i], &sites[j], &sites[l])
+                }
+                _ => false,
+            };
+            decided[i] = true;
+            stack.clear();
+            stack.push(i);
+            while let Some(g) = stack.pop() {
+                if inside {
+                    cells[g] = self.unclipped_cell(g, &sites);
+                }
+                for &h in &neighbours[g] {
+                    if !decided[h] {
+                        decided[h] = true;
+                        stack.push(h);
                     }
                 }
-                summarize(&clipper, i, &pieces)
-            })
-            .collect();
-        let clipped_cells = cells
-            .iter()
-            .flatten()
-            .filter(|c| c.boundary_length > 0.0)
-            .count();
+            }
+        }
         RestrictedDiagram {
             cells,
             clipped_cells,
         }
+    }
+
+    /// The site whose power cell holds `q`: a descent over the triangulation from
+    /// `start`, moving to any neighbour nearer in power distance. A linear function
+    /// over the lifted lower hull has no other local minimum, so this finds it.
+    fn nearest_site(&self, q: &Point2, start: usize) -> usize {
+        let mut cur = start;
+        'descent: loop {
+            let me = self.site_point(cur);
+            for j in self.vertex_neighbours(cur) {
+                if power_compare(q, &self.site_point(j), &me) == Sign::Negative {
+                    cur = j;
+                    continue 'descent;
+                }
+            }
+            return cur;
+        }
+    }
+
+    /// A cell wholly inside the domain: its power cell, unclipped.
+    fn unclipped_cell(&self, i: usize, sites: &[WeightedPoint]) -> Option<RestrictedCell> {
+        let cell = self.power_cell(i)?;
+        let ring: Vec<(Vertex, Support)> = if cell.is_bounded() {
+            let k = cell.neighbours.len();
+            (0..k)
+                .map(|m| {
+                    // Vertex m is the power centre shared by the edges towards
+                    // neighbours m - 1 and m.
+                    let (prev, next) = (cell.neighbours[(m + k - 1) % k], cell.neighbours[m]);
+                    (Vertex::Center { j: prev, k: next }, Support::Bisector(next))
+                })
+                .collect()
+        } else {
+            // An unbounded cell cannot lie inside a bounded domain.
+            return None;
+        };
+        summarize(&Clipper { sites, i }, i, &[ring])
     }
 }
 

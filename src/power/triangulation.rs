@@ -443,6 +443,11 @@ impl RegularTriangulation {
         (0..self.vertex_of.len()).map(|i| *self.site(i)).collect()
     }
 
+    /// Whether site `i` is a vertex (not hidden, not a duplicate).
+    pub fn is_vertex(&self, i: usize) -> bool {
+        self.status[i] == SiteStatus::Vertex
+    }
+
     /// What became of site `i`.
     pub fn status(&self, i: usize) -> SiteStatus {
         self.status[i]

@@ -293,3 +293,74 @@ pub(crate) fn power_compare_at_crossing(
     let num = fac0.mul(&denom).add(&fab0.mul(&fac1.sub(&fac0)));
     sign(&num).times(sign(&denom))
 }
+
+/// The power centre of `a, b, c` as `a + (ux, uy) / d` in scaled integers, plus the
+/// shift used, for exact tests of where it lies.
+struct ExactCenter {
+    ax: BigInt,
+    ay: BigInt,
+    ux: BigInt,
+    uy: BigInt,
+    d: BigInt,
+}
+
+fn exact_center(a: &WeightedPoint, b: &WeightedPoint, c: &WeightedPoint, s: i32) -> ExactCenter {
+    let (ax, ay, aw) = (int(a.x, s), int(a.y, s), int(a.w, 2 * s));
+    let (bx, by) = (int(b.x, s).sub(&ax), int(b.y, s).sub(&ay));
+    let (cx, cy) = (int(c.x, s).sub(&ax), int(c.y, s).sub(&ay));
+    let rb = bx.mul(&bx).add(&by.mul(&by)).sub(&int(b.w, 2 * s).sub(&aw));
+    let rc = cx.mul(&cx).add(&cy.mul(&cy)).sub(&int(c.w, 2 * s).sub(&aw));
+    let two = BigInt::from_f64_scaled(2.0, 0);
+    let d = two.mul(&det2(&bx, &by, &cx, &cy));
+    ExactCenter {
+        ux: det2(&rb, &by, &rc, &cy),
+        uy: det2(&bx, &rb, &cx, &rc),
+        ax,
+        ay,
+        d,
+    }
+}
+
+/// Winding number of `ring` around the power centre of `a, b, c` (non-collinear), with
+/// exact tests; the centre must not lie on the ring.
+#[cold]
+#[inline(never)]
+pub(crate) fn winding_of_power_center(
+    ring: &[Point2],
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> i32 {
+    let mut coords: Vec<f64> = vec![a.x, a.y, b.x, b.y, c.x, c.y];
+    coords.extend(ring.iter().flat_map(|q| [q.x, q.y]));
+    let s = common_shift(&coords, &[a.w, b.w, c.w]);
+    let e = exact_center(a, b, c, s);
+    let ds = e.d.signum();
+    // sign(C.y - q.y) = sign((ay - qy) d + uy) * sign(d)
+    let above = |q: &Point2| {
+        let v = e.ay.sub(&int(q.y, s)).mul(&e.d).add(&e.uy);
+        v.signum() * ds
+    };
+    let orient = |q0: &Point2, q1: &Point2| {
+        let (x0, y0) = (int(q0.x, s), int(q0.y, s));
+        let (ex, ey) = (int(q1.x, s).sub(&x0), int(q1.y, s).sub(&y0));
+        let cx = e.ax.sub(&x0).mul(&e.d).add(&e.ux);
+        let cy = e.ay.sub(&y0).mul(&e.d).add(&e.uy);
+        det2(&ex, &ey, &cx, &cy).signum() * ds
+    };
+    let mut winding = 0;
+    for k in 0..ring.len() {
+        let (q0, q1) = (&ring[k], &ring[(k + 1) % ring.len()]);
+        // Upward edge with the centre strictly left: +1; downward with it right: -1.
+        let (s0, s1) = (above(q0), above(q1));
+        if s0 >= 0 && s1 < 0 {
+            // q0.y <= C.y < q1.y
+            if orient(q0, q1) > 0 {
+                winding += 1;
+            }
+        } else if s1 >= 0 && s0 < 0 && orient(q0, q1) < 0 {
+            winding -= 1;
+        }
+    }
+    winding
+}

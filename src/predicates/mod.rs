@@ -217,6 +217,23 @@ pub fn power_compare_at_crossing(
     exact::power_compare_at_crossing(q0, q1, a, b, c)
 }
 
+/// Whether the power centre of the non-collinear `a, b, c` (the point with equal power
+/// distance to all three) lies inside the polygon with the given rings (outer
+/// counterclockwise, holes clockwise), decided exactly without rounding the centre. The
+/// centre must not lie on a ring.
+pub fn power_center_in_rings(
+    rings: &[&[Point2]],
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> bool {
+    rings
+        .iter()
+        .map(|r| exact::winding_of_power_center(r, a, b, c))
+        .sum::<i32>()
+        != 0
+}
+
 /// The power test restricted to a line: for collinear `a, b, c` with `a` and `b` at
 /// different positions, `Positive` when the lift of `c` lies strictly below the line
 /// through the lifts of `a` and `b` (`c` conflicts with the edge `ab`), `Negative` above,

@@ -1,0 +1,957 @@
+//! The (weighted) straight skeleton of a polygon with holes, by wavefront propagation.
+//!
+//! Every input edge moves inward along its unit normal at its weight (speed); the
+//! wavefront vertices slide along the intersections of consecutive offset lines. Two
+//! kinds of events change its topology: an *edge event* (a wavefront edge shrinks to a
+//! point) and a *split event* (a reflex vertex hits a non-adjacent wavefront edge, which
+//! splits a wavefront ring in two, or joins a hole's ring with the outer one). The
+//! simulation is event by event, each event found by scanning every candidate again
+//! (quadratic per event): simple, and it handles many simultaneous events (regular
+//! polygons) by processing them one at a time at the same time, each leaving a
+//! zero-length wavefront edge that collapses next. Coincident nodes are merged at the
+//! end.
+//!
+//! Exactness: the reflex/convex status of input vertices comes from the exact
+//! `orient2d`; event times and positions are float constructions (`*_approx`), and event
+//! ordering compares those floats. Node merging and the "is the hit inside the edge" test
+//! use a tolerance relative to the polygon size, documented at [`MERGE_TOL`]. The MIC
+//! does not depend on this module: `mic.rs` is exact-certified on its own.
+
+use crate::predicates::domain::validate_point2;
+use crate::predicates::{orient2d, InputError, Point2, Sign};
+
+/// Relative tolerance (times the bounding-box size) for merging coincident nodes and for
+/// the end tests of split events. Simultaneous events computed in floats differ by a few
+/// ulps of the size; real features closer than this are not resolved.
+pub const MERGE_TOL: f64 = 1e-9;
+
+/// A skeleton node: an input vertex (time 0) or an event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkeletonNode {
+    /// Position (a float construction for events; the input vertex otherwise).
+    pub position_approx: Point2,
+    /// Offset time: for unit weights, the distance to the nearest supporting line.
+    pub time: f64,
+    /// The input vertex this node is (global index, outer ring first), if any.
+    pub input_vertex: Option<usize>,
+}
+
+/// An arc of the skeleton, traced by a wavefront vertex between two input edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SkeletonArc {
+    /// Earlier endpoint (node index).
+    pub from: usize,
+    /// Later endpoint (node index).
+    pub to: usize,
+    /// Input edge on the left of the moving vertex (its incoming edge).
+    pub left_edge: usize,
+    /// Input edge on the right (its outgoing edge).
+    pub right_edge: usize,
+}
+
+/// The face swept by one input edge: a cycle of node indices, counterclockwise, starting
+/// with the edge's source and target vertices.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SkeletonFace {
+    pub edge: usize,
+    pub nodes: Vec<usize>,
+}
+
+/// The straight skeleton: nodes, arcs and the face of every input edge.
+///
+/// Global numbering: the outer ring's vertices (counterclockwise) come first, then each
+/// hole's (clockwise), in input order; edge `i` starts at vertex `i`.
+#[derive(Clone, Debug)]
+pub struct StraightSkeleton {
+    pub nodes: Vec<SkeletonNode>,
+    pub arcs: Vec<SkeletonArc>,
+    pub faces: Vec<SkeletonFace>,
+    rings: Vec<Vec<Point2>>,
+    weights: Vec<f64>,
+}
+
+/// Why a skeleton could not be built or does not validate.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SkeletonError {
+    #[error("ring {ring}: {count} distinct vertices, at least 3 are needed")]
+    TooFewVertices { ring: usize, count: usize },
+    #[error("ring {ring}: consecutive vertices {index} and the next are equal")]
+    RepeatedVertex { ring: usize, index: usize },
+    #[error("ring {ring}: {source}")]
+    Input {
+        ring: usize,
+        #[source]
+        source: InputError,
+    },
+    #[error("ring {ring} has zero area")]
+    ZeroArea { ring: usize },
+    #[error("edge {edge}: weight {value} must be finite and positive")]
+    BadWeight { edge: usize, value: f64 },
+    #[error("{expected} weights are needed (one per edge), {got} were given")]
+    WeightCount { expected: usize, got: usize },
+    #[error("the wavefront stopped with {active} active vertices; this is a bug")]
+    NoProgress { active: usize },
+    #[error("invalid skeleton: {0}")]
+    Invalid(String),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    u: [f64; 2],
+    b: f64,
+    w: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Vert {
+    origin: [f64; 2],
+    t0: f64,
+    vel: [f64; 2],
+    left: usize,
+    right: usize,
+    prev: usize,
+    next: usize,
+    node: usize,
+    active: bool,
+    reflex: bool,
+}
+
+impl Vert {
+    fn at(&self, t: f64) -> [f64; 2] {
+        [
+            self.origin[0] + self.vel[0] * (t - self.t0),
+            self.origin[1] + self.vel[1] * (t - self.t0),
+        ]
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Event {
+    Edge { a: usize },
+    Split { v: usize, x: usize },
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Orientation of a ring: the exact turn at its lowest-leftmost vertex.
+fn orientation(ring: &[Point2]) -> Sign {
+    let n = ring.len();
+    let k = (0..n)
+        .min_by(|&i, &j| {
+            (ring[i].x, ring[i].y)
+                .partial_cmp(&(ring[j].x, ring[j].y))
+                .unwrap()
+        })
+        .unwrap_or(0);
+    orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
+}
+
+struct Wavefront {
+    edges: Vec<Edge>,
+    verts: Vec<Vert>,
+    nodes: Vec<SkeletonNode>,
+    arcs: Vec<SkeletonArc>,
+    scale: f64,
+    /// Closing speeds below this (relative to the largest weight) count as zero.
+    speed_tol: f64,
+}
+
+impl Wavefront {
+    /// Velocity of the vertex between offset lines `a` then `b`: the `v` with
+    /// `u_a . v = w_a`, `u_b . v = w_b`, written on the orthogonal pair `u_a + u_b`,
+    /// `u_a - u_b` so that nearly collinear edges (the common case) stay well
+    /// conditioned: `|u_a +- u_b|^2 = 2 (1 +- u_a . u_b)` without cancellation.
+    fn velocity(&self, a: usize, b: usize) -> [f64; 2] {
+        let (ea, eb) = (self.edges[a], self.edges[b]);
+        let s = [ea.u[0] + eb.u[0], ea.u[1] + eb.u[1]];
+        let d = [ea.u[0] - eb.u[0], ea.u[1] - eb.u[1]];
+        let (s2, d2) = (dot(s, s), dot(d, d));
+        // Opposite parallel edges: no area left between them, their ring collapses now;
+        // parallel edges at different speeds have no common point: both stay put.
+        let alpha = if s2 > 0.0 { (ea.w + eb.w) / s2 } else { 0.0 };
+        let beta = if d2 > 0.0 { (ea.w - eb.w) / d2 } else { 0.0 };
+        [alpha * s[0] + beta * d[0], alpha * s[1] + beta * d[1]]
+    }
+
+    fn new_vertex(
+        &mut self,
+        at: [f64; 2],
+        t: f64,
+        left: usize,
+        right: usize,
+        node: usize,
+    ) -> usize {
+        let vel = self.velocity(left, right);
+        // Reflex, or straight enough to run into an opposite edge: a split candidate.
+        let reflex = cross(self.edges[left].u, self.edges[right].u) < 1e-12;
+        self.verts.push(Vert {
+            origin: at,
+            t0: t,
+            vel,
+            left,
+            right,
+            prev: usize::MAX,
+            next: usize::MAX,
+            node,
+            active: true,
+            reflex,
+        });
+        self.verts.len() - 1
+    }
+
+    fn add_node(&mut self, p: [f64; 2], t: f64) -> usize {
+        self.nodes.push(SkeletonNode {
+            position_approx: Point2::new(p[0], p[1]),
+            time: t,
+            input_vertex: None,
+        });
+        self.nodes.len() - 1
+    }
+
+    fn arc(&mut self, v: usize, to: usize) {
+        let vert = self.verts[v];
+        if vert.node != to {
+            self.arcs.push(SkeletonArc {
+                from: vert.node,
+                to,
+                left_edge: vert.left,
+                right_edge: vert.right,
+            });
+        }
+    }
+
+    /// The earliest event at or after `now`; edge events win ties.
+    fn next_event(&self, now: f64) -> Option<(f64, Event)> {
+        let tol = MERGE_TOL * self.scale;
+        let mut best: Option<(f64, Event)> = None;
+        let consider = |t: f64, e: Event, best: &mut Option<(f64, Event)>| {
+            if t.is_finite() && best.map_or(true, |(bt, _)| t < bt) {
+                *best = Some((t, e));
+            }
+        };
+        for (a, va) in self.verts.iter().enumerate() {
+            if !va.active {
+                continue;
+            }
+            let vb = &self.verts[va.next];
+            let u = self.edges[va.right].u;
+            let d = [u[1], -u[0]];
+            let (pa, pb) = (va.at(now), vb.at(now));
+            let len = dot([pb[0] - pa[0], pb[1] - pa[1]], d);
+            let closing = dot([va.vel[0] - vb.vel[0], va.vel[1] - vb.vel[1]], d);
+            // A zero or negative length (left by a simultaneous event) collapses now
+            // if the edge shrinks; a growing one is a real new edge.
+            if closing > self.speed_tol {
+                consider(now + len.max(0.0) / closing, Event::Edge { a }, &mut best);
+            } else if len <= tol && closing >= -self.speed_tol {
+                // Zero length and not growing: its two vertices move together (three
+                // offset lines concurrent at all times). It ends now.
+                consider(now, Event::Edge { a }, &mut best);
+            }
+        }
+        let edge_best = best.map(|(t, _)| t);
+        for (v, vv) in self.verts.iter().enumerate() {
+            if !(vv.active && vv.reflex) {
+                continue;
+            }
+            let pv = vv.at(now);
+            for (x, vx) in self.verts.iter().enumerate() {
+                if !vx.active || x == v || vx.next == v {
+                    continue;
+                }
+                let e = self.edges[vx.right];
+                let s = dot(e.u, pv) - e.b - e.w * now;
+                let rate = dot(e.u, vv.vel) - e.w;
+                if rate >= 0.0 || s < -tol {
+                    continue;
+                }
+                let t = now + s.max(0.0) / -rate;
+                if edge_best.is_some_and(|bt| t >= bt) || best.is_some_and(|(bt, _)| t >= bt) {
+                    continue;
+                }
+                // The hit must lie on the wavefront edge x -> x.next at time t.
+                let p = vv.at(t);
+                let (px, py) = (vx.at(t), self.verts[vx.next].at(t));
+                let d = [e.u[1], -e.u[0]];
+                let from_x = dot([p[0] - px[0], p[1] - px[1]], d);
+                let to_y = dot([py[0] - p[0], py[1] - p[1]], d);
+                if from_x >= -tol && to_y >= -tol {
+                    consider(t, Event::Split { v, x }, &mut best);
+                }
+            }
+        }
+        best
+    }
+
+    fn ring(&self, start: usize) -> Vec<usize> {
+        let mut out = vec![start];
+        let mut v = self.verts[start].next;
+        while v != start && out.len() <= self.verts.len() {
+            out.push(v);
+            v = self.verts[v].next;
+        }
+        out
+    }
+
+    /// A ring with no area left at time `t` (two vertices, or all on one line) ends
+    /// now: its vertices join clusters of coincident positions, and consecutive
+    /// clusters along the line are joined by arcs between the two edges over them.
+    fn collapse_if_flat(&mut self, v: usize, t: f64) {
+        if !self.verts[v].active {
+            return;
+        }
+        let ring = self.ring(v);
+        let pos: Vec<[f64; 2]> = ring.iter().map(|&k| self.verts[k].at(t)).collect();
+        let m = ring.len();
+        let area: f64 = (0..m)
+            .map(|i| {
+                let (p, q) = (pos[i], pos[(i + 1) % m]);
+                (p[0] - pos[0][0]) * (q[1] - pos[0][1]) - (q[0] - pos[0][0]) * (p[1] - pos[0][1])
+            })
+            .sum::<f64>()
+            * 0.5;
+        let tol = MERGE_TOL * self.scale;
+        // Flat: the mean width (area over perimeter) is below the tolerance. A ring that
+        // runs around a loop twice (outer and hole fronts meeting) is flat too.
+        let perimeter: f64 = (0..m)
+            .map(|i| {
+                let (p, q) = (pos[i], pos[(i + 1) % m]);
+                (q[0] - p[0]).hypot(q[1] - p[1])
+            })
+            .sum();
+        if m > 2 && area.abs() > tol * perimeter {
+            return;
+        }
+        // Clusters of coincident vertices, each with one node (an existing node of a
+        // member when it is already there at time t).
+        let mut clusters: Vec<([f64; 2], usize)> = Vec::new();
+        let mut of = vec![0usize; m];
+        for i in 0..m {
+            let here = pos[i];
+            let near = |c: &[f64; 2]| (c[0] - here[0]).hypot(c[1] - here[1]) <= tol;
+            let c = match clusters.iter().position(|(c, _)| near(c)) {
+                Some(c) => c,
+                None => {
+                    let own = self.verts[ring[i]].node;
+                    let at = self.nodes[own];
+                    let node = if near(&[at.position_approx.x, at.position_approx.y])
+                        && (at.time - t).abs() <= tol
+                    {
+                        own
+                    } else {
+                        self.add_node(here, t)
+                    };
+                    clusters.push((here, node));
+                    clusters.len() - 1
+                }
+            };
+            of[i] = c;
+        }
+        for i in 0..m {
+            self.arc(ring[i], clusters[of[i]].1);
+        }
+        // Each ring edge runs over a chain of clusters; the zero-area ring covers every
+        // piece twice (once each way), so each piece is one arc between two edges.
+        let mut pieces: Vec<(usize, usize, usize, Option<usize>)> = Vec::new();
+        for i in 0..m {
+            let (a, b) = (of[i], of[(i + 1) % m]);
+            if a == b {
+                continue;
+            }
+            let (pa, pb) = (clusters[a].0, clusters[b].0);
+            let d = [pb[0] - pa[0], pb[1] - pa[1]];
+            let len2 = dot(d, d);
+            let mut chain: Vec<(f64, usize)> = (0..clusters.len())
+                .filter_map(|c| {
+                    let q = clusters[c].0;
+                    let w = [q[0] - pa[0], q[1] - pa[1]];
+                    let s = dot(w, d) / len2;
+                    let off = cross(d, w).abs() / len2.sqrt();
+                    (c == a || c == b || (off <= tol && s > 0.0 && s < 1.0)).then_some((s, c))
+                })
+                .collect();
+            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let e = self.verts[ring[i]].right;
+            for w in chain.windows(2) {
+                let (x, y) = (w[0].1, w[1].1);
+                match pieces
+                    .iter_mut()
+                    .find(|p| (p.0 == x && p.1 == y) || (p.0 == y && p.1 == x))
+                {
+                    Some(p) => {
+                        if p.3.is_none() && p.2 != e {
+                            p.3 = Some(e);
+                        }
+                    }
+                    None => pieces.push((x, y, e, None)),
+                }
+            }
+        }
+        for (x, y, e1, e2) in pieces {
+            self.arcs.push(SkeletonArc {
+                from: clusters[x].1,
+                to: clusters[y].1,
+                left_edge: e1,
+                right_edge: e2.unwrap_or(e1),
+            });
+        }
+        for k in ring {
+            self.verts[k].active = false;
+        }
+    }
+
+    fn edge_event(&mut self, a: usize, t: f64) {
+        let b = self.verts[a].next;
+        let (pa, pb) = (self.verts[a].at(t), self.verts[b].at(t));
+        let p = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+        let n = self.add_node(p, t);
+        self.arc(a, n);
+        self.arc(b, n);
+        let (prev, next) = (self.verts[a].prev, self.verts[b].next);
+        self.verts[a].active = false;
+        self.verts[b].active = false;
+        if prev == next {
+            // A triangle: the third vertex arrives at the same point.
+            self.arc(prev, n);
+            self.verts[prev].active = false;
+            return;
+        }
+        // The new vertex's node is the event's.
+        let (left, right) = (self.verts[a].left, self.verts[b].right);
+        let c = self.new_vertex(p, t, left, right, n);
+        self.link(prev, c);
+        self.link(c, next);
+        self.collapse_if_flat(c, t);
+    }
+
+    fn split_event(&mut self, v: usize, x: usize, t: f64) {
+        let p = self.verts[v].at(t);
+        let n = self.add_node(p, t);
+        self.arc(v, n);
+        let vv = self.verts[v];
+        let y = self.verts[x].next;
+        let e = self.verts[x].right;
+        self.verts[v].active = false;
+        let v1 = self.new_vertex(p, t, vv.left, e, n);
+        let v2 = self.new_vertex(p, t, e, vv.right, n);
+        self.link(vv.prev, v1);
+        self.link(v1, y);
+        self.link(x, v2);
+        self.link(v2, vv.next);
+        self.collapse_if_flat(v1, t);
+        self.collapse_if_flat(v2, t);
+    }
+
+    fn link(&mut self, a: usize, b: usize) {
+        self.verts[a].next = b;
+        self.verts[b].prev = a;
+    }
+}
+
+impl StraightSkeleton {
+    /// The unweighted straight skeleton (every edge at speed 1).
+    ///
+    /// # Errors
+    /// Bad coordinates, repeated consecutive vertices, fewer than 3 vertices or zero
+    /// area in a ring; [`SkeletonError::NoProgress`] is a bug.
+    pub fn new(outer: &[Point2], holes: &[Vec<Point2>]) -> Result<Self, SkeletonError> {
+        let n = outer.len() + holes.iter().map(|h| h.len()).sum::<usize>();
+        Self::with_weights(outer, holes, &vec![1.0; n])
+    }
+
+    /// The weighted straight skeleton: edge `i` (global numbering) moves at `weights[i]`.
+    ///
+    /// # Errors
+    /// As [`StraightSkeleton::new`], plus a wrong number of weights or a weight that is
+    /// not finite and positive.
+    pub fn with_weights(
+        outer: &[Point2],
+        holes: &[Vec<Point2>],
+        weights: &[f64],
+    ) -> Result<Self, SkeletonError> {
+        let mut rings: Vec<Vec<Point2>> = Vec::with_capacity(1 + holes.len());
+        for (r, ring) in std::iter::once(outer)
+            .chain(holes.iter().map(|h| h.as_slice()))
+            .enumerate()
+        {
+            if ring.len() < 3 {
+                return Err(SkeletonError::TooFewVertices {
+                    ring: r,
+                    count: ring.len(),
+                });
+            }
+            for (i, p) in ring.iter().enumerate() {
+                validate_point2(i, p).map_err(|source| SkeletonError::Input { ring: r, source })?;
+                if *p == ring[(i + 1) % ring.len()] {
+                    return Err(SkeletonError::RepeatedVertex { ring: r, index: i });
+                }
+            }
+            let mut ring = ring.to_vec();
+            let want = if r == 0 {
+                Sign::Positive
+            } else {
+                Sign::Negative
+            };
+            match orientation(&ring) {
+                Sign::Zero => return Err(SkeletonError::ZeroArea { ring: r }),
+                s if s != want => ring.reverse(),
+                _ => {}
+            }
+            rings.push(ring);
+        }
+        let total: usize = rings.iter().map(|r| r.len()).sum();
+        if weights.len() != total {
+            return Err(SkeletonError::WeightCount {
+                expected: total,
+                got: weights.len(),
+            });
+        }
+        if let Some((edge, &value)) = weights
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(w.is_finite() && **w > 0.0))
+        {
+            return Err(SkeletonError::BadWeight { edge, value });
+        }
+        let mut sk = StraightSkeleton {
+            nodes: Vec::new(),
+            arcs: Vec::new(),
+            faces: Vec::new(),
+            rings,
+            weights: weights.to_vec(),
+        };
+        sk.build()?;
+        Ok(sk)
+    }
+
+    fn global_points(&self) -> Vec<Point2> {
+        self.rings.iter().flatten().copied().collect()
+    }
+
+    /// `(start, len)` of each ring in the global numbering.
+    fn ring_spans(&self) -> Vec<(usize, usize)> {
+        let mut s = 0;
+        self.rings
+            .iter()
+            .map(|r| {
+                let span = (s, r.len());
+                s += r.len();
+                span
+            })
+            .collect()
+    }
+
+    fn next_in_ring(&self, i: usize) -> usize {
+        for (s, n) in self.ring_spans() {
+            if i >= s && i < s + n {
+                return s + (i - s + 1) % n;
+            }
+        }
+        unreachable!("vertex index out of range; this is a bug")
+    }
+
+    fn prev_in_ring(&self, i: usize) -> usize {
+        for (s, n) in self.ring_spans() {
+            if i >= s && i < s + n {
+                return s + (i - s + n - 1) % n;
+            }
+        }
+        unreachable!("vertex index out of range; this is a bug")
+    }
+
+    fn build(&mut self) -> Result<(), SkeletonError> {
+        let pts = self.global_points();
+        let n = pts.len();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &pts {
+            lo = [lo[0].min(p.x), lo[1].min(p.y)];
+            hi = [hi[0].max(p.x), hi[1].max(p.y)];
+        }
+        let scale = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let mut edges = Vec::with_capacity(n);
+        for i in 0..n {
+            let (p, q) = (pts[i], pts[self.next_in_ring(i)]);
+            let (dx, dy) = (q.x - p.x, q.y - p.y);
+            let l = dx.hypot(dy);
+            let u = [-dy / l, dx / l];
+            edges.push(Edge {
+                u,
+                b: u[0] * p.x + u[1] * p.y,
+                w: self.weights[i],
+            });
+        }
+        let mut wf = Wavefront {
+            edges,
+            verts: Vec::with_capacity(4 * n),
+            nodes: pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| SkeletonNode {
+                    position_approx: *p,
+                    time: 0.0,
+                    input_vertex: Some(i),
+                })
+                .collect(),
+            arcs: Vec::new(),
+            scale,
+            speed_tol: 1e-12 * self.weights.iter().copied().fold(0.0, f64::max),
+        };
+        for (i, p) in pts.iter().enumerate() {
+            let prev = self.prev_in_ring(i);
+            let v = wf.new_vertex([p.x, p.y], 0.0, prev, i, i);
+            // Input vertices: the exact orientation decides (reflex or straight).
+            wf.verts[v].reflex =
+                orient2d(&pts[prev], p, &pts[self.next_in_ring(i)]) != Sign::Positive;
+        }
+        for i in 0..n {
+            let nx = self.next_in_ring(i);
+            wf.link(i, nx);
+        }
+        let mut now = 0.0;
+        let cap = 50 * n + 100;
+        for _ in 0..cap {
+            if !wf.verts.iter().any(|v| v.active) {
+                break;
+            }
+            let Some((t, ev)) = wf.next_event(now) else {
+                let active = wf.verts.iter().filter(|v| v.active).count();
+                return Err(SkeletonError::NoProgress { active });
+            };
+            let t = t.max(now);
+            match ev {
+                Event::Edge { a } => wf.edge_event(a, t),
+                Event::Split { v, x } => wf.split_event(v, x, t),
+            }
+            now = t;
+        }
+        let active = wf.verts.iter().filter(|v| v.active).count();
+        if active > 0 {
+            return Err(SkeletonError::NoProgress { active });
+        }
+        self.nodes = wf.nodes;
+        self.arcs = wf.arcs;
+        self.merge_coincident(scale);
+        self.faces = self.trace_faces();
+        Ok(())
+    }
+
+    /// Merges nodes joined by an arc of (relative) length and duration below
+    /// [`MERGE_TOL`], then drops loops and duplicate arcs.
+    fn merge_coincident(&mut self, scale: f64) {
+        let tol = MERGE_TOL * scale.max(f64::MIN_POSITIVE);
+        let mut parent: Vec<usize> = (0..self.nodes.len()).collect();
+        fn find(p: &mut [usize], mut i: usize) -> usize {
+            while p[i] != i {
+                p[i] = p[p[i]];
+                i = p[i];
+            }
+            i
+        }
+        for a in &self.arcs {
+            let (na, nb) = (self.nodes[a.from], self.nodes[a.to]);
+            let d = (na.position_approx.x - nb.position_approx.x)
+                .hypot(na.position_approx.y - nb.position_approx.y);
+            if na.input_vertex.is_none()
+                && nb.input_vertex.is_none()
+                && d <= tol
+                && (na.time - nb.time).abs() <= tol
+            {
+                let (ra, rb) = (find(&mut parent, a.from), find(&mut parent, a.to));
+                if ra != rb {
+                    parent[ra.max(rb)] = ra.min(rb);
+                }
+            }
+        }
+        let mut remap = vec![usize::MAX; self.nodes.len()];
+        let mut nodes = Vec::new();
+        for i in 0..self.nodes.len() {
+            let r = find(&mut parent, i);
+            if remap[r] == usize::MAX {
+                remap[r] = nodes.len();
+                nodes.push(self.nodes[r]);
+            }
+            remap[i] = remap[r];
+        }
+        let mut arcs: Vec<SkeletonArc> = Vec::new();
+        for a in &self.arcs {
+            let (from, to) = (remap[a.from], remap[a.to]);
+            if from == to {
+                continue;
+            }
+            let dup = arcs
+                .iter()
+                .any(|b| (b.from == from && b.to == to) || (b.from == to && b.to == from));
+            if !dup {
+                arcs.push(SkeletonArc { from, to, ..*a });
+            }
+        }
+        self.nodes = nodes;
+        self.arcs = arcs;
+    }
+
+    /// Face of edge `e`: from its target vertex, along arcs that border `e`, back to its
+    /// source vertex.
+    fn trace_faces(&self) -> Vec<SkeletonFace> {
+        let n = self.global_points().len();
+        let node_of_input: Vec<usize> = {
+            let mut m = vec![usize::MAX; n];
+            for (k, node) in self.nodes.iter().enumerate() {
+                if let Some(i) = node.input_vertex {
+                    m[i] = k;
+                }
+            }
+            m
+        };
+        (0..n)
+            .map(|e| {
+                let (src, dst) = (node_of_input[e], node_of_input[self.next_in_ring(e)]);
+                let mut nodes = vec![src, dst];
+                let mut used = vec![false; self.arcs.len()];
+                let mut cur = dst;
+                while cur != src && nodes.len() <= self.nodes.len() + 1 {
+                    let step = self.arcs.iter().enumerate().find(|(k, a)| {
+                        !used[*k]
+                            && (a.left_edge == e || a.right_edge == e)
+                            && (a.from == cur || a.to == cur)
+                    });
+                    let Some((k, a)) = step else { break };
+                    used[k] = true;
+                    cur = if a.from == cur { a.to } else { a.from };
+                    if cur != src {
+                        nodes.push(cur);
+                    }
+                }
+                SkeletonFace { edge: e, nodes }
+            })
+            .collect()
+    }
+
+    /// Nodes that are events (not input vertices).
+    pub fn interior_nodes(&self) -> impl Iterator<Item = &SkeletonNode> {
+        self.nodes.iter().filter(|n| n.input_vertex.is_none())
+    }
+
+    /// The node with the largest offset time. For a convex polygon with unit weights
+    /// its position is a Chebyshev centre and its time the MIC radius.
+    pub fn deepest_node(&self) -> Option<&SkeletonNode> {
+        self.interior_nodes()
+            .max_by(|a, b| a.time.total_cmp(&b.time))
+    }
+
+    /// Checks the planar structure: every input vertex has one arc; arcs go forward in
+    /// time; `nodes - arcs = 1 - holes` (Euler); no two arcs cross (exact `orient2d` on
+    /// the node positions); every face closes; face areas add up to the polygon's; every
+    /// arc endpoint lies on the offset lines of both its edges.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Invalid`] naming the first failed check.
+    pub fn validate(&self) -> Result<(), SkeletonError> {
+        let bad = |m: String| Err(SkeletonError::Invalid(m));
+        let pts = self.global_points();
+        let n = pts.len();
+        let holes = self.rings.len() - 1;
+        let scale = pts
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0, f64::max);
+        let tol = 1e-7 * scale;
+        let mut degree = vec![0usize; self.nodes.len()];
+        for (k, a) in self.arcs.iter().enumerate() {
+            degree[a.from] += 1;
+            degree[a.to] += 1;
+            let (f, t) = (self.nodes[a.from], self.nodes[a.to]);
+            if f.time > t.time + tol {
+                return bad(format!("arc {k} goes back in time"));
+            }
+            for node in [f, t] {
+                for e in [a.left_edge, a.right_edge] {
+                    let (p, q) = (pts[e], pts[self.next_in_ring(e)]);
+                    let (dx, dy) = (q.x - p.x, q.y - p.y);
+                    let d = (dx * (node.position_approx.y - p.y)
+                        - dy * (node.position_approx.x - p.x))
+                        / dx.hypot(dy);
+                    if (d - self.weights[e] * node.time).abs() > tol {
+                        return bad(format!(
+                            "arc {k}: a node is off the offset line of edge {e}"
+                        ));
+                    }
+                }
+            }
+        }
+        for (k, node) in self.nodes.iter().enumerate() {
+            if node.input_vertex.is_some() && degree[k] != 1 {
+                return bad(format!("input vertex {k} has {} arcs", degree[k]));
+            }
+            if node.input_vertex.is_none() && degree[k] < 2 {
+                return bad(format!("event node {k} has {} arcs", degree[k]));
+            }
+        }
+        if self.nodes.len() + holes != self.arcs.len() + 1 {
+            return bad(format!(
+                "Euler: {} nodes, {} arcs, {holes} holes",
+                self.nodes.len(),
+                self.arcs.len()
+            ));
+        }
+        for (i, a) in self.arcs.iter().enumerate() {
+            for b in &self.arcs[i + 1..] {
+                if [a.from, a.to].iter().any(|x| *x == b.from || *x == b.to) {
+                    continue;
+                }
+                let p = |k: usize| self.nodes[k].position_approx;
+                let o1 = orient2d(&p(a.from), &p(a.to), &p(b.from));
+                let o2 = orient2d(&p(a.from), &p(a.to), &p(b.to));
+                let o3 = orient2d(&p(b.from), &p(b.to), &p(a.from));
+                let o4 = orient2d(&p(b.from), &p(b.to), &p(a.to));
+                if o1 != Sign::Zero
+                    && o2 != Sign::Zero
+                    && o1 != o2
+                    && o3 != Sign::Zero
+                    && o4 != Sign::Zero
+                    && o3 != o4
+                {
+                    return bad(format!("arcs {:?} and {:?} cross", a, b));
+                }
+            }
+        }
+        let area = |ring: &[Point2]| {
+            let m = ring.len();
+            (0..m)
+                .map(|i| {
+                    let (p, q) = (ring[i], ring[(i + 1) % m]);
+                    (p.x - ring[0].x) * (q.y - ring[0].y) - (q.x - ring[0].x) * (p.y - ring[0].y)
+                })
+                .sum::<f64>()
+                / 2.0
+        };
+        let polygon_area: f64 = self.rings.iter().map(|r| area(r)).sum();
+        let mut faces_area = 0.0;
+        if self.faces.len() != n {
+            return bad(format!("{} faces for {n} edges", self.faces.len()));
+        }
+        for f in &self.faces {
+            let ring: Vec<Point2> = f
+                .nodes
+                .iter()
+                .map(|&k| self.nodes[k].position_approx)
+                .collect();
+            let last = *f.nodes.last().unwrap();
+            let src = f.nodes[0];
+            let closes = self.arcs.iter().any(|a| {
+                (a.left_edge == f.edge || a.right_edge == f.edge)
+                    && ((a.from == last && a.to == src) || (a.to == last && a.from == src))
+            });
+            if !closes || f.nodes.len() < 3 {
+                return bad(format!("face of edge {} does not close", f.edge));
+            }
+            let a = area(&ring);
+            if a < -tol * scale {
+                return bad(format!("face of edge {} has negative area {a}", f.edge));
+            }
+            faces_area += a;
+        }
+        if (faces_area - polygon_area).abs() > 1e-9 * polygon_area.abs().max(scale * scale * 1e-6) {
+            return bad(format!(
+                "faces cover {faces_area}, the polygon {polygon_area}"
+            ));
+        }
+        Ok(())
+    }
+
+    /// An SVG picture: the polygon, its skeleton arcs and the nodes.
+    pub fn to_svg(&self) -> String {
+        let pts = self.global_points();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &pts {
+            lo = [lo[0].min(p.x), lo[1].min(p.y)];
+            hi = [hi[0].max(p.x), hi[1].max(p.y)];
+        }
+        let size = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
+        let s = 800.0 / size;
+        let tx = |p: &Point2| (20.0 + (p.x - lo[0]) * s, 20.0 + (hi[1] - p.y) * s);
+        let mut out = format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{:.0}\">\n",
+            40.0 + (hi[0] - lo[0]) * s,
+            40.0 + (hi[1] - lo[1]) * s
+        );
+        for ring in &self.rings {
+            let d: Vec<String> = ring
+                .iter()
+                .map(|p| {
+                    let (x, y) = tx(p);
+                    format!("{x:.2},{y:.2}")
+                })
+                .collect();
+            out += &format!(
+                "<polygon points=\"{}\" fill=\"none\" stroke=\"black\" stroke-width=\"1.5\"/>\n",
+                d.join(" ")
+            );
+        }
+        for a in &self.arcs {
+            let (x1, y1) = tx(&self.nodes[a.from].position_approx);
+            let (x2, y2) = tx(&self.nodes[a.to].position_approx);
+            out += &format!(
+                "<line x1=\"{x1:.2}\" y1=\"{y1:.2}\" x2=\"{x2:.2}\" y2=\"{y2:.2}\" stroke=\"#c0392b\" stroke-width=\"1\"/>\n"
+            );
+        }
+        for node in self.interior_nodes() {
+            let (x, y) = tx(&node.position_approx);
+            out += &format!("<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"2\" fill=\"#2c3e50\"/>\n");
+        }
+        out + "</svg>\n"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(w: f64, h: f64) -> Vec<Point2> {
+        vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(w, 0.0),
+            Point2::new(w, h),
+            Point2::new(0.0, h),
+        ]
+    }
+
+    #[test]
+    fn rectangle_has_two_nodes_and_a_ridge() {
+        let sk = StraightSkeleton::new(&rect(4.0, 2.0), &[]).unwrap();
+        sk.validate().unwrap();
+        let inner: Vec<_> = sk.interior_nodes().collect();
+        assert_eq!(inner.len(), 2);
+        for node in inner {
+            assert!((node.time - 1.0).abs() < 1e-12);
+            assert!((node.position_approx.y - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn square_has_one_centre_node() {
+        let sk = StraightSkeleton::new(&rect(2.0, 2.0), &[]).unwrap();
+        sk.validate().unwrap();
+        assert_eq!(sk.interior_nodes().count(), 1);
+        assert_eq!(sk.arcs.len(), 4);
+    }
+
+    #[test]
+    fn triangle_single_node_at_incentre() {
+        let t = [
+            Point2::new(0.0, 0.0),
+            Point2::new(3.0, 0.0),
+            Point2::new(0.0, 4.0),
+        ];
+        let sk = StraightSkeleton::new(&t, &[]).unwrap();
+        sk.validate().unwrap();
+        let d = sk.deepest_node().unwrap();
+        assert!((d.time - 1.0).abs() < 1e-12);
+        assert!((d.position_approx.x - 1.0).abs() < 1e-12);
+    }
+}
