@@ -6,6 +6,7 @@
 //! - [`predicates`]: exact signs (orientation, in-circle, power tests), symbolic
 //!   perturbation, the input domain.
 //! - [`polygon`]: polygon domains with holes: exact validation, containment, shape formats.
+//! - [`skeleton`]: weighted straight skeletons and maximum inscribed circles of cells.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -24,3 +25,4 @@ pub mod io;
 pub mod polygon;
 pub mod power;
 pub mod predicates;
+pub mod skeleton;

@@ -36,6 +36,28 @@ enum Command {
     },
     /// List the embedded shapes (usable by name wherever a polygon is expected).
     Shapes,
+    /// Maximum inscribed circle of a polygon: prints `cx cy r`.
+    Mic {
+        /// An embedded shape name.
+        name: Option<String>,
+        /// A polygon file (shape JSON, GeoJSON, WKT or SVG).
+        #[arg(long)]
+        polygon: Option<PathBuf>,
+        /// Print a JSON object instead (with the optimality gap and certification shrink).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Straight skeleton of a polygon: prints node and arc counts and the deepest node.
+    Skeleton {
+        /// An embedded shape name.
+        name: Option<String>,
+        /// A polygon file (shape JSON, GeoJSON, WKT or SVG).
+        #[arg(long)]
+        polygon: Option<PathBuf>,
+        /// Draw the skeleton over the polygon into this SVG file.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
     /// Power cells of weighted sites restricted to a shape: one CSV row per input site,
     /// `site,area,cx,cy,pieces,neighbours` (neighbours `;`-separated; empty cells have
     /// area 0).
@@ -80,6 +102,10 @@ enum CliError {
     Domain(#[from] powerpack::polygon::DomainError),
     #[error("give a shape name or --polygon FILE (not both)")]
     ShapeChoice,
+    #[error("{0}")]
+    Mic(#[from] powerpack::skeleton::MicError),
+    #[error("{0}")]
+    Skeleton(#[from] powerpack::skeleton::SkeletonError),
 }
 
 fn read_input(path: &Path) -> Result<String, CliError> {
@@ -215,6 +241,51 @@ fn cells(
     write_output(csv, &out)
 }
 
+fn mic(name: Option<&str>, polygon: Option<&Path>, json: bool) -> Result<(), CliError> {
+    let domain = load_domain(name, polygon)?;
+    let c = powerpack::skeleton::polygon_mic(domain.outer(), domain.holes())?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "cx": c.center_approx.x,
+                "cy": c.center_approx.y,
+                "r": c.radius,
+                "gap": c.gap,
+                "shrink": c.shrink,
+            })
+        );
+    } else {
+        println!(
+            "{:?} {:?} {:?}",
+            c.center_approx.x, c.center_approx.y, c.radius
+        );
+    }
+    Ok(())
+}
+
+fn skeleton(
+    name: Option<&str>,
+    polygon: Option<&Path>,
+    svg: Option<&Path>,
+) -> Result<(), CliError> {
+    let domain = load_domain(name, polygon)?;
+    let s = powerpack::skeleton::StraightSkeleton::new(domain.outer(), domain.holes())?;
+    s.validate()?;
+    println!("nodes {}", s.nodes.len());
+    println!("arcs {}", s.arcs.len());
+    if let Some(d) = s.deepest_node() {
+        println!(
+            "deepest {:?} {:?} time {:?}",
+            d.position_approx.x, d.position_approx.y, d.time
+        );
+    }
+    match svg {
+        Some(path) => write_output(Some(path), &s.to_svg()),
+        None => Ok(()),
+    }
+}
+
 fn shapes() {
     println!(
         "{:<8} {:>8} {:>6} {:>14}",
@@ -240,6 +311,14 @@ fn main() -> ExitCode {
             sites,
             csv,
         } => cells(name.as_deref(), polygon.as_deref(), sites, csv.as_deref()),
+        Command::Mic {
+            name,
+            polygon,
+            json,
+        } => mic(name.as_deref(), polygon.as_deref(), *json),
+        Command::Skeleton { name, polygon, svg } => {
+            skeleton(name.as_deref(), polygon.as_deref(), svg.as_deref())
+        }
         Command::Shapes => {
             shapes();
             Ok(())

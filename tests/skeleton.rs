@@ -1,0 +1,961 @@
+//! Public-API tests of `powerpack::skeleton`: maximum inscribed circles against closed
+//! forms, an independent brute-force LP, a dense-grid search and proptest invariants;
+//! the straight skeleton against its own `validate()`, the MIC and CGAL's output.
+
+use powerpack::predicates::{orient2d, Point2, Sign};
+use powerpack::skeleton::exact::{line_clearance_exact, segment_clearance_exact};
+use powerpack::skeleton::{
+    convex_mic, disc_inside_convex, disc_inside_polygon, polygon_mic, polygon_mic_with, Circle,
+    MicOptions,
+};
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use std::f64::consts::{PI, TAU};
+
+fn regular(n: usize, radius: f64, phase: f64, cx: f64, cy: f64) -> Vec<Point2> {
+    (0..n)
+        .map(|i| {
+            let a = phase + i as f64 * TAU / n as f64;
+            Point2::new(cx + radius * a.cos(), cy + radius * a.sin())
+        })
+        .collect()
+}
+
+/// Convex hull (counterclockwise, collinear points dropped) by monotone chain with the
+/// exact orientation predicate.
+fn hull(mut pts: Vec<Point2>) -> Vec<Point2> {
+    pts.sort_by(|a, b| (a.x, a.y).partial_cmp(&(b.x, b.y)).unwrap());
+    pts.dedup();
+    let mut lower: Vec<Point2> = Vec::new();
+    for p in &pts {
+        while lower.len() >= 2
+            && orient2d(&lower[lower.len() - 2], &lower[lower.len() - 1], p) != Sign::Positive
+        {
+            lower.pop();
+        }
+        lower.push(*p);
+    }
+    let mut upper: Vec<Point2> = Vec::new();
+    for p in pts.iter().rev() {
+        while upper.len() >= 2
+            && orient2d(&upper[upper.len() - 2], &upper[upper.len() - 1], p) != Sign::Positive
+        {
+            upper.pop();
+        }
+        upper.push(*p);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
+}
+
+/// The independent, slow, obviously correct LP: every triple of edge lines defines a
+/// candidate circle tangent to all three; keep the largest one that is feasible.
+fn brute_lp(ring: &[Point2]) -> f64 {
+    let n = ring.len();
+    let lines: Vec<(f64, f64, f64)> = (0..n)
+        .map(|i| {
+            let (p, q) = (ring[i], ring[(i + 1) % n]);
+            let (dx, dy) = (q.x - p.x, q.y - p.y);
+            let l = dx.hypot(dy);
+            let (ux, uy) = (-dy / l, dx / l);
+            (ux, uy, ux * p.x + uy * p.y)
+        })
+        .collect();
+    // Relative to the centroid, so the feasibility tolerance can be tight.
+    let (ox, oy) = (
+        ring.iter().map(|p| p.x).sum::<f64>() / n as f64,
+        ring.iter().map(|p| p.y).sum::<f64>() / n as f64,
+    );
+    let lines: Vec<(f64, f64, f64)> = lines
+        .iter()
+        .map(|(ux, uy, b)| (*ux, *uy, b - ux * ox - uy * oy))
+        .collect();
+    let scale = ring
+        .iter()
+        .map(|p| (p.x - ox).abs().max((p.y - oy).abs()))
+        .fold(0.0, f64::max);
+    let mut best = f64::NEG_INFINITY;
+    for i in 0..n {
+        for j in i + 1..n {
+            for k in j + 1..n {
+                // u . x - r = b for the three lines, by Cramer's rule.
+                let m = [lines[i], lines[j], lines[k]];
+                let det3 = |c: [[f64; 3]; 3]| {
+                    c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+                        - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
+                        + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+                };
+                let a = m.map(|(ux, uy, _)| [ux, uy, -1.0]);
+                let d = det3(a);
+                if d.abs() < 1e-12 {
+                    continue;
+                }
+                let col = |c: usize| {
+                    let mut b = a;
+                    for (row, l) in b.iter_mut().zip(m.iter()) {
+                        row[c] = l.2;
+                    }
+                    det3(b) / d
+                };
+                let (x, y, r) = (col(0), col(1), col(2));
+                let ok = lines
+                    .iter()
+                    .all(|(ux, uy, b)| ux * x + uy * y - b >= r - 1e-13 * scale);
+                if ok && r > best {
+                    best = r;
+                }
+            }
+        }
+    }
+    best
+}
+
+fn signed_dist(outer: &[Point2], holes: &[Vec<Point2>], c: Point2) -> f64 {
+    let mut inside = false;
+    let mut d2 = f64::INFINITY;
+    for ring in std::iter::once(outer).chain(holes.iter().map(|h| h.as_slice())) {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            if (a.y > c.y) != (b.y > c.y) && c.x < (b.x - a.x) * (c.y - a.y) / (b.y - a.y) + a.x {
+                inside = !inside;
+            }
+            let (dx, dy) = (b.x - a.x, b.y - a.y);
+            let t = (((c.x - a.x) * dx + (c.y - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+            let (ex, ey) = (c.x - a.x - t * dx, c.y - a.y - t * dy);
+            d2 = d2.min(ex * ex + ey * ey);
+        }
+    }
+    if inside {
+        d2.sqrt()
+    } else {
+        -d2.sqrt()
+    }
+}
+
+/// Largest signed distance over a `k x k` grid of the bounding box, and the spacing.
+fn grid_max(outer: &[Point2], holes: &[Vec<Point2>], k: usize) -> (f64, f64) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in outer {
+        lo = [lo[0].min(p.x), lo[1].min(p.y)];
+        hi = [hi[0].max(p.x), hi[1].max(p.y)];
+    }
+    let h = ((hi[0] - lo[0]) / k as f64).max((hi[1] - lo[1]) / k as f64);
+    let mut best = f64::NEG_INFINITY;
+    for i in 0..=k {
+        for j in 0..=k {
+            let c = Point2::new(lo[0] + i as f64 * h, lo[1] + j as f64 * h);
+            best = best.max(signed_dist(outer, holes, c));
+        }
+    }
+    (best, h)
+}
+
+fn assert_convex_ok(ring: &[Point2], c: &Circle) {
+    assert!(
+        disc_inside_convex(ring, &c.center_approx, c.radius),
+        "not inside: {c:?}"
+    );
+    // Again by the integer evaluation alone, with no float filter.
+    let n = ring.len();
+    for i in 0..n {
+        let (p, q) = (&ring[i], &ring[(i + 1) % n]);
+        if p != q {
+            assert_ne!(
+                line_clearance_exact(p, q, &c.center_approx, c.radius),
+                Sign::Negative,
+                "edge {i}: {c:?}"
+            );
+        }
+    }
+    assert!(c.radius > 0.0 && c.gap >= 0.0 && c.shrink >= 0.0);
+    // The certified lower bounds lose a few ulps of the ring's extent.
+    let extent = ring
+        .iter()
+        .map(|p| (p.x - c.center_approx.x).hypot(p.y - c.center_approx.y))
+        .fold(0.0, f64::max);
+    assert!(c.shrink <= 64.0 * f64::EPSILON * extent, "{c:?}");
+}
+
+#[test]
+fn regular_ngons_radius_is_the_apothem() {
+    for n in 3..=64 {
+        for (radius, phase, cx, cy) in [
+            (1.0, 0.0, 0.0, 0.0),
+            (1000.0, 0.3, 1234.5, -987.25),
+            (1e-3, 1.1, 0.5, 0.5),
+        ] {
+            let ring = regular(n, radius, phase, cx, cy);
+            let c = convex_mic(&ring).unwrap();
+            let apothem = radius * (PI / n as f64).cos();
+            let rel = (c.radius - apothem).abs() / apothem;
+            assert!(
+                rel < 1e-12,
+                "n={n} R={radius}: {} vs {apothem} ({rel:e})",
+                c.radius
+            );
+            let off = (c.center_approx.x - cx).hypot(c.center_approx.y - cy);
+            // The centre is unique; its float error scales with the size.
+            assert!(off < 1e-9 * radius, "n={n}: centre off by {off:e}");
+            assert_convex_ok(&ring, &c);
+        }
+    }
+}
+
+#[test]
+fn triangles_match_the_incircle() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+    for _ in 0..500 {
+        let mut p: Vec<Point2> = (0..3)
+            .map(|_| Point2::new(rng.gen_range(-10.0..10.0), rng.gen_range(-10.0..10.0)))
+            .collect();
+        match orient2d(&p[0], &p[1], &p[2]) {
+            Sign::Zero => continue,
+            Sign::Negative => p.swap(1, 2),
+            Sign::Positive => {}
+        }
+        let (a, b, c) = (p[0], p[1], p[2]);
+        let la = (b.x - c.x).hypot(b.y - c.y);
+        let lb = (a.x - c.x).hypot(a.y - c.y);
+        let lc = (a.x - b.x).hypot(a.y - b.y);
+        let area = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+        let s = la + lb + lc;
+        let r = 2.0 * area / s;
+        let ix = (la * a.x + lb * b.x + lc * c.x) / s;
+        let iy = (la * a.y + lb * b.y + lc * c.y) / s;
+        let m = convex_mic(&p).unwrap();
+        // Skinny triangles are ill-conditioned: compare relative to the longest side.
+        let scale = la.max(lb).max(lc);
+        assert!((m.radius - r).abs() <= 1e-12 * scale, "{m:?} vs r = {r}");
+        assert!((m.center_approx.x - ix).hypot(m.center_approx.y - iy) <= 1e-9 * scale);
+        assert_convex_ok(&p, &m);
+    }
+}
+
+#[test]
+fn rectangles_half_short_side_centre_on_mid_segment() {
+    for (w, h, x0, y0) in [
+        (4.0, 1.0, 0.0, 0.0),
+        (1.0, 3.0, -5.0, 2.5),
+        (1e6, 1.0, 1e3, 7.0),
+        (2.0, 2.0, 0.1, 0.2),
+        (0.3, 0.7, 1e5, -1e5),
+    ] {
+        let ring = [
+            Point2::new(x0, y0),
+            Point2::new(x0 + w, y0),
+            Point2::new(x0 + w, y0 + h),
+            Point2::new(x0, y0 + h),
+        ];
+        let c = convex_mic(&ring).unwrap();
+        // The rounded vertices define the true sides; the centre itself is an f64, so
+        // the radius can be off by half an ulp of its coordinates.
+        let (w, h) = (ring[1].x - ring[0].x, ring[2].y - ring[1].y);
+        let short = f64::min(w, h);
+        let ulp = f64::EPSILON * x0.abs().max(y0.abs()).max(w).max(h);
+        assert!(
+            (c.radius - short / 2.0).abs() <= 1e-12 * short + ulp,
+            "{w}x{h}: {c:?}"
+        );
+        let (cx, cy) = (c.center_approx.x - x0, c.center_approx.y - y0);
+        let tol = 1e-9 * w.max(h);
+        if w >= h {
+            assert!((cy - h / 2.0).abs() <= tol && cx >= h / 2.0 - tol && cx <= w - h / 2.0 + tol);
+        } else {
+            assert!((cx - w / 2.0).abs() <= tol && cy >= w / 2.0 - tol && cy <= h - w / 2.0 + tol);
+        }
+        assert_convex_ok(&ring, &c);
+    }
+}
+
+/// Random convex rings, some with nearly collinear vertices and very short edges, the
+/// way clipped power cells come out.
+fn random_convex(rng: &mut impl Rng, kind: usize) -> Vec<Point2> {
+    let n = rng.gen_range(3..14);
+    let (cx, cy) = (rng.gen_range(-1e3..1e3), rng.gen_range(-1e3..1e3));
+    let (ax, ay) = (rng.gen_range(0.1..50.0), rng.gen_range(0.1..50.0));
+    let mut pts: Vec<Point2> = (0..n.max(3) * 3)
+        .map(|_| {
+            let t = rng.gen_range(0.0..TAU);
+            Point2::new(cx + ax * t.cos(), cy + ay * t.sin())
+        })
+        .collect();
+    let base = hull(pts.clone());
+    let m = base.len();
+    match kind % 3 {
+        // Nearly collinear: edge midpoints pushed out by a relative 1e-13.
+        1 => {
+            for i in 0..m {
+                let (p, q) = (base[i], base[(i + 1) % m]);
+                let (mx, my) = (0.5 * (p.x + q.x), 0.5 * (p.y + q.y));
+                let (nx, ny) = (q.y - p.y, p.x - q.x);
+                pts.push(Point2::new(mx + 1e-13 * nx, my + 1e-13 * ny));
+            }
+        }
+        // Very short edges: each vertex doubled by a tiny step along its edge.
+        2 => {
+            for i in 0..m {
+                let (p, q) = (base[i], base[(i + 1) % m]);
+                pts.push(Point2::new(
+                    p.x + 1e-11 * (q.x - p.x),
+                    p.y + 1e-11 * (q.y - p.y),
+                ));
+            }
+        }
+        _ => {}
+    }
+    hull(pts)
+}
+
+#[test]
+fn random_convex_matches_the_brute_force_lp() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(2024);
+    let mut worst: f64 = 0.0;
+    let mut worst_shrink: f64 = 0.0;
+    for trial in 0..1500 {
+        let ring = random_convex(&mut rng, trial);
+        if ring.len() < 3 {
+            continue;
+        }
+        let c = convex_mic(&ring).unwrap_or_else(|e| panic!("{e}: {ring:?}"));
+        let expect = brute_lp(&ring);
+        let rel = (c.radius - expect).abs() / expect;
+        worst = worst.max(rel);
+        worst_shrink = worst_shrink.max(c.shrink / c.radius);
+        assert!(
+            rel < 1e-9,
+            "trial {trial}: {} vs {expect} ({rel:e}) {ring:?}",
+            c.radius
+        );
+        assert_convex_ok(&ring, &c);
+    }
+    eprintln!("convex MIC vs brute-force LP: worst relative difference {worst:e}, worst relative shrink {worst_shrink:e}");
+}
+
+#[test]
+fn convex_mic_metamorphic_translate_scale_rotate_start() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+    for trial in 0..300 {
+        let ring = random_convex(&mut rng, trial);
+        // Exact transforms: translation of a ring snapped to a dyadic grid, scaling by
+        // 2^k, rotation of the start vertex. Radius must agree to float accuracy.
+        let grid = 2f64.powi(-30);
+        let ring = hull(
+            ring.iter()
+                .map(|p| Point2::new((p.x / grid).round() * grid, (p.y / grid).round() * grid))
+                .collect(),
+        );
+        let c = convex_mic(&ring).unwrap();
+        let moved: Vec<Point2> = ring
+            .iter()
+            .map(|p| Point2::new(p.x + 3.0, p.y - 8.0))
+            .collect();
+        let scaled: Vec<Point2> = ring
+            .iter()
+            .map(|p| Point2::new(p.x * 0.25, p.y * 0.25))
+            .collect();
+        let mut rotated = ring.clone();
+        rotated.rotate_left(trial % ring.len());
+        let tol = 1e-10 * c.radius.max(1.0);
+        assert!((convex_mic(&moved).unwrap().radius - c.radius).abs() <= tol);
+        assert!((convex_mic(&scaled).unwrap().radius * 4.0 - c.radius).abs() <= tol);
+        assert!((convex_mic(&rotated).unwrap().radius - c.radius).abs() <= tol);
+        // Deterministic: same input, same bits.
+        assert_eq!(convex_mic(&ring).unwrap(), c);
+    }
+}
+
+#[test]
+fn degenerate_rings() {
+    // Repeated vertices and a closing duplicate are dropped.
+    let ring = [
+        Point2::new(0.0, 0.0),
+        Point2::new(0.0, 0.0),
+        Point2::new(1.0, 0.0),
+        Point2::new(1.0, 1.0),
+        Point2::new(0.0, 1.0),
+        Point2::new(0.0, 0.0),
+    ];
+    let c = convex_mic(&ring).unwrap();
+    assert!((c.radius - 0.5).abs() < 1e-15);
+    // Exactly collinear extra vertices.
+    let ring = [
+        Point2::new(0.0, 0.0),
+        Point2::new(0.5, 0.0),
+        Point2::new(1.0, 0.0),
+        Point2::new(1.0, 0.5),
+        Point2::new(1.0, 1.0),
+        Point2::new(0.0, 1.0),
+    ];
+    assert!((convex_mic(&ring).unwrap().radius - 0.5).abs() < 1e-15);
+    // Tiny and huge magnitudes.
+    for s in [1e-150, 1e-30, 1e30, 1e140] {
+        let ring = regular(7, s, 0.2, 3.0 * s, -s);
+        let c = convex_mic(&ring).unwrap();
+        let apothem = s * (PI / 7.0).cos();
+        assert!((c.radius - apothem).abs() < 1e-12 * apothem, "{s}: {c:?}");
+        assert_convex_ok(&ring, &c);
+    }
+    // Zero area, too few points, out of domain.
+    assert!(convex_mic(&[
+        Point2::new(0.0, 0.0),
+        Point2::new(1.0, 1.0),
+        Point2::new(2.0, 2.0)
+    ])
+    .is_err());
+    assert!(convex_mic(&[Point2::new(0.0, 0.0), Point2::new(1.0, 1.0)]).is_err());
+    assert!(convex_mic(&[
+        Point2::new(0.0, 0.0),
+        Point2::new(1e200, 0.0),
+        Point2::new(0.0, 1.0)
+    ])
+    .is_err());
+}
+
+/// A star-shaped ring: random radii at jittered, evenly spread angles (non-convex in
+/// general; with `n >= 6` and `rmin >= 0.5` every edge stays 0.29 from the origin).
+fn star(rng: &mut impl Rng, n: usize, rmin: f64) -> Vec<Point2> {
+    (0..n)
+        .map(|i| {
+            let a = (i as f64 + rng.gen_range(0.0..0.8)) * TAU / n as f64;
+            let r = rng.gen_range(rmin..1.0);
+            Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect()
+}
+
+fn square_hole(cx: f64, cy: f64, s: f64) -> Vec<Point2> {
+    // Clockwise, as holes are.
+    vec![
+        Point2::new(cx - s, cy - s),
+        Point2::new(cx - s, cy + s),
+        Point2::new(cx + s, cy + s),
+        Point2::new(cx + s, cy - s),
+    ]
+}
+
+#[test]
+fn non_convex_matches_dense_grid() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(99);
+    let mut max_gap: f64 = 0.0;
+    for trial in 0..40 {
+        let n = rng.gen_range(6..16);
+        let outer = star(&mut rng, n, 0.5);
+        let holes = if trial % 2 == 0 {
+            vec![square_hole(
+                rng.gen_range(-0.05..0.05),
+                rng.gen_range(-0.05..0.05),
+                0.1,
+            )]
+        } else {
+            vec![]
+        };
+        let c = polygon_mic(&outer, &holes).unwrap();
+        assert!(
+            disc_inside_polygon(&outer, &holes, &c.center_approx, c.radius),
+            "{c:?}"
+        );
+        for ring in std::iter::once(&outer).chain(holes.iter()) {
+            for i in 0..ring.len() {
+                let (p, q) = (&ring[i], &ring[(i + 1) % ring.len()]);
+                let s = segment_clearance_exact(p, q, &c.center_approx, c.radius);
+                assert_ne!(s, Sign::Negative, "trial {trial}");
+            }
+        }
+        max_gap = max_gap.max(c.gap / c.radius);
+        let (g, h) = grid_max(&outer, &holes, 400);
+        // Grid points are candidates (so we are at least as good, up to float), and the
+        // optimum is within a half diagonal of some grid point.
+        assert!(
+            c.radius >= g - 1e-12,
+            "trial {trial}: {} < grid {g}",
+            c.radius
+        );
+        assert!(
+            c.radius <= g + h * 0.7072,
+            "trial {trial}: {} > grid {g} + {h}",
+            c.radius
+        );
+        assert!(c.gap <= 1e-8, "trial {trial}: gap {}", c.gap);
+    }
+    eprintln!("polygon_mic: largest reported gap / radius {max_gap:e}");
+}
+
+#[test]
+fn polygon_mic_of_convex_input_is_convex_mic() {
+    let ring = regular(9, 2.0, 0.1, 1.0, 1.0);
+    let a = polygon_mic(&ring, &[]).unwrap();
+    let b = convex_mic(&ring).unwrap();
+    assert_eq!(a, b);
+    // Clockwise input is normalised.
+    let mut cw = ring.clone();
+    cw.reverse();
+    assert_eq!(polygon_mic(&cw, &[]).unwrap().radius, b.radius);
+}
+
+#[test]
+fn annulus_like_square_with_hole() {
+    // 10x10 square with a centred 2x2 hole: the disc sits in a corner region, tangent
+    // to two outer sides and the hole's corner vertex (a point site).
+    let outer = [
+        Point2::new(0.0, 0.0),
+        Point2::new(10.0, 0.0),
+        Point2::new(10.0, 10.0),
+        Point2::new(0.0, 10.0),
+    ];
+    let holes = vec![square_hole(5.0, 5.0, 1.0)];
+    let c = polygon_mic(&outer, &holes).unwrap();
+    // Centre (r, r), distance to (4, 4) is r: sqrt(2)(4 - r) = r.
+    let r = 4.0 * 2f64.sqrt() / (1.0 + 2f64.sqrt());
+    assert!((c.radius - r).abs() < 1e-9, "{c:?} vs {r}");
+    assert!(disc_inside_polygon(
+        &outer,
+        &holes,
+        &c.center_approx,
+        c.radius
+    ));
+}
+
+#[test]
+fn budget_exhaustion_reports_a_larger_gap() {
+    // A long thin channel gives a flat optimum: a tiny cell budget leaves a gap.
+    let outer = [
+        Point2::new(0.0, 0.0),
+        Point2::new(100.0, 0.0),
+        Point2::new(100.0, 1.0),
+        Point2::new(50.0, 1.0),
+        Point2::new(50.0, 0.9),
+        Point2::new(0.0, 1.0),
+    ];
+    let opts = MicOptions::default().with_max_cells(50);
+    let c = polygon_mic_with(&outer, &[], &opts).unwrap();
+    assert!(disc_inside_polygon(&outer, &[], &c.center_approx, c.radius));
+    let (g, _) = grid_max(&outer, &[], 2000);
+    assert!(c.radius + c.gap >= g, "{c:?} grid {g}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn prop_convex_disc_inside_and_optimal(seed in any::<u64>(), kind in 0usize..3) {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let ring = random_convex(&mut rng, kind);
+        prop_assume!(ring.len() >= 3);
+        let c = convex_mic(&ring).unwrap();
+        prop_assert!(disc_inside_convex(&ring, &c.center_approx, c.radius));
+        let expect = brute_lp(&ring);
+        prop_assert!(c.radius + c.gap >= expect * (1.0 - 1e-9));
+    }
+
+    #[test]
+    fn prop_polygon_disc_inside_and_no_larger_disc(seed in any::<u64>(), n in 6usize..12, hole in any::<bool>()) {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let outer = star(&mut rng, n, 0.5);
+        let holes = if hole { vec![square_hole(0.0, 0.0, 0.1)] } else { vec![] };
+        let c = polygon_mic(&outer, &holes).unwrap();
+        prop_assert!(disc_inside_polygon(&outer, &holes, &c.center_approx, c.radius));
+        let (g, _) = grid_max(&outer, &holes, 120);
+        prop_assert!(g <= c.radius + c.gap + 1e-12, "grid found {} > {} + {}", g, c.radius, c.gap);
+    }
+}
+
+// ---------------------------------------------------------------- straight skeleton
+
+use powerpack::skeleton::StraightSkeleton;
+use std::path::Path;
+
+/// Clusters of nodes closer than `tol` in position and time, as (x, y, time).
+fn clusters(nodes: &[(f64, f64, f64)], tol: f64) -> Vec<(f64, f64, f64)> {
+    let mut out: Vec<(f64, f64, f64)> = Vec::new();
+    for n in nodes {
+        let close =
+            |m: &(f64, f64, f64)| (m.0 - n.0).hypot(m.1 - n.1) <= tol && (m.2 - n.2).abs() <= tol;
+        if !out.iter().any(close) {
+            out.push(*n);
+        }
+    }
+    out
+}
+
+fn parse_poly(text: &str) -> (Vec<Point2>, Vec<Vec<Point2>>) {
+    let mut rings: Vec<Vec<Point2>> = vec![Vec::new()];
+    for line in text.lines() {
+        let line = line.split('#').next().unwrap().trim();
+        if line.is_empty() {
+            continue;
+        }
+        if line == "hole" {
+            rings.push(Vec::new());
+            continue;
+        }
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(|t| t.parse().unwrap())
+            .collect();
+        rings.last_mut().unwrap().push(Point2::new(v[0], v[1]));
+    }
+    let outer = rings.remove(0);
+    (outer, rings)
+}
+
+#[test]
+fn skeleton_matches_cgal_reference_cases() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/ss2");
+    let mut names: Vec<String> = std::fs::read_dir(root.join("cases"))
+        .expect("reference/ss2/cases exists")
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".poly"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 20, "only {} reference cases", names.len());
+    let (mut with_holes, mut nonconvex) = (0, 0);
+    for name in &names {
+        let stem = name.trim_end_matches(".poly");
+        let (outer, holes) =
+            parse_poly(&std::fs::read_to_string(root.join("cases").join(name)).unwrap());
+        with_holes += usize::from(!holes.is_empty());
+        nonconvex += usize::from(stem.starts_with("nonconvex"));
+        let expected = std::fs::read_to_string(root.join("expected").join(format!("{stem}.nodes")))
+            .unwrap_or_else(|_| panic!("no CGAL output for {stem}"));
+        let cgal: Vec<(f64, f64, f64)> = expected
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let v: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
+                (v[0], v[1], v[2])
+            })
+            .collect();
+        let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        sk.validate().unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let ours: Vec<(f64, f64, f64)> = sk
+            .interior_nodes()
+            .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
+            .collect();
+        let size = outer
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0, f64::max);
+        // CGAL keeps coincident nodes of simultaneous events (n - 2 at a regular
+        // n-gon's centre); we merge them. Compare the multisets of distinct nodes.
+        let tol = 1e-7 * size;
+        let (a, b) = (clusters(&cgal, tol), clusters(&ours, tol));
+        if stem.starts_with("known_diff_") {
+            // Documented disagreement (see reference/regen_ss2.sh): ours must still
+            // validate and agree on the events before the degenerate one.
+            let common = a.iter().filter(|n| {
+                b.iter()
+                    .any(|m| (m.0 - n.0).hypot(m.1 - n.1) <= tol && (m.2 - n.2).abs() <= tol)
+            });
+            assert!(
+                common.count() + 3 >= a.len(),
+                "{stem}: CGAL {a:?}\nours {b:?}"
+            );
+            continue;
+        }
+        assert_eq!(a.len(), b.len(), "{stem}: CGAL {a:?}\nours {b:?}");
+        let mut used = vec![false; b.len()];
+        for n in &a {
+            let hit = (0..b.len()).find(|&k| {
+                !used[k] && (b[k].0 - n.0).hypot(b[k].1 - n.1) <= tol && (b[k].2 - n.2).abs() <= tol
+            });
+            match hit {
+                Some(k) => used[k] = true,
+                None => panic!("{stem}: CGAL node {n:?} not found in ours {b:?}"),
+            }
+        }
+    }
+    assert!(with_holes >= 3 && nonconvex >= 5);
+}
+
+#[test]
+fn skeleton_regular_ngons_single_centre_node() {
+    for n in 3..=40 {
+        let ring = regular(n, 5.0, 0.37 * n as f64, -2.0, 7.0);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        sk.validate().unwrap_or_else(|e| panic!("n={n}: {e}"));
+        let inner: Vec<_> = sk.interior_nodes().collect();
+        assert_eq!(inner.len(), 1, "n={n}: {inner:?}");
+        let apothem = 5.0 * (PI / n as f64).cos();
+        assert!((inner[0].time - apothem).abs() < 1e-9 * apothem, "n={n}");
+        assert_eq!(sk.arcs.len(), n);
+    }
+}
+
+#[test]
+fn skeleton_deepest_node_is_the_convex_mic() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(77);
+    for trial in 0..400 {
+        let ring = random_convex(&mut rng, trial);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap_or_else(|e| panic!("{trial}: {e}"));
+        sk.validate()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}: {ring:?}"));
+        let deep = sk.deepest_node().unwrap();
+        let mic = convex_mic(&ring).unwrap();
+        let rel = (deep.time - mic.radius).abs() / mic.radius;
+        assert!(
+            rel < 1e-9,
+            "trial {trial}: skeleton {} vs MIC {}",
+            deep.time,
+            mic.radius
+        );
+        // The centre is unique unless the optimum is a segment (parallel edges): then
+        // the skeleton's node must still be a Chebyshev centre, i.e. as deep.
+        let depth = signed_dist(&ring, &[], deep.position_approx);
+        assert!(
+            (depth - mic.radius).abs() < 1e-8 * mic.radius.max(1.0),
+            "trial {trial}"
+        );
+    }
+}
+
+#[test]
+fn skeleton_non_convex_and_holes_validate() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(8);
+    for trial in 0..200 {
+        let n = rng.gen_range(6..30);
+        let outer = star(&mut rng, n, 0.5);
+        let holes = match trial % 3 {
+            0 => vec![],
+            1 => vec![square_hole(
+                rng.gen_range(-0.05..0.05),
+                rng.gen_range(-0.05..0.05),
+                0.1,
+            )],
+            _ => vec![
+                square_hole(-0.12, 0.0, 0.05),
+                vec![
+                    Point2::new(0.08, -0.05),
+                    Point2::new(0.1, 0.1),
+                    Point2::new(0.2, 0.0),
+                ],
+            ],
+        };
+        let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{trial}: {e}"));
+        sk.validate()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}\n{outer:?}\n{holes:?}"));
+        // Unit weights: every node's time is its distance to the boundary, at most
+        // the MIC radius; the deepest node is a disc inside the polygon.
+        let deep = sk.deepest_node().unwrap();
+        let mic = polygon_mic(&outer, &holes).unwrap();
+        assert!(deep.time <= mic.radius + mic.gap + 1e-9, "trial {trial}");
+    }
+}
+
+#[test]
+fn weighted_skeleton_validates_and_scales() {
+    let ring = regular(7, 3.0, 0.2, 0.0, 0.0);
+    // Uniform weight 2: same graph, times halved.
+    let a = StraightSkeleton::new(&ring, &[]).unwrap();
+    let b = StraightSkeleton::with_weights(&ring, &[], &[2.0; 7]).unwrap();
+    b.validate().unwrap();
+    assert!((a.deepest_node().unwrap().time - 2.0 * b.deepest_node().unwrap().time).abs() < 1e-12);
+    // One fast edge pushes the deepest node away from it.
+    let mut w = [1.0; 7];
+    w[0] = 3.0;
+    let c = StraightSkeleton::with_weights(&ring, &[], &w).unwrap();
+    c.validate().unwrap();
+    let rect = [
+        Point2::new(0.0, 0.0),
+        Point2::new(6.0, 0.0),
+        Point2::new(6.0, 2.0),
+        Point2::new(0.0, 2.0),
+    ];
+    let d = StraightSkeleton::with_weights(&rect, &[], &[1.0, 1.0, 3.0, 1.0]).unwrap();
+    d.validate().unwrap();
+    // Bottom at speed 1 and top at 3 meet at y = 0.5, time 0.5.
+    let deep = d.deepest_node().unwrap();
+    assert!((deep.time - 0.5).abs() < 1e-12 && (deep.position_approx.y - 0.5).abs() < 1e-12);
+    assert!(StraightSkeleton::with_weights(&rect, &[], &[1.0, 0.0, 1.0, 1.0]).is_err());
+    assert!(StraightSkeleton::with_weights(&rect, &[], &[1.0; 3]).is_err());
+}
+
+#[test]
+fn skeleton_degenerate_inputs() {
+    // Collinear edges, a very short edge, near-parallel edges.
+    for ring in [
+        vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(2.0, 0.0),
+            Point2::new(2.0, 1.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(0.0, 1.0),
+        ],
+        vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(4.0, 0.0),
+            Point2::new(4.0, 3.0),
+            Point2::new(3.999999, 3.000001),
+            Point2::new(0.0, 3.5),
+        ],
+        vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(10.0, 1e-9),
+            Point2::new(20.0, 0.0),
+            Point2::new(20.0, 1.0),
+            Point2::new(0.0, 1.0),
+        ],
+    ] {
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        sk.validate().unwrap_or_else(|e| panic!("{e}: {ring:?}"));
+        let mic = polygon_mic(&ring, &[]).unwrap();
+        assert!(sk.deepest_node().unwrap().time <= mic.radius + mic.gap + 1e-9);
+    }
+    // Repeated vertices are an error here (edge indices are the input's).
+    let dup = [
+        Point2::new(0.0, 0.0),
+        Point2::new(0.0, 0.0),
+        Point2::new(1.0, 0.0),
+        Point2::new(0.0, 1.0),
+    ];
+    assert!(StraightSkeleton::new(&dup, &[]).is_err());
+    let svg = StraightSkeleton::new(&regular(5, 1.0, 0.0, 0.0, 0.0), &[])
+        .unwrap()
+        .to_svg();
+    assert!(svg.starts_with("<svg") && svg.contains("<line"));
+}
+
+/// Orthogonal and symmetric shapes on an integer grid: many simultaneous edge, split
+/// and vertex events.
+#[test]
+fn skeleton_simultaneous_events_on_integer_grids() {
+    let p = |v: &[(f64, f64)]| {
+        v.iter()
+            .map(|&(x, y)| Point2::new(x, y))
+            .collect::<Vec<_>>()
+    };
+    let plus = p(&[
+        (1.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (3.0, 1.0),
+        (3.0, 2.0),
+        (2.0, 2.0),
+        (2.0, 3.0),
+        (1.0, 3.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+        (0.0, 1.0),
+        (1.0, 1.0),
+    ]);
+    let stairs = p(&[
+        (0.0, 0.0),
+        (4.0, 0.0),
+        (4.0, 1.0),
+        (3.0, 1.0),
+        (3.0, 2.0),
+        (2.0, 2.0),
+        (2.0, 3.0),
+        (1.0, 3.0),
+        (1.0, 4.0),
+        (0.0, 4.0),
+    ]);
+    let h_shape = p(&[
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (1.0, 1.0),
+        (2.0, 1.0),
+        (2.0, 0.0),
+        (3.0, 0.0),
+        (3.0, 3.0),
+        (2.0, 3.0),
+        (2.0, 2.0),
+        (1.0, 2.0),
+        (1.0, 3.0),
+        (0.0, 3.0),
+    ]);
+    let frame = p(&[(0.0, 0.0), (6.0, 0.0), (6.0, 6.0), (0.0, 6.0)]);
+    let window = p(&[(2.0, 2.0), (2.0, 4.0), (4.0, 4.0), (4.0, 2.0)]);
+    type Case = (&'static str, Vec<Point2>, Vec<Vec<Point2>>);
+    let cases: Vec<Case> = vec![
+        ("plus", plus, vec![]),
+        ("stairs", stairs, vec![]),
+        ("h", h_shape, vec![]),
+        ("frame", frame, vec![window]),
+        (
+            "ring_12_6",
+            regular(12, 10.0, 0.0, 0.0, 0.0),
+            vec![{
+                let mut h = regular(6, 4.0, 0.0, 0.0, 0.0);
+                h.reverse();
+                h
+            }],
+        ),
+    ];
+    for (name, outer, holes) in cases {
+        let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{name}: {e}"));
+        sk.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        // Metamorphic: translating by integers and rotating the start vertex keep the
+        // node multiset (moved).
+        let moved: Vec<Point2> = outer
+            .iter()
+            .map(|q| Point2::new(q.x + 7.0, q.y - 3.0))
+            .collect();
+        let mh: Vec<Vec<Point2>> = holes
+            .iter()
+            .map(|h| {
+                h.iter()
+                    .map(|q| Point2::new(q.x + 7.0, q.y - 3.0))
+                    .collect()
+            })
+            .collect();
+        let mut rot = moved.clone();
+        rot.rotate_left(1);
+        let sk2 = StraightSkeleton::new(&rot, &mh).unwrap();
+        sk2.validate()
+            .unwrap_or_else(|e| panic!("{name} moved: {e}"));
+        let key = |s: &StraightSkeleton, dx: f64, dy: f64| {
+            let mut v: Vec<(i64, i64, i64)> = s
+                .interior_nodes()
+                .map(|n| {
+                    let r = |x: f64| (x * 1e6).round() as i64;
+                    (
+                        r(n.position_approx.x + dx),
+                        r(n.position_approx.y + dy),
+                        r(n.time),
+                    )
+                })
+                .collect();
+            v.sort();
+            v
+        };
+        assert_eq!(key(&sk, 7.0, -3.0), key(&sk2, 0.0, 0.0), "{name}");
+    }
+}
+
+#[test]
+fn skeleton_random_integer_star_polygons() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(31);
+    for trial in 0..300 {
+        // Integer radii and a coarse set of angles snapped to a grid: collinear edges
+        // and equal event times are frequent.
+        let n = rng.gen_range(5..16);
+        let ring: Vec<Point2> = (0..n)
+            .map(|i| {
+                let a = i as f64 * TAU / n as f64;
+                let r = rng.gen_range(4..10) as f64;
+                Point2::new((r * a.cos()).round(), (r * a.sin()).round())
+            })
+            .collect();
+        let mut ring2: Vec<Point2> = Vec::new();
+        for q in ring {
+            if ring2.last() != Some(&q) {
+                ring2.push(q);
+            }
+        }
+        while ring2.len() > 1 && ring2.first() == ring2.last() {
+            ring2.pop();
+        }
+        if ring2.len() < 3 {
+            continue;
+        }
+        let Ok(sk) = StraightSkeleton::new(&ring2, &[]) else {
+            continue;
+        };
+        sk.validate()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}: {ring2:?}"));
+    }
+}
