@@ -126,3 +126,81 @@ pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Option
         None
     }
 }
+
+/// A float with a running bound on its absolute error (the exact value lies within
+/// `v ± e`). Each operation adds its own rounding, `u |result|`, and the propagated error;
+/// the bounds are inflated by a factor `1 + 4u` to cover rounding them, and every product
+/// adds 1e-300, far above the 2^-1075 a product that underflows can lose.
+#[derive(Clone, Copy)]
+struct Approx {
+    v: f64,
+    e: f64,
+}
+
+const GROW: f64 = 1.0 + 4.0 * U;
+
+impl Approx {
+    fn exact(v: f64) -> Approx {
+        Approx { v, e: 0.0 }
+    }
+    fn add(self, o: Approx) -> Approx {
+        let v = self.v + o.v;
+        Approx {
+            v,
+            e: (self.e + o.e + U * v.abs()) * GROW,
+        }
+    }
+    fn sub(self, o: Approx) -> Approx {
+        let v = self.v - o.v;
+        Approx {
+            v,
+            e: (self.e + o.e + U * v.abs()) * GROW,
+        }
+    }
+    fn mul(self, o: Approx) -> Approx {
+        let v = self.v * o.v;
+        let e = self.v.abs() * o.e + o.v.abs() * self.e + self.e * o.e + U * v.abs();
+        Approx {
+            v,
+            e: e * GROW + 1e-300,
+        }
+    }
+    /// The sign when the interval excludes zero.
+    fn sign(self) -> Option<Sign> {
+        if !self.e.is_finite() {
+            None
+        } else if self.v > self.e {
+            Some(Sign::Positive)
+        } else if -self.v > self.e {
+            Some(Sign::Negative)
+        } else {
+            None
+        }
+    }
+}
+
+fn power_difference(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Approx {
+    let x = Approx::exact(q.x);
+    let y = Approx::exact(q.y);
+    let pow = |p: &WeightedPoint| {
+        let dx = x.sub(Approx::exact(p.x));
+        let dy = y.sub(Approx::exact(p.y));
+        dx.mul(dx).add(dy.mul(dy)).sub(Approx::exact(p.w))
+    };
+    pow(a).sub(pow(b))
+}
+
+/// The filter of [`super::power_compare_at_crossing`], by running error bounds.
+pub fn power_compare_at_crossing(
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> Option<Sign> {
+    let (fab0, fab1) = (power_difference(q0, a, b), power_difference(q1, a, b));
+    let (fac0, fac1) = (power_difference(q0, a, c), power_difference(q1, a, c));
+    let denom = fab0.sub(fab1);
+    let num = fac0.mul(denom).add(fab0.mul(fac1.sub(fac0)));
+    Some(num.sign()?.times(denom.sign()?))
+}

@@ -214,7 +214,8 @@ pub fn power_compare_at_crossing(
     b: &WeightedPoint,
     c: &WeightedPoint,
 ) -> Sign {
-    exact::power_compare_at_crossing(q0, q1, a, b, c)
+    filter::power_compare_at_crossing(q0, q1, a, b, c)
+        .unwrap_or_else(|| exact::power_compare_at_crossing(q0, q1, a, b, c))
 }
 
 /// Whether the power centre of the non-collinear `a, b, c` (the point with equal power

@@ -1,0 +1,46 @@
+//! Restricted power diagram against the triangulation alone, for 1e3, 1e4 and 1e5 random
+//! weighted sites in the bunny scaled up to keep the site density fixed.
+//! `cargo run --release --example restricted_timing`
+
+use powerpack::polygon::{Containment, Domain};
+use powerpack::power::RegularTriangulation;
+use powerpack::predicates::{Point2, WeightedPoint};
+use rand::{Rng, SeedableRng};
+use std::time::Instant;
+
+fn main() {
+    let bunny = Domain::embedded("bunny").unwrap();
+    println!("| sites | triangulation s | restricted s | ratio | clipped cells |");
+    println!("|---:|---:|---:|---:|---:|");
+    for n in [1_000usize, 10_000, 100_000] {
+        let k = (n as f64 / 1000.0).sqrt();
+        let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
+        let domain = Domain::new(
+            scale(bunny.outer()),
+            bunny.holes().iter().map(|h| scale(h)).collect(),
+        )
+        .unwrap();
+        let (lo, hi) = domain.bbox();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(n as u64);
+        let spacing = (domain.area() / n as f64).sqrt();
+        let mut sites = Vec::with_capacity(n);
+        while sites.len() < n {
+            let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
+            if domain.contains(&q) == Containment::Inside {
+                let r = rng.gen_range(0.0..0.4 * spacing);
+                sites.push(WeightedPoint::new(q.x, q.y, r * r));
+            }
+        }
+        let t0 = Instant::now();
+        let t = RegularTriangulation::new(&sites).unwrap();
+        let tri = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let d = t.restricted_to(&domain);
+        let res = t1.elapsed().as_secs_f64();
+        println!(
+            "| {n} | {tri:.4} | {res:.4} | {:.1} | {} |",
+            res / tri,
+            d.clipped_cells
+        );
+    }
+}
