@@ -156,7 +156,9 @@ impl RegularTriangulation {
     pub fn restricted_to(&self, domain: &Domain) -> RestrictedDiagram {
         let sites = self.sites();
         let n = sites.len();
-        let neighbours: Vec<Vec<usize>> = (0..n).map(|i| self.vertex_neighbours(i)).collect();
+        // Neighbours counterclockwise, and whether the cell is bounded (not a hull vertex).
+        let (neighbours, bounded): (Vec<Vec<usize>>, Vec<bool>) =
+            (0..n).map(|i| self.neighbours_and_boundedness(i)).unzip();
         let rings: Vec<Vec<(Vertex, Support)>> = domain
             .rings()
             .map(|r| {
@@ -227,20 +229,16 @@ impl RegularTriangulation {
             if decided[i] || !self.is_vertex(i) {
                 continue;
             }
-            let inside = match self.power_cell(i) {
-                Some(c) if c.is_bounded() => {
-                    let k = c.neighbours.len();
-                    let (j, l) = (c.neighbours[k - 1], c.neighbours[0]);
-                    power_center_in_rings(&ring_refs, &sites[i], &sites[j], &sites[l])
-                }
-                _ => false,
-            };
+            // An unbounded cell cannot lie inside a bounded domain.
+            let nb = &neighbours[i];
+            let inside = bounded[i]
+                && power_center_in_rings(&ring_refs, &sites[i], &sites[nb[0]], &sites[nb[1]]);
             decided[i] = true;
             stack.clear();
             stack.push(i);
             while let Some(g) = stack.pop() {
                 if inside {
-                    cells[g] = self.unclipped_cell(g, &sites);
+                    cells[g] = unclipped_cell(g, &neighbours[g], &sites);
                 }
                 for &h in &neighbours[g] {
                     if !decided[h] {
@@ -272,26 +270,20 @@ impl RegularTriangulation {
             return cur;
         }
     }
+}
 
-    /// A cell wholly inside the domain: its power cell, unclipped.
-    fn unclipped_cell(&self, i: usize, sites: &[WeightedPoint]) -> Option<RestrictedCell> {
-        let cell = self.power_cell(i)?;
-        let ring: Vec<(Vertex, Support)> = if cell.is_bounded() {
-            let k = cell.neighbours.len();
-            (0..k)
-                .map(|m| {
-                    // Vertex m is the power centre shared by the edges towards
-                    // neighbours m - 1 and m.
-                    let (prev, next) = (cell.neighbours[(m + k - 1) % k], cell.neighbours[m]);
-                    (Vertex::Center { j: prev, k: next }, Support::Bisector(next))
-                })
-                .collect()
-        } else {
-            // An unbounded cell cannot lie inside a bounded domain.
-            return None;
-        };
-        summarize(&Clipper { sites, i }, i, &[ring])
-    }
+/// A bounded cell wholly inside the domain: its power cell, unclipped. `nb` lists the
+/// neighbours counterclockwise; vertex `m` is the power centre of `i, nb[m], nb[m+1]`
+/// and the edge leaving it borders `nb[m+1]`.
+fn unclipped_cell(i: usize, nb: &[usize], sites: &[WeightedPoint]) -> Option<RestrictedCell> {
+    let k = nb.len();
+    let ring: Vec<(Vertex, Support)> = (0..k)
+        .map(|m| {
+            let (j, l) = (nb[m], nb[(m + 1) % k]);
+            (Vertex::Center { j, k: l }, Support::Bisector(l))
+        })
+        .collect();
+    summarize(&Clipper { sites, i }, i, &[ring])
 }
 
 fn summarize(
@@ -325,7 +317,7 @@ fn summarize(
                     // zero-width bridge is walked both ways and cancels.
                     let (si, sj) = (&clipper.sites[site], &clipper.sites[j]);
                     let (nx, ny) = (sj.x - si.x, sj.y - si.y);
-                    let len = ((b.x - a.x) * -ny + (b.y - a.y) * nx) / nx.hypot(ny);
+                    let len = ((b.x - a.x) * -ny + (b.y - a.y) * nx) / (nx * nx + ny * ny).sqrt();
                     match neighbours.iter_mut().find(|e| e.0 == j) {
                         Some(e) => e.1 += len,
                         None => neighbours.push((j, len)),

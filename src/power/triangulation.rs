@@ -537,6 +537,28 @@ impl RegularTriangulation {
         }
     }
 
+    /// The neighbours of vertex site `i` counterclockwise (the infinite vertex omitted),
+    /// and whether its power cell is bounded (it is not on the convex hull).
+    pub(crate) fn neighbours_and_boundedness(&self, i: usize) -> (Vec<usize>, bool) {
+        if self.dimension < 2 || self.status[i] != SiteStatus::Vertex {
+            return (self.vertex_neighbours(i), false);
+        }
+        let v = self.vid(i as u32);
+        let mut bounded = true;
+        let mut out = Vec::with_capacity(8);
+        for f in self.star(v) {
+            let w = self.hull.face(f);
+            let k = w.iter().position(|&x| x == v).expect("star face holds v");
+            let next = w[(k + 1) % 3];
+            if next == INFINITE {
+                bounded = false;
+            } else {
+                out.push(self.idx(next));
+            }
+        }
+        (out, bounded)
+    }
+
     /// The faces around vertex `v`, counterclockwise.
     pub(crate) fn star(&self, v: VertexId) -> Vec<FaceId> {
         let start = self.hull.vertex_face(v);
