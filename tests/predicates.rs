@@ -281,6 +281,10 @@ mod against_oracle {
             // Power comparisons at an input point and at a segment's bisector crossing.
             prop_assert_eq!(predicates::power_compare(&pd, &a, &b), oracle::power_compare(&pd, &a, &b));
             let (s0, s1) = (predicates::power_compare(&pc, &a, &b), predicates::power_compare(&pd, &a, &b));
+            // Disc separation with radii from the weights (square roots are inexact,
+            // which is fine: the test compares the same f64 radii).
+            let (ra, rb) = (a.w.abs().sqrt(), b.w.abs().sqrt());
+            prop_assert_eq!(predicates::disc_separation(&pa, ra, &pb, rb), oracle::disc_separation(&pa, ra, &pb, rb));
             // The segment c d crosses the bisector of a and b when the signs differ.
             if s0 != s1 {
                 prop_assert_eq!(

@@ -364,3 +364,14 @@ pub(crate) fn winding_of_power_center(
     }
     winding
 }
+
+/// Sign of `|a - b|^2 - (ra + rb)^2` for two discs, exactly.
+#[cold]
+#[inline(never)]
+pub(crate) fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign {
+    let s = common_shift(&[a.x, a.y, b.x, b.y, ra, rb], &[]);
+    let dx = int(a.x, s).sub(&int(b.x, s));
+    let dy = int(a.y, s).sub(&int(b.y, s));
+    let r = int(ra, s).add(&int(rb, s));
+    sign(&dx.mul(&dx).add(&dy.mul(&dy)).sub(&r.mul(&r)))
+}

@@ -16,6 +16,7 @@
 //! - [`orient2d`], [`orient3d`], [`incircle`], [`insphere`]: the classical predicates;
 //! - [`power_test`]: the in-power-circle test of regular triangulations;
 //! - [`power_test_collinear`]: its restriction to three collinear weighted points;
+//! - [`disc_separation`]: whether two discs overlap;
 //! - [`power_compare`], [`power_compare_at_crossing`]: which site is nearer in power
 //!   distance at an input point, or where a segment crosses a power bisector;
 //! - [`perturbed`]: the symbolic perturbation that makes the power tests never zero;
@@ -216,6 +217,26 @@ pub fn power_compare_at_crossing(
 ) -> Sign {
     filter::power_compare_at_crossing(q0, q1, a, b, c)
         .unwrap_or_else(|| exact::power_compare_at_crossing(q0, q1, a, b, c))
+}
+
+/// Whether two discs overlap: the sign of `|a - b|^2 - (ra + rb)^2`, exactly. `Negative`
+/// means they overlap, `Zero` that they touch, `Positive` that they are apart.
+pub fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign {
+    let (dx, dy, r) = (a.x - b.x, a.y - b.y, ra + rb);
+    let (d2, r2) = (dx * dx + dy * dy, r * r);
+    // The difference carries at most five roundings per term (gamma_5 < 6u), and
+    // magnitudes above 1e-290 make any underflow loss negligible.
+    let bound = 6.0 * f64::EPSILON * 0.5 * (d2 + r2);
+    let f = d2 - r2;
+    if bound.is_finite() && d2 + r2 > 1e-290 {
+        if f > bound {
+            return Sign::Positive;
+        }
+        if -f > bound {
+            return Sign::Negative;
+        }
+    }
+    exact::disc_separation(a, ra, b, rb)
 }
 
 /// Whether the power centre of the non-collinear `a, b, c` (the point with equal power

@@ -150,3 +150,11 @@ pub fn power_compare_at_crossing(
     let y: Rational = &t * Rational::from(&y1 - &y0) + &y0;
     sign(&(pow(&x, &y, a) - pow(&x, &y, c)))
 }
+
+/// Exact [`super::disc_separation`].
+pub fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign {
+    let dx = q(a.x) - q(b.x);
+    let dy = q(a.y) - q(b.y);
+    let r = q(ra) + q(rb);
+    sign(&(Rational::from(&dx * &dx) + Rational::from(&dy * &dy) - Rational::from(&r * &r)))
+}
