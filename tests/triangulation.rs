@@ -271,3 +271,25 @@ proptest! {
         prop_assert_eq!(inc.hidden(), t.hidden());
     }
 }
+
+/// Integer grids take the plain-float path (exact there); halving every coordinate and
+/// quartering every weight (exact) leaves the grid and must give the same triangulation.
+#[test]
+fn exact_float_grid_path_matches_the_filtered_path() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(21);
+    let pts: Vec<_> = (0..2000)
+        .map(|_| {
+            wp(
+                rng.gen_range(-40..40) as f64,
+                rng.gen_range(-40..40) as f64,
+                rng.gen_range(0..3) as f64,
+            )
+        })
+        .collect();
+    let half: Vec<_> = pts
+        .iter()
+        .map(|p| wp(p.x * 0.5, p.y * 0.5, p.w * 0.25))
+        .collect();
+    let (a, b) = (build(&pts), build(&half));
+    assert_eq!(TriangulationText::of(&a), TriangulationText::of(&b));
+}

@@ -7,7 +7,7 @@
 //! `rank[v]` (see [`crate::predicates::perturbed`]).
 
 use super::{Oracle, VertexId};
-use crate::predicates::{orient2d, perturbed, power_test, Sign, WeightedPoint};
+use crate::predicates::{naive, orient2d, perturbed, power_test, Sign, WeightedPoint};
 
 /// The infinite vertex.
 pub const INFINITE: VertexId = 0;
@@ -18,11 +18,18 @@ pub struct LiftedOracle<'a> {
     pub points: &'a [WeightedPoint],
     /// Input index of each vertex id: its perturbation rank.
     pub rank: &'a [u32],
+    /// Every point is on the grid where float determinants are exact
+    /// ([`crate::predicates::on_exact_float_grid`]): skip the filters.
+    pub float_exact: bool,
 }
 
 impl<'a> LiftedOracle<'a> {
-    pub fn new(points: &'a [WeightedPoint], rank: &'a [u32]) -> Self {
-        LiftedOracle { points, rank }
+    pub fn new(points: &'a [WeightedPoint], rank: &'a [u32], float_exact: bool) -> Self {
+        LiftedOracle {
+            points,
+            rank,
+            float_exact,
+        }
     }
 
     #[inline]
@@ -41,7 +48,11 @@ impl<'a> LiftedOracle<'a> {
     pub fn power(&self, f: [VertexId; 3], p: VertexId) -> Sign {
         let [a, b, c] = f.map(|v| self.point(v));
         let d = self.point(p);
-        let s = power_test(a, b, c, d);
+        let s = if self.float_exact {
+            naive::power_test(a, b, c, d)
+        } else {
+            power_test(a, b, c, d)
+        };
         if s.is_zero() {
             perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| self.rank(v)))
         } else {
@@ -55,7 +66,13 @@ impl<'a> LiftedOracle<'a> {
     #[inline]
     pub fn beyond_edge(&self, u: VertexId, v: VertexId, p: VertexId) -> bool {
         let (pu, pv, pp) = (self.point(u), self.point(v), self.point(p));
-        match orient2d(&pu.position(), &pv.position(), &pp.position()) {
+        let (a, b, c) = (pu.position(), pv.position(), pp.position());
+        let o = if self.float_exact {
+            naive::orient2d(&a, &b, &c)
+        } else {
+            orient2d(&a, &b, &c)
+        };
+        match o {
             Sign::Positive => true,
             Sign::Negative => false,
             Sign::Zero => perturbed::power_test_collinear(

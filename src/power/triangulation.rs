@@ -71,6 +71,8 @@ pub struct RegularTriangulation {
     /// Vertices in order along the line (dimension 1), or the one vertex (dimension 0).
     chain: Vec<u32>,
     hint: FaceId,
+    /// All sites on the grid where float determinants are exact.
+    float_exact: bool,
     walk_seed: u64,
     stats: BuildStats,
 }
@@ -96,6 +98,7 @@ impl RegularTriangulation {
             vertex_of: (1..=n as u32).collect(),
             chain: Vec::new(),
             hint: NO_FACE,
+            float_exact: points.iter().all(crate::predicates::on_exact_float_grid),
             walk_seed: 0x9e37_79b9_7f4a_7c15,
             stats: BuildStats::default(),
         };
@@ -111,6 +114,7 @@ impl RegularTriangulation {
     pub fn insert(&mut self, p: WeightedPoint) -> Result<usize, InputError> {
         let i = self.vertex_of.len();
         domain::validate_weighted(i, &p)?;
+        self.float_exact &= crate::predicates::on_exact_float_grid(&p);
         self.vertex_of.push(self.by_vertex.len() as u32);
         self.by_vertex.push(p);
         self.input_of.push(i as u32);
@@ -287,7 +291,7 @@ impl RegularTriangulation {
     }
 
     fn oracle(&self) -> LiftedOracle<'_> {
-        LiftedOracle::new(&self.by_vertex, &self.input_of)
+        LiftedOracle::new(&self.by_vertex, &self.input_of, self.float_exact)
     }
 
     /// Input site `i`.
@@ -338,7 +342,7 @@ impl RegularTriangulation {
                 f
             }
         };
-        let oracle = LiftedOracle::new(&self.by_vertex, &self.input_of);
+        let oracle = LiftedOracle::new(&self.by_vertex, &self.input_of, self.float_exact);
         let ins = self.hull.insert(&oracle, p, seed);
         for v in ins.swallowed {
             debug_assert_ne!(v, INFINITE, "the infinite vertex cannot be hidden (bug)");
@@ -369,6 +373,16 @@ impl RegularTriangulation {
 
     /// Visibility walk towards `q` from `start`, with exact orientations.
     fn walk(&mut self, q: &Point2, start: FaceId) -> Walk {
+        // Plain float orientations are exact when q and every site are on the small grid.
+        let fast = self.float_exact
+            && crate::predicates::on_exact_float_grid(&WeightedPoint::new(q.x, q.y, 0.0));
+        let orient = |a: &Point2, b: &Point2, c: &Point2| {
+            if fast {
+                crate::predicates::naive::orient2d(a, b, c)
+            } else {
+                orient2d(a, b, c)
+            }
+        };
         let mut f = if start == NO_FACE || !self.hull.is_alive(start) {
             self.hull
                 .live_faces()
@@ -392,7 +406,7 @@ impl RegularTriangulation {
                 if adj[i] == came_from {
                     continue;
                 }
-                let s = orient2d(&self.pos(v[(i + 1) % 3]), &self.pos(v[(i + 2) % 3]), q);
+                let s = orient(&self.pos(v[(i + 1) % 3]), &self.pos(v[(i + 2) % 3]), q);
                 match s {
                     Sign::Negative => {
                         let g = adj[i];
@@ -411,7 +425,7 @@ impl RegularTriangulation {
             // on its inner side or on it, so test it for zero only.
             if let Some(i) = (0..3).find(|&i| adj[i] == came_from) {
                 zeros[i] =
-                    orient2d(&self.pos(v[(i + 1) % 3]), &self.pos(v[(i + 2) % 3]), q).is_zero();
+                    orient(&self.pos(v[(i + 1) % 3]), &self.pos(v[(i + 2) % 3]), q).is_zero();
             }
             let nz = zeros.iter().filter(|&&z| z).count();
             if nz >= 2 {

@@ -21,6 +21,7 @@
 //!   distance at an input point, or where a segment crosses a power bisector;
 //! - [`perturbed`]: the symbolic perturbation that makes the power tests never zero;
 //! - [`domain`]: input bounds, validators and the [`InputError`] type;
+//! - [`on_exact_float_grid`]: inputs on which the naive kernel is already exact;
 //! - [`filter`]: the float filters alone, for measuring how often they decide.
 
 mod bigint;
@@ -194,6 +195,18 @@ pub fn power_test(
         Some(s) => s,
         None => exact::power_test(a, b, c, d),
     }
+}
+
+/// Whether a weighted point lies on the small integer grid where plain float
+/// `orient2d` and power determinants are exact: integer coordinates of magnitude at most
+/// 2^11 and integer weights of magnitude at most 2^22. Every intermediate of those
+/// determinants is then an integer below 2^53 (differences below 2^12, lifts below 2^26,
+/// minors below 2^25, products below 2^51, sums of three below 2^53), so no rounding
+/// happens and the [`naive`] kernel is exact. Structures check this once for all their
+/// inputs and then skip the filters.
+pub fn on_exact_float_grid(p: &WeightedPoint) -> bool {
+    let int = |v: f64, max: f64| v.abs() <= max && v == v.trunc();
+    int(p.x, 2048.0) && int(p.y, 2048.0) && int(p.w, 4_194_304.0)
 }
 
 /// Which of two weighted points is nearer to `q` in power distance: the sign of
