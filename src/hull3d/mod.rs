@@ -239,23 +239,33 @@ impl Hull {
         // Each boundary vertex starts exactly one boundary edge. The face on edge a -> b
         // meets the face on the edge starting at b across b -> p (opposite a, slot 0);
         // that face meets it back across p -> b (opposite its own b, slot 1).
-        self.by_start.clear();
-        self.by_start.extend(
-            self.horizon
-                .iter()
-                .enumerate()
-                .map(|(k, e)| (e.0, k as u32)),
-        );
-        self.by_start.sort_unstable();
-        for k in 0..self.horizon.len() {
-            let b = self.horizon[k].1;
-            let at = self
-                .by_start
-                .binary_search_by_key(&b, |e| e.0)
-                .expect("the boundary is a cycle (bug)");
-            let (f, g) = (self.created[k], self.created[self.by_start[at].1 as usize]);
-            self.faces[f as usize].n[0] = g;
-            self.faces[g as usize].n[1] = f;
+        let h = self.horizon.len();
+        if h <= 24 {
+            // Typical boundaries have about six edges: a scan beats sorting.
+            for k in 0..h {
+                let b = self.horizon[k].1;
+                let at = (0..h)
+                    .find(|&m| self.horizon[m].0 == b)
+                    .expect("the boundary is a cycle (bug)");
+                let (f, g) = (self.created[k], self.created[at]);
+                self.faces[f as usize].n[0] = g;
+                self.faces[g as usize].n[1] = f;
+            }
+        } else {
+            self.by_start.clear();
+            self.by_start
+                .extend(self.horizon.iter().enumerate().map(|(k, e)| (e.0, k as u32)));
+            self.by_start.sort_unstable();
+            for k in 0..h {
+                let b = self.horizon[k].1;
+                let at = self
+                    .by_start
+                    .binary_search_by_key(&b, |e| e.0)
+                    .expect("the boundary is a cycle (bug)");
+                let (f, g) = (self.created[k], self.created[self.by_start[at].1 as usize]);
+                self.faces[f as usize].n[0] = g;
+                self.faces[g as usize].n[1] = f;
+            }
         }
         self.vertex_face[p as usize] = out.new_face;
         out
