@@ -295,3 +295,24 @@ mod against_oracle {
         }
     }
 }
+
+/// The static bound refuses spans where underflow could exceed it, and where it is given,
+/// it agrees with the exact sign on random quadruples of such points.
+#[test]
+fn static_power_bound_is_safe() {
+    use powerpack::predicates::filter::{power_det, static_power_bound};
+    assert!(static_power_bound(1e-160, 1e300).is_none());
+    assert!(static_power_bound(f64::MAX, 0.0).is_none());
+    let bound = static_power_bound(1.0, 0.01).unwrap();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+    use rand::{Rng, SeedableRng};
+    for _ in 0..200_000 {
+        let q: [WeightedPoint; 4] = std::array::from_fn(|_| {
+            WeightedPoint::new(rng.gen(), rng.gen(), 0.01 * rng.gen::<f64>())
+        });
+        let det = power_det(&q[0], &q[1], &q[2], &q[3]);
+        if det.abs() > bound {
+            assert_eq!(Sign::of(det), power_test(&q[0], &q[1], &q[2], &q[3]));
+        }
+    }
+}

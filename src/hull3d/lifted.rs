@@ -7,7 +7,7 @@
 //! `rank[v]` (see [`crate::predicates::perturbed`]).
 
 use super::{Oracle, VertexId};
-use crate::predicates::{naive, orient2d, perturbed, power_test, Sign, WeightedPoint};
+use crate::predicates::{filter, naive, orient2d, perturbed, power_test, Sign, WeightedPoint};
 
 /// The infinite vertex.
 pub const INFINITE: VertexId = 0;
@@ -21,14 +21,24 @@ pub struct LiftedOracle<'a> {
     /// Every point is on the grid where float determinants are exact
     /// ([`crate::predicates::on_exact_float_grid`]): skip the filters.
     pub float_exact: bool,
+    /// A static error bound for the power determinant over all these points
+    /// ([`filter::static_power_bound`]), if one exists.
+    pub static_bound: Option<f64>,
 }
 
 impl<'a> LiftedOracle<'a> {
-    pub fn new(points: &'a [WeightedPoint], rank: &'a [u32], float_exact: bool) -> Self {
+    /// `static_bound` must hold for every quadruple of `points` (see its field doc).
+    pub fn new(
+        points: &'a [WeightedPoint],
+        rank: &'a [u32],
+        float_exact: bool,
+        static_bound: Option<f64>,
+    ) -> Self {
         LiftedOracle {
             points,
             rank,
             float_exact,
+            static_bound,
         }
     }
 
@@ -51,7 +61,19 @@ impl<'a> LiftedOracle<'a> {
         let s = if self.float_exact {
             naive::power_test(a, b, c, d)
         } else {
-            power_test(a, b, c, d)
+            match self.static_bound {
+                Some(bound) => {
+                    let det = filter::power_det(a, b, c, d);
+                    if det > bound {
+                        Sign::Positive
+                    } else if -det > bound {
+                        Sign::Negative
+                    } else {
+                        power_test(a, b, c, d)
+                    }
+                }
+                None => power_test(a, b, c, d),
+            }
         };
         if s.is_zero() {
             perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| self.rank(v)))
@@ -97,4 +119,22 @@ impl Oracle for LiftedOracle<'_> {
             self.power(f, p).is_positive()
         }
     }
+}
+
+/// The static power-determinant bound for a point set (`points[1..]`; entry 0 is the
+/// infinite vertex's placeholder), from its coordinate and weight spans.
+pub fn static_bound_of(points: &[WeightedPoint]) -> Option<f64> {
+    let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
+    for p in points.iter().skip(1) {
+        for (k, v) in [p.x, p.y, p.w].into_iter().enumerate() {
+            lo[k] = lo[k].min(v);
+            hi[k] = hi[k].max(v);
+        }
+    }
+    if points.len() < 2 {
+        return None;
+    }
+    // Spans from halves cannot overflow; the factor rounds the doubled value up.
+    let span = |k: usize| ((hi[k] * 0.5 - lo[k] * 0.5) * 2.0) * (1.0 + 4.0 * f64::EPSILON);
+    filter::static_power_bound(span(0).max(span(1)), span(2))
 }

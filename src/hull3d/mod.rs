@@ -253,8 +253,12 @@ impl Hull {
             }
         } else {
             self.by_start.clear();
-            self.by_start
-                .extend(self.horizon.iter().enumerate().map(|(k, e)| (e.0, k as u32)));
+            self.by_start.extend(
+                self.horizon
+                    .iter()
+                    .enumerate()
+                    .map(|(k, e)| (e.0, k as u32)),
+            );
             self.by_start.sort_unstable();
             for k in 0..h {
                 let b = self.horizon[k].1;

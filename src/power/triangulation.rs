@@ -73,6 +73,8 @@ pub struct RegularTriangulation {
     hint: FaceId,
     /// All sites on the grid where float determinants are exact.
     float_exact: bool,
+    /// A static error bound for power determinants of any four sites.
+    static_bound: Option<f64>,
     walk_seed: u64,
     stats: BuildStats,
 }
@@ -99,6 +101,7 @@ impl RegularTriangulation {
             chain: Vec::new(),
             hint: NO_FACE,
             float_exact: points.iter().all(crate::predicates::on_exact_float_grid),
+            static_bound: None,
             walk_seed: 0x9e37_79b9_7f4a_7c15,
             stats: BuildStats::default(),
         };
@@ -115,6 +118,8 @@ impl RegularTriangulation {
         let i = self.vertex_of.len();
         domain::validate_weighted(i, &p)?;
         self.float_exact &= crate::predicates::on_exact_float_grid(&p);
+        // A new point can widen the spans: drop the static bound (the filters still run).
+        self.static_bound = None;
         self.vertex_of.push(self.by_vertex.len() as u32);
         self.by_vertex.push(p);
         self.input_of.push(i as u32);
@@ -209,6 +214,7 @@ impl RegularTriangulation {
             self.vertex_of[i as usize] = v as u32;
         }
         self.dimension = 2;
+        self.static_bound = crate::hull3d::lifted::static_bound_of(&self.by_vertex);
         self.hull.reserve_faces(2 * count + 8);
         self.hull.init_tetrahedron([1, 2, 3, INFINITE]);
         for v in [a, b, c] {
@@ -291,7 +297,12 @@ impl RegularTriangulation {
     }
 
     fn oracle(&self) -> LiftedOracle<'_> {
-        LiftedOracle::new(&self.by_vertex, &self.input_of, self.float_exact)
+        LiftedOracle::new(
+            &self.by_vertex,
+            &self.input_of,
+            self.float_exact,
+            self.static_bound,
+        )
     }
 
     /// Input site `i`.
@@ -342,7 +353,12 @@ impl RegularTriangulation {
                 f
             }
         };
-        let oracle = LiftedOracle::new(&self.by_vertex, &self.input_of, self.float_exact);
+        let oracle = LiftedOracle::new(
+            &self.by_vertex,
+            &self.input_of,
+            self.float_exact,
+            self.static_bound,
+        );
         let ins = self.hull.insert(&oracle, p, seed);
         for v in ins.swallowed {
             debug_assert_ne!(v, INFINITE, "the infinite vertex cannot be hidden (bug)");

@@ -204,3 +204,40 @@ pub fn power_compare_at_crossing(
     let num = fac0.mul(denom).add(fab0.mul(fac1.sub(fac0)));
     Some(num.sign()?.times(denom.sign()?))
 }
+
+/// The power determinant in plain floats (no bound), for static filters whose caller
+/// knows a bound valid for all its inputs (see [`static_power_bound`]).
+#[inline]
+pub fn power_det(
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+    d: &WeightedPoint,
+) -> f64 {
+    let adx = a.x - d.x;
+    let ady = a.y - d.y;
+    let bdx = b.x - d.x;
+    let bdy = b.y - d.y;
+    let cdx = c.x - d.x;
+    let cdy = c.y - d.y;
+    let alift = adx * adx + ady * ady - (a.w - d.w);
+    let blift = bdx * bdx + bdy * bdy - (b.w - d.w);
+    let clift = cdx * cdx + cdy * cdy - (c.w - d.w);
+    alift * (bdx * cdy - cdx * bdy)
+        + blift * (cdx * ady - adx * cdy)
+        + clift * (adx * bdy - bdx * ady)
+}
+
+/// A static error bound for [`power_det`] valid for every quadruple of points whose
+/// coordinates span at most `extent` and whose weights span at most `weight_span`: the
+/// permanent of the derivation in [`power_test`] is at most `3 (2 e^2 + W) (2 e^2)`.
+/// Returns `None` when that is not finite, or when it is too small against the sums of
+/// lifts and minors for underflow to be negligible (the condition of [`power_test`],
+/// applied to the largest possible values).
+pub fn static_power_bound(extent: f64, weight_span: f64) -> Option<f64> {
+    let sq = 2.0 * extent * extent;
+    let permanent = 3.0 * (sq + weight_span) * sq;
+    let sums = 3.0 * (sq + weight_span) + 3.0 * sq + 1.0;
+    let bound = 2.0 * POWER_ERR_COEF * permanent;
+    (bound.is_finite() && permanent * TWO_1000 >= sums).then_some(bound)
+}
