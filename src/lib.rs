@@ -7,6 +7,7 @@
 //!   perturbation, the input domain.
 //! - [`polygon`]: polygon domains with holes: exact validation, containment, shape formats.
 //! - [`skeleton`]: weighted straight skeletons and maximum inscribed circles of cells.
+//! - [`optimize`]: particle-size distributions, packings with exact validation, metrics.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -22,6 +23,7 @@
 
 pub mod hull3d;
 pub mod io;
+pub mod optimize;
 pub mod polygon;
 pub mod power;
 pub mod predicates;

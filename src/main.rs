@@ -18,6 +18,38 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Sample non-overlapping discs that fill a shape and follow a size distribution.
+    /// Writes particles.csv, summary.json, packing.svg, history.csv, porosity.svg and
+    /// psd.svg into the output folder.
+    Sample {
+        /// An embedded shape name (see `powerpack shapes`). Default: bunny.
+        name: Option<String>,
+        /// A polygon file (shape JSON, GeoJSON, WKT or SVG) instead of a name.
+        #[arg(long)]
+        polygon: Option<PathBuf>,
+        /// Size distribution: a spec `p:a-b,...`, a preset (paper, small-rich, mono40,
+        /// uniform, trimodal) or a CSV file of the cumulative distribution `radius,F`.
+        #[arg(long, default_value = "paper")]
+        psd: String,
+        /// Optimizer: ours (default) or paper.
+        #[arg(long, default_value = "ours")]
+        method: String,
+        /// Maximum iterations.
+        #[arg(long)]
+        iterations: Option<usize>,
+        /// Number of sites (default: sized from the distribution to fill the shape).
+        #[arg(long)]
+        initial: Option<usize>,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder (default: powerpack-out/NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Regular triangulation of weighted points (`x y w` per line), written in the
     /// canonical text format (sorted, counterclockwise faces, smallest index first).
     Triangulate {
@@ -104,6 +136,12 @@ enum CliError {
     ShapeChoice,
     #[error("{0}")]
     Mic(#[from] powerpack::skeleton::MicError),
+    #[error("{0}")]
+    Psd(#[from] powerpack::optimize::psd::PsdError),
+    #[error("{0}")]
+    Sample(#[from] powerpack::optimize::sampler::SampleError),
+    #[error("unknown method `{0}`: use ours or paper")]
+    Method(String),
     #[error("{0}")]
     Skeleton(#[from] powerpack::skeleton::SkeletonError),
 }
@@ -241,6 +279,120 @@ fn cells(
     write_output(csv, &out)
 }
 
+struct SampleArgs<'a> {
+    name: Option<&'a str>,
+    polygon: Option<&'a Path>,
+    psd: &'a str,
+    method: &'a str,
+    iterations: Option<usize>,
+    initial: Option<usize>,
+    seed: u64,
+    out: Option<&'a Path>,
+    quiet: bool,
+}
+
+fn sample(a: &SampleArgs) -> Result<(), CliError> {
+    use powerpack::io::{particles, plots};
+    use powerpack::optimize::psd::Psd;
+    use powerpack::optimize::sampler::{self, Method, SampleOptions};
+    use std::io::IsTerminal;
+
+    let name = if a.polygon.is_none() {
+        Some(a.name.unwrap_or("bunny"))
+    } else {
+        a.name
+    };
+    let domain = load_domain(name, a.polygon)?;
+    let psd = if Path::new(a.psd).is_file() {
+        Psd::from_file(a.psd)?
+    } else {
+        Psd::parse(a.psd)?
+    };
+    let method = match a.method {
+        "ours" => Method::Ours,
+        "paper" => Method::Paper,
+        other => return Err(CliError::Method(other.to_string())),
+    };
+    let mut options = SampleOptions::default()
+        .with_method(method)
+        .with_initial(a.initial)
+        .with_seed(a.seed);
+    if let Some(n) = a.iterations {
+        options = options.with_iterations(n);
+    }
+    let label = domain.name().unwrap_or("polygon").to_string();
+    let dir = a
+        .out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| Path::new("powerpack-out").join(&label));
+    let bar = if a.quiet || !std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(options.iterations as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {bar:30} {pos}/{len} iterations  {msg}",
+            )
+            .expect("a valid template"),
+        );
+        b
+    };
+    let t0 = Instant::now();
+    let result = sampler::sample(&domain, &psd, &options, |row| {
+        bar.set_position(row.iteration as u64);
+        bar.set_message(format!(
+            "porosity {:.4}  particles {}",
+            row.porosity, row.particles
+        ));
+    })?;
+    bar.finish_and_clear();
+    let seconds = t0.elapsed().as_secs_f64();
+    let m = &result.metrics;
+    let summary = serde_json::json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "shape": label,
+        "domain_area": domain.area(),
+        "psd": psd.to_string(),
+        "options": &options,
+        "metrics": m,
+        "iterations": result.iterations,
+        "relocated_sites": result.relocated,
+        "dropped_particles": result.dropped,
+        "shrunk_particles": result.shrunk,
+        "seconds": seconds,
+        "seconds_per_iteration": seconds / result.iterations.max(1) as f64,
+    });
+    // Everything is computed before anything is written; each file is written whole.
+    std::fs::create_dir_all(&dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let files = [
+        ("particles.csv", particles::write_csv(&result.packing)),
+        (
+            "summary.json",
+            serde_json::to_string_pretty(&summary).expect("json") + "\n",
+        ),
+        ("packing.svg", plots::packing_svg(&domain, &result.packing)),
+        ("history.csv", plots::history_csv(&result.history)),
+        ("porosity.svg", plots::history_svg(&result.history)),
+        ("psd.svg", plots::psd_svg(&psd, &result.packing)),
+    ];
+    for (file, text) in &files {
+        write_output(Some(&dir.join(file)), text)?;
+    }
+    println!("powerpack sample: {label}, PSD {psd}, method {}", a.method);
+    println!("  particles        {}", m.count);
+    println!("  porosity         {:.4}", m.porosity);
+    println!("  size RMSPE       {:.4} (per particle)", m.rmspe);
+    println!("  bin RMSPE        {:.4}", m.bin_rmspe);
+    println!("  KS distance      {:.4}", m.ks);
+    println!("  overlaps         {} (exact check)", m.overlaps);
+    println!("  iterations       {} in {seconds:.2} s", result.iterations);
+    println!("  output           {}", dir.display());
+    Ok(())
+}
+
 fn mic(name: Option<&str>, polygon: Option<&Path>, json: bool) -> Result<(), CliError> {
     let domain = load_domain(name, polygon)?;
     let c = powerpack::skeleton::polygon_mic(domain.outer(), domain.holes())?;
@@ -299,6 +451,27 @@ fn shapes() {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Sample {
+            name,
+            polygon,
+            psd,
+            method,
+            iterations,
+            initial,
+            seed,
+            out,
+            quiet,
+        } => sample(&SampleArgs {
+            name: name.as_deref(),
+            polygon: polygon.as_deref(),
+            psd,
+            method,
+            iterations: *iterations,
+            initial: *initial,
+            seed: *seed,
+            out: out.as_deref(),
+            quiet: *quiet,
+        }),
         Command::Triangulate {
             input,
             output,

@@ -4,5 +4,7 @@
 //! - [`triangulation_text`]: the canonical text of a triangulation, as CGAL's harness
 //!   writes it.
 
+pub mod particles;
+pub mod plots;
 pub mod points;
 pub mod triangulation_text;

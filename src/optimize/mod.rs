@@ -1,0 +1,22 @@
+//! The sampler's building blocks: what it aims for, what it returns, how it is judged.
+//!
+//! - [`Psd`]: particle-size distributions (spec strings, presets, CDF files), sampling
+//!   by inverse transform, CDF, quantile, `E[pi r^2]`;
+//! - [`Particle`], [`Packing`]: discs with target radii; [`Packing::validate`] checks the
+//!   contract exactly (non-overlap, inside the domain), [`Packing::shrink_to_valid`]
+//!   removes rounding-level violations by a few ulps;
+//! - [`BoundaryIndex`]: exact disc-in-domain and point containment tests over a
+//!   bounding-volume hierarchy of the boundary;
+//! - [`measure`], [`Metrics`]: porosity, size errors (per particle, per bin, KS),
+//!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run.
+
+pub mod metrics;
+pub mod packing;
+pub mod psd;
+pub mod sampler;
+
+pub use metrics::{ks_distance, measure, HistoryRow, Metrics};
+pub use packing::{
+    BoundaryIndex, DiscViolation, Packing, PackingError, Particle, ShrinkReport, MAX_SHRINK_ULPS,
+};
+pub use psd::{preset_names, Psd, PsdError, PRESETS};

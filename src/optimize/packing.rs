@@ -1,0 +1,655 @@
+//! Packings of discs and their exact validation (DESIGN.md, "Contracts", Particles).
+//!
+//! - [`Particle`], [`Packing`]: discs with their target radii;
+//! - [`Packing::validate`]: the contract, decided exactly on the stored `f64` values:
+//!   every pair `(xi-xj)^2 + (yi-yj)^2 >= (ri+rj)^2` (touching is fine), every centre
+//!   strictly inside the domain, every boundary segment at distance `>= r`;
+//! - [`Packing::violations`]: every failure, not only the first;
+//! - [`Packing::shrink_to_valid`]: the final few-ulp shrink that turns rounding-level
+//!   overlaps into touching-or-apart discs, and its [`ShrinkReport`];
+//! - [`BoundaryIndex`]: a bounding-volume hierarchy over the domain's segments with
+//!   the exact disc-inside test and exact containment of a point.
+//!
+//! Float arithmetic here only *selects candidates* (cell lists, box tests); every
+//! decision is one of [`crate::predicates::disc_separation`],
+//! [`crate::skeleton::exact::segment_clearance`] or [`crate::predicates::orient2d`]
+//! with exact comparisons. Each candidate filter is argued, where it lives, never to
+//! drop a real violation.
+
+use std::collections::HashMap;
+
+use crate::polygon::{Containment, Domain};
+use crate::predicates::{disc_separation, domain as input_domain, orient2d, Point2, Sign};
+use crate::skeleton::exact::segment_clearance;
+
+/// One disc: centre `(x, y)`, radius `r`, and the radius the sampler aimed for.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Particle {
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+    pub target_r: f64,
+}
+
+impl Particle {
+    pub fn new(x: f64, y: f64, r: f64, target_r: f64) -> Particle {
+        Particle { x, y, r, target_r }
+    }
+
+    /// The centre as a point.
+    pub fn centre(&self) -> Point2 {
+        Point2::new(self.x, self.y)
+    }
+
+    /// `pi r^2`, a float construction.
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * self.r * self.r
+    }
+}
+
+/// A set of discs, the output of a sampler.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Packing {
+    pub particles: Vec<Particle>,
+}
+
+/// A violated packing contract. Indices are into [`Packing::particles`]. A sampler must
+/// never return a packing that fails, so the messages say it is a bug; the same type
+/// reports packings read from files.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PackingError {
+    #[error(
+        "particle {index}: {field} = {value:e} is invalid ({reason}); \
+         this is a bug in whatever produced the packing"
+    )]
+    InvalidValue {
+        index: usize,
+        field: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+    #[error(
+        "particles {first} and {second} overlap (the exact test \
+         (xi-xj)^2 + (yi-yj)^2 >= (ri+rj)^2 fails); this is a bug"
+    )]
+    Overlap { first: usize, second: usize },
+    #[error(
+        "particle {index}: its centre ({x:e}, {y:e}) is {} the domain, \
+         not strictly inside; this is a bug",
+        containment_words(.containment)
+    )]
+    CentreNotInside {
+        index: usize,
+        x: f64,
+        y: f64,
+        containment: Containment,
+    },
+    #[error(
+        "particle {index} crosses the domain boundary: edge {edge} of ring {ring} is \
+         nearer than its radius (exact test); this is a bug"
+    )]
+    Protrudes {
+        index: usize,
+        ring: usize,
+        edge: usize,
+    },
+}
+
+impl PackingError {
+    /// The particles the error is about (one, or two for an overlap).
+    pub fn particles(&self) -> Vec<usize> {
+        match *self {
+            PackingError::Overlap { first, second } => vec![first, second],
+            PackingError::InvalidValue { index, .. }
+            | PackingError::CentreNotInside { index, .. }
+            | PackingError::Protrudes { index, .. } => vec![index],
+        }
+    }
+}
+
+/// [`Containment`] as it reads in a sentence ("on the boundary of", "outside").
+fn containment_words(c: &Containment) -> &'static str {
+    match c {
+        Containment::Inside => "inside",
+        Containment::OnBoundary => "on the boundary of",
+        Containment::Outside => "outside",
+    }
+}
+
+/// What [`Packing::shrink_to_valid`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct ShrinkReport {
+    /// Discs whose radius was reduced.
+    pub particles_shrunk: usize,
+    /// The largest `(r_before - r_after) / r_before` (0 when nothing changed).
+    pub max_relative_shrink: f64,
+    /// The largest number of ulps one radius was reduced by.
+    pub max_ulps: u32,
+    /// Whether the packing now passes [`Packing::validate`].
+    pub valid: bool,
+    /// Violations shrinking could not fix (0 when `valid`); the radii are then left as
+    /// they were and [`Packing::validate`] names the first.
+    pub unresolved: usize,
+}
+
+/// The most ulps [`Packing::shrink_to_valid`] takes off one radius before it gives up.
+pub const MAX_SHRINK_ULPS: u32 = 64;
+
+impl Packing {
+    pub fn new(particles: Vec<Particle>) -> Packing {
+        Packing { particles }
+    }
+
+    pub fn len(&self) -> usize {
+        self.particles.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.particles.is_empty()
+    }
+
+    /// The radii, in particle order.
+    pub fn radii(&self) -> Vec<f64> {
+        self.particles.iter().map(|p| p.r).collect()
+    }
+
+    /// `sum(pi r^2)`, a float construction.
+    pub fn disc_area(&self) -> f64 {
+        self.particles.iter().map(Particle::area).sum()
+    }
+
+    /// Checks the packing contract exactly (module documentation): values first (every
+    /// coordinate and radius finite and in the predicates' input domain, radii and
+    /// target radii `> 0`), then each disc against the domain, then every pair.
+    ///
+    /// # Errors
+    /// The first entry of [`Packing::violations`].
+    pub fn validate(&self, domain: &Domain) -> Result<(), PackingError> {
+        match self.violations(domain).into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Every violation, in a fixed order: invalid values (by particle), then disc
+    /// against domain (by particle: the centre, else the smallest `(ring, edge)` the
+    /// disc crosses), then overlapping pairs `(i, j)`, `i < j`, sorted. Discs with an
+    /// invalid value take no part in the geometric checks.
+    pub fn violations(&self, domain: &Domain) -> Vec<PackingError> {
+        self.violations_with(&BoundaryIndex::new(domain))
+    }
+
+    /// [`Packing::violations`] against a prebuilt [`BoundaryIndex`].
+    pub fn violations_with(&self, boundary: &BoundaryIndex) -> Vec<PackingError> {
+        let mut out = Vec::new();
+        let mut valid = vec![true; self.particles.len()];
+        for (i, p) in self.particles.iter().enumerate() {
+            if let Some(e) = check_values(i, p) {
+                out.push(e);
+                valid[i] = false;
+            }
+        }
+        for (i, p) in self.particles.iter().enumerate() {
+            if valid[i] {
+                if let Some(e) = boundary.disc_violation(&p.centre(), p.r) {
+                    out.push(match e {
+                        DiscViolation::Centre(c) => PackingError::CentreNotInside {
+                            index: i,
+                            x: p.x,
+                            y: p.y,
+                            containment: c,
+                        },
+                        DiscViolation::Edge { ring, edge } => PackingError::Protrudes {
+                            index: i,
+                            ring,
+                            edge,
+                        },
+                    });
+                }
+            }
+        }
+        out.extend(
+            overlapping_pairs(&self.particles, &valid)
+                .into_iter()
+                .map(|(first, second)| PackingError::Overlap { first, second }),
+        );
+        out
+    }
+
+    /// Makes the packing valid when it fails only by rounding: every disc involved in an
+    /// overlap or crossing the boundary loses one ulp of radius, and the check is
+    /// repeated, up to [`MAX_SHRINK_ULPS`] ulps per disc. Shrinking a disc only ever
+    /// removes violations, so this terminates. All or nothing: when a violation remains
+    /// (a real overlap, a centre outside, an invalid value: a bug upstream) the radii are
+    /// restored and the report says `valid: false`. [`Packing::try_shrink_to_valid`]
+    /// returns that violation instead.
+    pub fn shrink_to_valid(&mut self, domain: &Domain) -> ShrinkReport {
+        let boundary = BoundaryIndex::new(domain);
+        match self.shrink_with(&boundary) {
+            Ok(report) => report,
+            Err(_) => ShrinkReport {
+                unresolved: self.violations_with(&boundary).len(),
+                ..ShrinkReport::default()
+            },
+        }
+    }
+
+    /// [`Packing::shrink_to_valid`], with the violation it could not fix as the error.
+    ///
+    /// # Errors
+    /// A violation shrinking cannot fix (an invalid value, a centre not strictly inside)
+    /// or one still present after [`MAX_SHRINK_ULPS`] ulps: a real overlap, a bug. The
+    /// radii are then restored.
+    pub fn try_shrink_to_valid(&mut self, domain: &Domain) -> Result<ShrinkReport, PackingError> {
+        self.shrink_with(&BoundaryIndex::new(domain))
+    }
+
+    fn shrink_with(&mut self, boundary: &BoundaryIndex) -> Result<ShrinkReport, PackingError> {
+        let original: Vec<f64> = self.radii();
+        let mut ulps = vec![0u32; self.particles.len()];
+        loop {
+            let violations = self.violations_with(boundary);
+            if violations.is_empty() {
+                break;
+            }
+            let mut involved = vec![false; self.particles.len()];
+            for e in &violations {
+                match e {
+                    PackingError::InvalidValue { .. } | PackingError::CentreNotInside { .. } => {
+                        return Err(self.restore(&original, e.clone()));
+                    }
+                    _ => e.particles().into_iter().for_each(|i| involved[i] = true),
+                }
+            }
+            for (i, inv) in involved.into_iter().enumerate() {
+                if !inv {
+                    continue;
+                }
+                if ulps[i] == MAX_SHRINK_ULPS {
+                    let e = violations
+                        .iter()
+                        .find(|e| e.particles().contains(&i))
+                        .cloned()
+                        .expect("particle is involved");
+                    return Err(self.restore(&original, e));
+                }
+                let r = self.particles[i].r;
+                self.particles[i].r = f64::from_bits(r.to_bits() - 1);
+                ulps[i] += 1;
+            }
+        }
+        let mut report = ShrinkReport {
+            valid: true,
+            ..ShrinkReport::default()
+        };
+        for (p, (&r0, &u)) in self.particles.iter().zip(original.iter().zip(&ulps)) {
+            if u > 0 {
+                report.particles_shrunk += 1;
+                report.max_ulps = report.max_ulps.max(u);
+                report.max_relative_shrink = report.max_relative_shrink.max((r0 - p.r) / r0);
+            }
+        }
+        Ok(report)
+    }
+
+    fn restore(&mut self, original: &[f64], e: PackingError) -> PackingError {
+        for (p, &r) in self.particles.iter_mut().zip(original) {
+            p.r = r;
+        }
+        e
+    }
+}
+
+fn check_values(index: usize, p: &Particle) -> Option<PackingError> {
+    let bad = |field, value, reason| {
+        Some(PackingError::InvalidValue {
+            index,
+            field,
+            value,
+            reason,
+        })
+    };
+    for (field, value) in [("x", p.x), ("y", p.y), ("r", p.r), ("target_r", p.target_r)] {
+        if !value.is_finite() {
+            return bad(field, value, "not finite");
+        }
+    }
+    if p.r <= 0.0 {
+        return bad("r", p.r, "a radius must be > 0");
+    }
+    if p.target_r <= 0.0 {
+        return bad("target_r", p.target_r, "a target radius must be > 0");
+    }
+    for (field, value) in [("x", p.x), ("y", p.y), ("r", p.r)] {
+        let m = value.abs();
+        if m != 0.0 && !(input_domain::MIN_COORD..=input_domain::MAX_COORD).contains(&m) {
+            return bad(field, value, "outside the predicates' input domain");
+        }
+    }
+    None
+}
+
+/// Overlapping pairs `(i, j)`, `i < j`, sorted, among the `valid` particles, by a
+/// uniform cell list.
+///
+/// Why no overlap is missed: two discs overlap only if `d < ri + rj <= 2 r_max`
+/// (reals, `r_max` the largest stored radius). The cell side is
+/// `h = max(fl(2 r_max (1 + 2^-8)), extent / 2^30)`, so `h > 2 r_max (1 + 2^-9)` even
+/// after rounding, and the cell coordinates `u = (x - x0) / h` lie in `[0, 2^30]`; each
+/// is computed (one subtraction, one division, each off by at most half an ulp) with an
+/// absolute error below `2 * 2^30 * 2^-53 = 2^-22`. For an overlapping pair the exact
+/// `|ui - uj| <= d / h < 1 / (1 + 2^-9) < 1 - 2^-10`, so the computed difference is
+/// below `1 - 2^-10 + 2^-21 < 1` and the floors differ by at most one: the pair is
+/// among the 3x3 neighbouring cells. Each candidate is then decided by the exact
+/// [`disc_separation`]. (Inputs are in the predicates' input domain, `|v| <= 2^500`, so
+/// nothing overflows.)
+fn overlapping_pairs(particles: &[Particle], valid: &[bool]) -> Vec<(usize, usize)> {
+    let idx: Vec<usize> = (0..particles.len()).filter(|&i| valid[i]).collect();
+    if idx.len() < 2 {
+        return Vec::new();
+    }
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    let mut r_max: f64 = 0.0;
+    for &i in &idx {
+        let p = &particles[i];
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+        r_max = r_max.max(p.r);
+    }
+    // In the input domain (|v| <= 2^500) neither difference nor product overflows.
+    let extent = (x1 - x0).max(y1 - y0);
+    let h = (2.0 * r_max * (1.0 + 1.0 / 256.0)).max(extent / 1_073_741_824.0);
+    let key = |p: &Particle| {
+        (
+            ((p.x - x0) / h).floor() as i64,
+            ((p.y - y0) / h).floor() as i64,
+        )
+    };
+    let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for &i in &idx {
+        cells.entry(key(&particles[i])).or_default().push(i);
+    }
+    let mut pairs = Vec::new();
+    for &i in &idx {
+        let p = &particles[i];
+        let (kx, ky) = key(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                let Some(cell) = cells.get(&(kx + dx, ky + dy)) else {
+                    continue;
+                };
+                for &j in cell {
+                    if j <= i {
+                        continue;
+                    }
+                    let q = &particles[j];
+                    if disc_separation(&p.centre(), p.r, &q.centre(), q.r) == Sign::Negative {
+                        pairs.push((i, j));
+                    }
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+/// How a disc fails the domain test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DiscViolation {
+    /// The centre is not strictly inside.
+    Centre(Containment),
+    /// The disc crosses this boundary segment (the smallest such `(ring, edge)`).
+    Edge { ring: usize, edge: usize },
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    a: Point2,
+    b: Point2,
+    lo: Point2,
+    hi: Point2,
+    ring: usize,
+    edge: usize,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    lo: Point2,
+    hi: Point2,
+    /// Children (inner node) or the segment range (leaf).
+    first: usize,
+    second: usize,
+    leaf: bool,
+}
+
+const LEAF_SIZE: usize = 4;
+
+/// The domain's boundary segments in a bounding-volume hierarchy (boxes are exact
+/// minima and maxima of the stored coordinates), for the exact per-disc tests.
+#[derive(Clone, Debug)]
+pub struct BoundaryIndex {
+    segments: Vec<Segment>,
+    nodes: Vec<Node>,
+}
+
+impl BoundaryIndex {
+    pub fn new(domain: &Domain) -> BoundaryIndex {
+        let mut segments: Vec<Segment> = domain
+            .edges()
+            .map(|(ring, edge, a, b)| Segment {
+                a,
+                b,
+                lo: Point2::new(a.x.min(b.x), a.y.min(b.y)),
+                hi: Point2::new(a.x.max(b.x), a.y.max(b.y)),
+                ring,
+                edge,
+            })
+            .collect();
+        let mut nodes = Vec::with_capacity(2 * segments.len() / LEAF_SIZE + 1);
+        let n = segments.len();
+        build(&mut segments, 0, n, &mut nodes);
+        BoundaryIndex { segments, nodes }
+    }
+
+    /// Exact position of `q` with respect to the domain, equal to
+    /// [`Domain::contains`] (the same crossing rule), visiting only the segments whose
+    /// box meets the ray from `q` to the right.
+    pub fn contains(&self, q: &Point2) -> Containment {
+        if !(q.x.is_finite() && q.y.is_finite()) {
+            return Containment::Outside;
+        }
+        let mut inside = false;
+        let mut on_edge = false;
+        // An edge can be `OnEdge` or `Right` only if `q.y` is in its y range and it
+        // reaches `q.x`: a straddling edge wholly left of `q` has `q` on its right side
+        // (`Negative` when upward, `Positive` when downward), which is not a crossing.
+        // Exact comparisons; a node's box contains its children's.
+        self.visit(
+            |lo, hi| lo.y <= q.y && q.y <= hi.y && hi.x >= q.x,
+            |s| match crossing(&s.a, &s.b, q) {
+                Crossing::OnEdge => on_edge = true,
+                Crossing::Right => inside = !inside,
+                Crossing::None => {}
+            },
+        );
+        if on_edge {
+            Containment::OnBoundary
+        } else if inside {
+            Containment::Inside
+        } else {
+            Containment::Outside
+        }
+    }
+
+    /// `None` when the closed disc `(c, r)` lies in the domain as the contract asks
+    /// (centre strictly inside, every segment at distance `>= r`), decided exactly;
+    /// else the reason. Requires finite `c` and `r > 0` in the input domain.
+    pub fn disc_violation(&self, c: &Point2, r: f64) -> Option<DiscViolation> {
+        let containment = self.contains(c);
+        if containment != Containment::Inside {
+            return Some(DiscViolation::Centre(containment));
+        }
+        let mut worst: Option<(usize, usize)> = None;
+        // A segment with a point p at distance <= r from c has lo.x <= p.x <= hi.x and
+        // |p.x - c.x| <= r, so c.x - lo.x >= -r exactly; rounding to nearest is monotone
+        // and -r is representable, so the computed c.x - lo.x >= -r too (no overflow in
+        // the input domain). Likewise for the other three sides, and for a node's box,
+        // which contains its children's. So no segment nearer than r is skipped.
+        self.visit(
+            |lo, hi| c.x - lo.x >= -r && hi.x - c.x >= -r && c.y - lo.y >= -r && hi.y - c.y >= -r,
+            |s| {
+                if segment_clearance(&s.a, &s.b, c, r) == Sign::Negative {
+                    let k = (s.ring, s.edge);
+                    if !matches!(worst, Some(w) if w <= k) {
+                        worst = Some(k);
+                    }
+                }
+            },
+        );
+        worst.map(|(ring, edge)| DiscViolation::Edge { ring, edge })
+    }
+
+    /// `true` when the closed disc `(c, r)` lies in the domain (see
+    /// [`BoundaryIndex::disc_violation`]).
+    pub fn disc_inside(&self, c: &Point2, r: f64) -> bool {
+        self.disc_violation(c, r).is_none()
+    }
+
+    fn visit(
+        &self,
+        mut enter: impl FnMut(&Point2, &Point2) -> bool,
+        mut each: impl FnMut(&Segment),
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = vec![0usize];
+        while let Some(k) = stack.pop() {
+            let node = &self.nodes[k];
+            if !enter(&node.lo, &node.hi) {
+                continue;
+            }
+            if node.leaf {
+                self.segments[node.first..node.second]
+                    .iter()
+                    .for_each(&mut each);
+            } else {
+                stack.push(node.second);
+                stack.push(node.first);
+            }
+        }
+    }
+}
+
+/// Builds the subtree over `segments[start..end]`, returns its node index. Splits at
+/// the median of the box centres along the longer side (ordering work only).
+fn build(segments: &mut [Segment], start: usize, end: usize, nodes: &mut Vec<Node>) -> usize {
+    let slice = &segments[start..end];
+    let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for s in slice {
+        lo = Point2::new(lo.x.min(s.lo.x), lo.y.min(s.lo.y));
+        hi = Point2::new(hi.x.max(s.hi.x), hi.y.max(s.hi.y));
+    }
+    let k = nodes.len();
+    nodes.push(Node {
+        lo,
+        hi,
+        first: start,
+        second: end,
+        leaf: true,
+    });
+    if end - start <= LEAF_SIZE {
+        return k;
+    }
+    let by_x = hi.x - lo.x >= hi.y - lo.y;
+    segments[start..end].sort_unstable_by(|s, t| {
+        let (cs, ct) = if by_x {
+            (s.lo.x + s.hi.x, t.lo.x + t.hi.x)
+        } else {
+            (s.lo.y + s.hi.y, t.lo.y + t.hi.y)
+        };
+        cs.total_cmp(&ct)
+            .then((s.ring, s.edge).cmp(&(t.ring, t.edge)))
+    });
+    let mid = start + (end - start) / 2;
+    let left = build(segments, start, mid, nodes);
+    let right = build(segments, mid, end, nodes);
+    nodes[k] = Node {
+        lo,
+        hi,
+        first: left,
+        second: right,
+        leaf: false,
+    };
+    k
+}
+
+enum Crossing {
+    OnEdge,
+    Right,
+    None,
+}
+
+/// One step of the crossing rule, the same as `Domain::contains` uses: the edge counts
+/// when it straddles the line `y = q.y` (half-open in y) and passes right of `q`.
+fn crossing(a: &Point2, b: &Point2, q: &Point2) -> Crossing {
+    let in_box = |a: &Point2, b: &Point2, q: &Point2| {
+        a.x.min(b.x) <= q.x && q.x <= a.x.max(b.x) && a.y.min(b.y) <= q.y && q.y <= a.y.max(b.y)
+    };
+    let straddles = (a.y > q.y) != (b.y > q.y);
+    if !straddles && !in_box(a, b, q) {
+        return Crossing::None;
+    }
+    let o = orient2d(a, b, q);
+    if o.is_zero() && in_box(a, b, q) {
+        return Crossing::OnEdge;
+    }
+    if !straddles {
+        return Crossing::None;
+    }
+    let upward = b.y > a.y;
+    if (upward && o == Sign::Positive) || (!upward && o == Sign::Negative) {
+        Crossing::Right
+    } else {
+        Crossing::None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn boundary_index_contains_agrees_with_domain() {
+        for name in crate::polygon::embedded_names() {
+            let d = Domain::embedded(name).unwrap();
+            let idx = BoundaryIndex::new(&d);
+            let (lo, hi) = d.bbox();
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+            let mut qs: Vec<Point2> = (0..2000)
+                .map(|_| {
+                    Point2::new(
+                        rng.gen_range(lo.x - 10.0..hi.x + 10.0),
+                        rng.gen_range(lo.y - 10.0..hi.y + 10.0),
+                    )
+                })
+                .collect();
+            for ring in d.rings() {
+                qs.extend_from_slice(ring);
+                // Points on the horizontal lines through vertices: the tie cases.
+                for v in ring {
+                    qs.push(Point2::new(v.x - 1.0, v.y));
+                    qs.push(Point2::new(v.x + 1.0, v.y));
+                }
+            }
+            for q in &qs {
+                assert_eq!(idx.contains(q), d.contains(q), "{name} {q:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,313 @@
+//! The sampler: a power diagram of weighted sites, optimized so that the inscribed circles
+//! of the cells — the particles — are as large as their target radii and fill the domain.
+//!
+//! Method `ours` (the default), per iteration:
+//! 1. the regular triangulation of the sites and its power cells restricted to the domain;
+//! 2. each cell's certified maximum inscribed circle (MIC);
+//! 3. a capacity step on the weights: cell `i` should cover `c t_i^2` of the area, with
+//!    `c = area / sum t^2`; the weight moves by the area deficit over the derivative of
+//!    the cell area in its weight, `sum_j l_ij / (2 d_ij)` (a diagonal Newton step on the
+//!    concave dual of the capacity-constrained power diagram);
+//! 4. each site moves towards its cell's MIC centre (rounder cells, larger discs);
+//! 5. the common part of `w - t^2` is removed (power diagrams ignore it, and letting it
+//!    drift is what stalls the paper's appending step);
+//! 6. a site whose cell is empty is moved to a random point of the domain.
+//!
+//! The particles are the MICs, with radius `min(MIC radius, target)`: inside their cells,
+//! hence inside the domain and apart from each other. The final packing is checked with
+//! exact arithmetic before it is returned.
+//!
+//! The paper's method (`--method paper`) is not implemented yet.
+
+use super::metrics::{measure, HistoryRow, Metrics};
+use super::packing::{Packing, Particle};
+use super::psd::Psd;
+use crate::polygon::{Containment, Domain};
+use crate::power::{RegularTriangulation, RestrictedCell};
+use crate::predicates::{InputError, Point2, WeightedPoint};
+use crate::skeleton::{convex_mic, polygon_mic, Circle};
+use rand::{Rng, SeedableRng};
+
+/// Which optimizer runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Capacity-constrained power diagram with MIC centring (this crate's method).
+    Ours,
+    /// Wang, Fujisawa and Mikawa's porosity optimization (Algorithm 1). Not implemented yet.
+    Paper,
+}
+
+/// Every knob of the sampler.
+#[derive(Clone, Debug, serde::Serialize)]
+#[non_exhaustive]
+pub struct SampleOptions {
+    /// The optimizer. Default: [`Method::Ours`].
+    pub method: Method,
+    /// Maximum number of iterations. Default: 120.
+    pub iterations: usize,
+    /// Number of sites; default: enough targets for their discs to cover `fill` of the area.
+    pub initial: Option<usize>,
+    /// Seed of every random choice (targets, positions, relocations). Default: 1.
+    pub seed: u64,
+    /// Disc area aimed at, as a fraction of the domain area, when choosing the number of
+    /// sites. Default: 0.86 (random close packing of discs is 0.82-0.86).
+    pub fill: f64,
+    /// Fraction of the way a site moves to its cell's MIC centre per iteration.
+    /// Default: 1.0.
+    pub centering: f64,
+    /// Fraction of the Newton weight step taken per iteration. Default: 0.5.
+    pub weight_step: f64,
+    /// Largest weight change per iteration, as a fraction of the target radius squared.
+    /// Default: 0.25.
+    pub weight_cap: f64,
+    /// Stop when the porosity improved by less than this over `patience` iterations.
+    /// Default: 1e-4.
+    pub convergence: f64,
+    /// See `convergence`. Default: 25.
+    pub patience: usize,
+}
+
+impl Default for SampleOptions {
+    fn default() -> Self {
+        SampleOptions {
+            method: Method::Ours,
+            iterations: 120,
+            initial: None,
+            seed: 1,
+            fill: 0.86,
+            centering: 1.0,
+            weight_step: 0.5,
+            weight_cap: 0.25,
+            convergence: 1e-4,
+            patience: 25,
+        }
+    }
+}
+
+impl SampleOptions {
+    pub fn with_method(mut self, m: Method) -> Self {
+        self.method = m;
+        self
+    }
+    pub fn with_iterations(mut self, n: usize) -> Self {
+        self.iterations = n;
+        self
+    }
+    pub fn with_initial(mut self, n: Option<usize>) -> Self {
+        self.initial = n;
+        self
+    }
+    pub fn with_seed(mut self, s: u64) -> Self {
+        self.seed = s;
+        self
+    }
+    pub fn with_fill(mut self, f: f64) -> Self {
+        self.fill = f;
+        self
+    }
+}
+
+/// Why sampling failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SampleError {
+    #[error("method `paper` is not implemented yet; use `ours`")]
+    MethodNotImplemented,
+    #[error("the domain is too small for the distribution: not one particle fits")]
+    NothingFits,
+    #[error("invalid option: {0}")]
+    Option(String),
+    #[error("internal input error (this is a bug): {0}")]
+    Input(#[from] InputError),
+    #[error("the final packing failed its exact check (this is a bug): {0}")]
+    Invalid(String),
+}
+
+/// The outcome of a run.
+#[derive(Clone, Debug)]
+pub struct SampleResult {
+    pub packing: Packing,
+    pub metrics: Metrics,
+    pub history: Vec<HistoryRow>,
+    pub iterations: usize,
+    /// Sites moved because their cell was empty, over the whole run.
+    pub relocated: usize,
+    /// Particles dropped at the end because their cell admitted no disc.
+    pub dropped: usize,
+    /// Particles whose radius the final exact check shrank by a few ulps.
+    pub shrunk: usize,
+}
+
+/// A random point strictly inside the domain (rejection sampling, exact containment).
+fn interior_point(domain: &Domain, rng: &mut impl Rng) -> Point2 {
+    let (lo, hi) = domain.bbox();
+    loop {
+        let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
+        if domain.contains(&q) == Containment::Inside {
+            return q;
+        }
+    }
+}
+
+/// The MIC of a restricted cell: the convex fast path for unclipped cells, the general one
+/// (largest piece, with the hole pieces) otherwise.
+fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
+    if cell.boundary_length == 0.0 && cell.rings_approx.len() == 1 {
+        return convex_mic(&cell.rings_approx[0]).ok();
+    }
+    let signed = |r: &Vec<Point2>| {
+        (0..r.len())
+            .map(|k| {
+                let (a, b) = (r[k], r[(k + 1) % r.len()]);
+                a.x * b.y - a.y * b.x
+            })
+            .sum::<f64>()
+    };
+    let outer = cell
+        .rings_approx
+        .iter()
+        .filter(|r| signed(r) > 0.0)
+        .max_by(|a, b| signed(a).total_cmp(&signed(b)))?;
+    let holes: Vec<Vec<Point2>> = cell
+        .rings_approx
+        .iter()
+        .filter(|r| signed(r) < 0.0)
+        .cloned()
+        .collect();
+    polygon_mic(outer, &holes)
+        .or_else(|_| polygon_mic(outer, &[]))
+        .ok()
+}
+
+/// Samples discs in `domain` following `psd`. `progress` is called after each iteration.
+pub fn sample(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    mut progress: impl FnMut(&HistoryRow),
+) -> Result<SampleResult, SampleError> {
+    if options.method == Method::Paper {
+        return Err(SampleError::MethodNotImplemented);
+    }
+    if !(options.fill > 0.0 && options.fill < 1.0) {
+        return Err(SampleError::Option(format!(
+            "fill must be in (0, 1), got {}",
+            options.fill
+        )));
+    }
+    let area = domain.area();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(options.seed);
+    let n = options
+        .initial
+        .unwrap_or_else(|| (options.fill * area / psd.mean_disc_area()).round() as usize);
+    if n == 0 {
+        return Err(SampleError::NothingFits);
+    }
+    let targets: Vec<f64> = (0..n).map(|_| psd.sample(&mut rng)).collect();
+    let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, &mut rng)).collect();
+    let mut w: Vec<f64> = targets.iter().map(|t| t * t).collect();
+    let share = area / targets.iter().map(|t| t * t).sum::<f64>();
+    let mut history = Vec::new();
+    let mut relocated = 0;
+    let mut discs: Vec<Option<Circle>> = vec![None; n];
+    let mut iterations = 0;
+    for it in 0..options.iterations.max(1) {
+        iterations = it + 1;
+        let sites: Vec<WeightedPoint> = (0..n)
+            .map(|i| WeightedPoint::new(pos[i].x, pos[i].y, w[i]))
+            .collect();
+        let tri = RegularTriangulation::new(&sites)?;
+        let diagram = tri.restricted_to(domain);
+        let mut loss = 0.0;
+        for i in 0..n {
+            let Some(cell) = &diagram.cells[i] else {
+                discs[i] = None;
+                pos[i] = interior_point(domain, &mut rng);
+                w[i] = targets[i] * targets[i];
+                relocated += 1;
+                continue;
+            };
+            discs[i] = cell_mic(cell);
+            let want = share * targets[i] * targets[i];
+            let deficit = want - cell.area;
+            loss += (deficit / want).powi(2);
+            // d area / d w = sum over neighbours of shared length / (2 distance).
+            let slope: f64 = cell
+                .neighbours
+                .iter()
+                .map(|&(j, len)| {
+                    let (a, b) = (&sites[i], &sites[j]);
+                    let d = ((a.x - b.x).powi(2) + (a.y - b.y).powi(2)).sqrt();
+                    if d > 0.0 {
+                        len.max(0.0) / (2.0 * d)
+                    } else {
+                        0.0
+                    }
+                })
+                .sum();
+            if slope > 0.0 {
+                // A diagonal Newton step ignores how neighbours move together: cap it at
+                // a fraction of the site's own scale so the diagram stays stable.
+                let cap = options.weight_cap * targets[i] * targets[i];
+                w[i] += (options.weight_step * deficit / slope).clamp(-cap, cap);
+            }
+            if let Some(c) = &discs[i] {
+                let k = options.centering;
+                pos[i] = Point2::new(
+                    pos[i].x + k * (c.center_approx.x - pos[i].x),
+                    pos[i].y + k * (c.center_approx.y - pos[i].y),
+                );
+            }
+        }
+        // Remove the common drift of w - t^2, which no power diagram can see.
+        let drift = (0..n).map(|i| w[i] - targets[i] * targets[i]).sum::<f64>() / n as f64;
+        w.iter_mut().for_each(|x| *x -= drift);
+        let covered: f64 = (0..n)
+            .filter_map(|i| discs[i].as_ref().map(|c| c.radius.min(targets[i])))
+            .map(|r| std::f64::consts::PI * r * r)
+            .sum();
+        let row = HistoryRow {
+            iteration: it + 1,
+            porosity: 1.0 - covered / area,
+            loss: loss / n as f64,
+            particles: discs.iter().flatten().count(),
+        };
+        progress(&row);
+        history.push(row);
+        let k = options.patience;
+        if history.len() > k {
+            let past = history[history.len() - 1 - k].porosity;
+            if past - history[history.len() - 1].porosity < options.convergence {
+                break;
+            }
+        }
+    }
+    let mut particles = Vec::with_capacity(n);
+    let mut dropped = 0;
+    for i in 0..n {
+        match &discs[i] {
+            Some(c) if c.radius > 0.0 => particles.push(Particle {
+                x: c.center_approx.x,
+                y: c.center_approx.y,
+                r: c.radius.min(targets[i]),
+                target_r: targets[i],
+            }),
+            _ => dropped += 1,
+        }
+    }
+    let mut packing = Packing { particles };
+    let report = packing.shrink_to_valid(domain);
+    packing
+        .validate(domain)
+        .map_err(|e| SampleError::Invalid(e.to_string()))?;
+    let metrics = measure(&packing, domain, psd);
+    Ok(SampleResult {
+        packing,
+        metrics,
+        history,
+        iterations,
+        relocated,
+        dropped,
+        shrunk: report.particles_shrunk,
+    })
+}
