@@ -381,15 +381,29 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     for (file, text) in &files {
         write_output(Some(&dir.join(file)), text)?;
     }
-    println!("powerpack sample: {label}, PSD {psd}, method {}", a.method);
-    println!("  particles        {}", m.count);
-    println!("  porosity         {:.4}", m.porosity);
-    println!("  size RMSPE       {:.4} (per particle)", m.rmspe);
-    println!("  bin RMSPE        {:.4}", m.bin_rmspe);
-    println!("  KS distance      {:.4}", m.ks);
-    println!("  overlaps         {} (exact check)", m.overlaps);
-    println!("  iterations       {} in {seconds:.2} s", result.iterations);
-    println!("  output           {}", dir.display());
+    let mut lines: Vec<String> = Vec::new();
+    lines.push(format!(
+        "powerpack sample: {label}, PSD {psd}, method {}",
+        a.method
+    ));
+    lines.push(format!("  particles        {}", m.count));
+    lines.push(format!("  porosity         {:.4}", m.porosity));
+    lines.push(format!("  size RMSPE       {:.4} (per particle)", m.rmspe));
+    lines.push(format!("  bin RMSPE        {:.4}", m.bin_rmspe));
+    lines.push(format!("  KS distance      {:.4}", m.ks));
+    lines.push(format!("  overlaps         {} (exact check)", m.overlaps));
+    lines.push(format!(
+        "  iterations       {} in {seconds:.2} s",
+        result.iterations
+    ));
+    lines.push(format!("  output           {}", dir.display()));
+    // A closed standard output (e.g. piped into `head`) is not an error of the run.
+    let mut out = std::io::stdout().lock();
+    for l in lines {
+        if writeln!(out, "{l}").is_err() {
+            break;
+        }
+    }
     Ok(())
 }
 

@@ -44,7 +44,7 @@ pub enum Method {
 pub struct SampleOptions {
     /// The optimizer. Default: [`Method::Ours`].
     pub method: Method,
-    /// Maximum number of iterations. Default: 120.
+    /// Maximum number of iterations. Default: 300.
     pub iterations: usize,
     /// Number of sites; default: enough targets for their discs to cover `fill` of the area.
     pub initial: Option<usize>,
@@ -64,15 +64,19 @@ pub struct SampleOptions {
     /// Stop when the porosity improved by less than this over `patience` iterations.
     /// Default: 1e-4.
     pub convergence: f64,
-    /// See `convergence`. Default: 25.
+    /// See `convergence`. Default: 60.
     pub patience: usize,
+    /// After the optimization, grow each disc towards its target into the room its
+    /// neighbours leave (the cells' gaps), never into another disc or out of the domain.
+    /// Default: true. Either way a final pass keeps every disc a float margin clear.
+    pub grow: bool,
 }
 
 impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             method: Method::Ours,
-            iterations: 120,
+            iterations: 300,
             initial: None,
             seed: 1,
             fill: 0.86,
@@ -80,7 +84,8 @@ impl Default for SampleOptions {
             weight_step: 0.5,
             weight_cap: 0.25,
             convergence: 1e-4,
-            patience: 25,
+            patience: 60,
+            grow: true,
         }
     }
 }
@@ -295,6 +300,10 @@ pub fn sample(
             _ => dropped += 1,
         }
     }
+    settle(&mut particles, domain, options.grow);
+    let before = particles.len();
+    particles.retain(|p| p.r > 0.0);
+    dropped += before - particles.len();
     let mut packing = Packing { particles };
     let report = packing.shrink_to_valid(domain);
     packing
@@ -310,4 +319,66 @@ pub fn sample(
         dropped,
         shrunk: report.particles_shrunk,
     })
+}
+
+/// Float margin kept below every clearance, relative to the domain's coordinate scale:
+/// cell vertices are constructions whose absolute error grows with the coordinates, so a
+/// small disc far from the origin needs more than a few of its own ulps.
+const SETTLE_MARGIN: f64 = 1e-11;
+
+/// Makes the discs apart and inside in floats, with a margin, one disc at a time: each
+/// takes the room the others (at their current radii) and the boundary leave, capped at
+/// its target when `grow` is set and at its current radius otherwise. Processing the
+/// smallest radius-to-target ratio first lets the discs that lag most grow first. Because
+/// each disc only ever fits into its current room, no step creates an overlap. The exact
+/// check afterwards confirms it.
+fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
+    let n = particles.len();
+    if n == 0 {
+        return;
+    }
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let reach = 2.0
+        * particles
+            .iter()
+            .map(|p| p.target_r.max(p.r))
+            .fold(0.0, f64::max);
+    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
+    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
+    let cell_of = |p: &Particle| {
+        let cx = (((p.x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
+        let cy = (((p.y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
+        (cx, cy)
+    };
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
+    for (i, p) in particles.iter().enumerate() {
+        let (cx, cy) = cell_of(p);
+        grid[cy * cols + cx].push(i);
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| {
+        let (pa, pb) = (&particles[a], &particles[b]);
+        (pa.r / pa.target_r).total_cmp(&(pb.r / pb.target_r))
+    });
+    for i in order {
+        let p = particles[i];
+        let c = Point2::new(p.x, p.y);
+        let cap = if grow { p.target_r } else { p.r };
+        let mut room = cap.min(domain.distance_to_boundary_approx(&c) - margin);
+        let (cx, cy) = cell_of(&p);
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
+                for &j in &grid[gy * cols + gx] {
+                    if j != i {
+                        let q = &particles[j];
+                        let d = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
+                        room = room.min(d - q.r - margin);
+                    }
+                }
+            }
+        }
+        particles[i].r = room.max(0.0);
+    }
 }

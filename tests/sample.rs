@@ -1,0 +1,106 @@
+//! The sampler end to end: valid packings by the exact check, determinism, typed errors,
+//! and the CLI's files.
+
+use powerpack::optimize::psd::Psd;
+use powerpack::optimize::sampler::{sample, Method, SampleError, SampleOptions};
+use powerpack::polygon::Domain;
+use std::process::Command;
+
+fn quick() -> SampleOptions {
+    SampleOptions::default().with_iterations(15)
+}
+
+#[test]
+fn packings_are_valid_and_deterministic() {
+    for shape in ["bunny", "teapot"] {
+        let domain = Domain::embedded(shape).unwrap();
+        let psd = Psd::parse("paper").unwrap();
+        let a = sample(&domain, &psd, &quick(), |_| {}).unwrap();
+        a.packing.validate(&domain).unwrap();
+        assert_eq!(a.metrics.overlaps, 0);
+        assert!(
+            a.packing.particles.len() > 100,
+            "{shape}: {}",
+            a.packing.particles.len()
+        );
+        assert!(
+            a.metrics.porosity < 0.5,
+            "{shape}: porosity {}",
+            a.metrics.porosity
+        );
+        let b = sample(&domain, &psd, &quick(), |_| {}).unwrap();
+        assert_eq!(a.packing, b.packing, "{shape}: same seed, same packing");
+        let c = sample(&domain, &psd, &quick().with_seed(2), |_| {}).unwrap();
+        assert_ne!(
+            a.packing, c.packing,
+            "{shape}: another seed, another packing"
+        );
+    }
+}
+
+#[test]
+fn unsupported_requests_are_typed_errors() {
+    let domain = Domain::embedded("cow").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    let paper = quick().with_method(Method::Paper);
+    assert!(matches!(
+        sample(&domain, &psd, &paper, |_| {}),
+        Err(SampleError::MethodNotImplemented)
+    ));
+    assert!(matches!(
+        sample(&domain, &psd, &quick().with_fill(1.5), |_| {}),
+        Err(SampleError::Option(_))
+    ));
+    assert!(Psd::parse("0.5:20-30,0.4:30-80").is_err());
+}
+
+#[test]
+fn cli_writes_every_file_or_none() {
+    let bin = env!("CARGO_BIN_EXE_powerpack");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bunny");
+    let ok = Command::new(bin)
+        .args(["sample", "bunny", "--iterations", "5", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    for f in [
+        "particles.csv",
+        "summary.json",
+        "packing.svg",
+        "history.csv",
+        "porosity.svg",
+        "psd.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["metrics"]["overlaps"], 0);
+    // A bad distribution: exit status 2, a message naming the problem, no files.
+    let bad = dir.path().join("bad");
+    let err = Command::new(bin)
+        .args([
+            "sample",
+            "bunny",
+            "--psd",
+            "0.5:20-30,0.6:30-80",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(err.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&err.stderr).contains("sum"),
+        "{}",
+        String::from_utf8_lossy(&err.stderr)
+    );
+    assert!(!bad.exists());
+}
