@@ -66,6 +66,9 @@ pub struct SampleOptions {
     pub convergence: f64,
     /// See `convergence`. Default: 60.
     pub patience: usize,
+    /// Every this many iterations, reassign the target radii among the sites by rank of
+    /// their cells' inscribed circles (0: never). Default: 10.
+    pub reassign_every: usize,
     /// After the optimization, grow each disc towards its target into the room its
     /// neighbours leave (the cells' gaps), never into another disc or out of the domain.
     /// Default: true. Either way a final pass keeps every disc a float margin clear.
@@ -85,6 +88,7 @@ impl Default for SampleOptions {
             weight_cap: 0.25,
             convergence: 1e-4,
             patience: 60,
+            reassign_every: 10,
             grow: true,
         }
     }
@@ -208,7 +212,7 @@ pub fn sample(
     if n == 0 {
         return Err(SampleError::NothingFits);
     }
-    let targets: Vec<f64> = (0..n).map(|_| psd.sample(&mut rng)).collect();
+    let mut targets: Vec<f64> = (0..n).map(|_| psd.sample(&mut rng)).collect();
     let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, &mut rng)).collect();
     let mut w: Vec<f64> = targets.iter().map(|t| t * t).collect();
     let share = area / targets.iter().map(|t| t * t).sum::<f64>();
@@ -264,6 +268,9 @@ pub fn sample(
                 );
             }
         }
+        if options.reassign_every > 0 && (it + 1) % options.reassign_every == 0 {
+            reassign_by_room(&discs, &mut targets, &mut w);
+        }
         // Remove the common drift of w - t^2, which no power diagram can see.
         let drift = (0..n).map(|i| w[i] - targets[i] * targets[i]).sum::<f64>() / n as f64;
         w.iter_mut().for_each(|x| *x -= drift);
@@ -286,6 +293,10 @@ pub fn sample(
                 break;
             }
         }
+    }
+    // The final hand-out matches the targets to the discs actually obtained.
+    if options.reassign_every > 0 {
+        reassign_by_room(&discs, &mut targets, &mut w);
     }
     let mut particles = Vec::with_capacity(n);
     let mut dropped = 0;
@@ -319,6 +330,23 @@ pub fn sample(
         dropped,
         shrunk: report.particles_shrunk,
     })
+}
+
+/// Hands the target radii out again by rank of the room each cell offers (its MIC): the
+/// same multiset of radii, so the distribution is kept exactly, with the large ones where
+/// large discs fit. Weights keep their offset from the target squared.
+fn reassign_by_room(discs: &[Option<Circle>], targets: &mut [f64], w: &mut [f64]) {
+    let n = targets.len();
+    let room = |i: usize| discs[i].as_ref().map_or(0.0, |c| c.radius);
+    let mut by_room: Vec<usize> = (0..n).collect();
+    by_room.sort_by(|&a, &b| room(a).total_cmp(&room(b)).then(a.cmp(&b)));
+    let mut sorted = targets.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    for (rank, &i) in by_room.iter().enumerate() {
+        let t = sorted[rank];
+        w[i] += t * t - targets[i] * targets[i];
+        targets[i] = t;
+    }
 }
 
 /// Float margin kept below every clearance, relative to the domain's coordinate scale:
