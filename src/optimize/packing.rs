@@ -18,8 +18,9 @@
 
 use std::collections::HashMap;
 
+use crate::polygon::exact::{crossing, Crossing};
 use crate::polygon::{Containment, Domain};
-use crate::predicates::{disc_separation, domain as input_domain, orient2d, Point2, Sign};
+use crate::predicates::{disc_separation, domain as input_domain, Point2, Sign};
 use crate::skeleton::exact::segment_clearance;
 
 /// One disc: centre `(x, y)`, radius `r`, and the radius the sampler aimed for.
@@ -586,37 +587,6 @@ fn build(segments: &mut [Segment], start: usize, end: usize, nodes: &mut Vec<Nod
         leaf: false,
     };
     k
-}
-
-enum Crossing {
-    OnEdge,
-    Right,
-    None,
-}
-
-/// One step of the crossing rule, the same as `Domain::contains` uses: the edge counts
-/// when it straddles the line `y = q.y` (half-open in y) and passes right of `q`.
-fn crossing(a: &Point2, b: &Point2, q: &Point2) -> Crossing {
-    let in_box = |a: &Point2, b: &Point2, q: &Point2| {
-        a.x.min(b.x) <= q.x && q.x <= a.x.max(b.x) && a.y.min(b.y) <= q.y && q.y <= a.y.max(b.y)
-    };
-    let straddles = (a.y > q.y) != (b.y > q.y);
-    if !straddles && !in_box(a, b, q) {
-        return Crossing::None;
-    }
-    let o = orient2d(a, b, q);
-    if o.is_zero() && in_box(a, b, q) {
-        return Crossing::OnEdge;
-    }
-    if !straddles {
-        return Crossing::None;
-    }
-    let upward = b.y > a.y;
-    if (upward && o == Sign::Positive) || (!upward && o == Sign::Negative) {
-        Crossing::Right
-    } else {
-        Crossing::None
-    }
 }
 
 #[cfg(test)]

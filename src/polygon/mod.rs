@@ -33,7 +33,7 @@
 mod domain;
 mod embedded;
 mod error;
-mod exact;
+pub(crate) mod exact;
 mod format;
 mod geojson;
 mod scan;

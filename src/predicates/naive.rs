@@ -22,20 +22,7 @@ pub fn power_test(
     c: &WeightedPoint,
     d: &WeightedPoint,
 ) -> Sign {
-    let adx = a.x - d.x;
-    let ady = a.y - d.y;
-    let bdx = b.x - d.x;
-    let bdy = b.y - d.y;
-    let cdx = c.x - d.x;
-    let cdy = c.y - d.y;
-    let alift = adx * adx + ady * ady - (a.w - d.w);
-    let blift = bdx * bdx + bdy * bdy - (b.w - d.w);
-    let clift = cdx * cdx + cdy * cdy - (c.w - d.w);
-    Sign::of(
-        alift * (bdx * cdy - cdx * bdy)
-            + blift * (cdx * ady - adx * cdy)
-            + clift * (adx * bdy - bdx * ady),
-    )
+    Sign::of(super::filter::power_det(a, b, c, d))
 }
 
 /// Float [`super::power_test_collinear`].
