@@ -34,10 +34,10 @@ enum Command {
         /// Optimizer: ours (default) or paper.
         #[arg(long, default_value = "ours")]
         method: String,
-        /// Maximum iterations.
+        /// Maximum iterations (default: 300 for ours, the paper's 3000 for paper).
         #[arg(long)]
         iterations: Option<usize>,
-        /// Number of sites (default: sized from the distribution to fill the shape).
+        /// Number of sites (default: sized from the distribution for ours, 100 for paper).
         #[arg(long)]
         initial: Option<usize>,
         /// Random seed.
@@ -319,6 +319,9 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
         .with_seed(a.seed);
     if let Some(n) = a.iterations {
         options = options.with_iterations(n);
+    } else if method == Method::Paper {
+        // The paper's setting.
+        options = options.with_iterations(3000);
     }
     let label = domain.name().unwrap_or("polygon").to_string();
     let dir = a

@@ -39,14 +39,28 @@ fn packings_are_valid_and_deterministic() {
 }
 
 #[test]
+fn paper_method_gives_a_valid_packing() {
+    let domain = Domain::embedded("cow").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    let opts = SampleOptions::default()
+        .with_method(Method::Paper)
+        .with_iterations(300);
+    let r = sample(&domain, &psd, &opts, |_| {}).unwrap();
+    r.packing.validate(&domain).unwrap();
+    assert_eq!(r.history.len(), 300);
+    // It starts from the paper's 100 sites and keeps most of them as particles.
+    assert!(
+        r.packing.particles.len() >= 50,
+        "{}",
+        r.packing.particles.len()
+    );
+    assert!(r.metrics.porosity < 0.6, "{}", r.metrics.porosity);
+}
+
+#[test]
 fn unsupported_requests_are_typed_errors() {
     let domain = Domain::embedded("cow").unwrap();
     let psd = Psd::parse("paper").unwrap();
-    let paper = quick().with_method(Method::Paper);
-    assert!(matches!(
-        sample(&domain, &psd, &paper, |_| {}),
-        Err(SampleError::MethodNotImplemented)
-    ));
     assert!(matches!(
         sample(&domain, &psd, &quick().with_fill(1.5), |_| {}),
         Err(SampleError::Option(_))

@@ -12,6 +12,7 @@
 
 pub mod metrics;
 pub mod packing;
+mod paper;
 pub mod psd;
 pub mod sampler;
 

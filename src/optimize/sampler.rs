@@ -17,7 +17,8 @@
 //! hence inside the domain and apart from each other. The final packing is checked with
 //! exact arithmetic before it is returned.
 //!
-//! The paper's method (`--method paper`) is not implemented yet.
+//! The paper's method (`--method paper`) lives in `paper.rs`, with its reading of the
+//! paper's ambiguities.
 
 use super::metrics::{measure, HistoryRow, Metrics};
 use super::packing::{Packing, Particle};
@@ -34,7 +35,7 @@ use rand::{Rng, SeedableRng};
 pub enum Method {
     /// Capacity-constrained power diagram with MIC centring (this crate's method).
     Ours,
-    /// Wang, Fujisawa and Mikawa's porosity optimization (Algorithm 1). Not implemented yet.
+    /// Wang, Fujisawa and Mikawa's porosity optimization (Algorithm 1), see `paper.rs`.
     Paper,
 }
 
@@ -120,8 +121,6 @@ impl SampleOptions {
 /// Why sampling failed.
 #[derive(Debug, thiserror::Error)]
 pub enum SampleError {
-    #[error("method `paper` is not implemented yet; use `ours`")]
-    MethodNotImplemented,
     #[error("the domain is too small for the distribution: not one particle fits")]
     NothingFits,
     #[error("invalid option: {0}")]
@@ -139,7 +138,8 @@ pub struct SampleResult {
     pub metrics: Metrics,
     pub history: Vec<HistoryRow>,
     pub iterations: usize,
-    /// Sites moved because their cell was empty, over the whole run.
+    /// Sites moved because their cell was empty (ours), or sites appended plus removed
+    /// (paper), over the whole run.
     pub relocated: usize,
     /// Particles dropped at the end because their cell admitted no disc.
     pub dropped: usize,
@@ -148,7 +148,7 @@ pub struct SampleResult {
 }
 
 /// A random point strictly inside the domain (rejection sampling, exact containment).
-fn interior_point(domain: &Domain, rng: &mut impl Rng) -> Point2 {
+pub(super) fn interior_point(domain: &Domain, rng: &mut impl Rng) -> Point2 {
     let (lo, hi) = domain.bbox();
     loop {
         let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
@@ -160,7 +160,7 @@ fn interior_point(domain: &Domain, rng: &mut impl Rng) -> Point2 {
 
 /// The MIC of a restricted cell: the convex fast path for unclipped cells, the general one
 /// (largest piece, with the hole pieces) otherwise.
-fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
+pub(super) fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
     if cell.boundary_length == 0.0 && cell.rings_approx.len() == 1 {
         return convex_mic(&cell.rings_approx[0]).ok();
     }
@@ -195,9 +195,6 @@ pub fn sample(
     options: &SampleOptions,
     mut progress: impl FnMut(&HistoryRow),
 ) -> Result<SampleResult, SampleError> {
-    if options.method == Method::Paper {
-        return Err(SampleError::MethodNotImplemented);
-    }
     if !(options.fill > 0.0 && options.fill < 1.0) {
         return Err(SampleError::Option(format!(
             "fill must be in (0, 1), got {}",
@@ -211,6 +208,31 @@ pub fn sample(
         .unwrap_or_else(|| (options.fill * area / psd.mean_disc_area()).round() as usize);
     if n == 0 {
         return Err(SampleError::NothingFits);
+    }
+    if options.method == Method::Paper {
+        let cap = (4.0 * area / psd.mean_disc_area()).ceil() as usize;
+        let initial = options.initial.unwrap_or(100);
+        let (mut particles, history, appended, removed) = super::paper::run(
+            domain,
+            psd,
+            (initial, options.iterations.max(1), cap.max(initial)),
+            &mut rng,
+            &mut progress,
+        )?;
+        let iterations = history.len();
+        settle(&mut particles, domain, false);
+        let before = particles.len();
+        particles.retain(|p| p.r > 0.0);
+        let dropped = before - particles.len();
+        return finish(
+            particles,
+            domain,
+            psd,
+            history,
+            iterations,
+            appended + removed,
+            dropped,
+        );
     }
     let mut targets: Vec<f64> = (0..n).map(|_| psd.sample(&mut rng)).collect();
     let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, &mut rng)).collect();
@@ -315,6 +337,21 @@ pub fn sample(
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
     dropped += before - particles.len();
+    finish(
+        particles, domain, psd, history, iterations, relocated, dropped,
+    )
+}
+
+/// The exact check and the metrics of a finished run.
+fn finish(
+    particles: Vec<Particle>,
+    domain: &Domain,
+    psd: &Psd,
+    history: Vec<HistoryRow>,
+    iterations: usize,
+    relocated: usize,
+    dropped: usize,
+) -> Result<SampleResult, SampleError> {
     let mut packing = Packing { particles };
     let report = packing.shrink_to_valid(domain);
     packing
