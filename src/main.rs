@@ -105,6 +105,9 @@ enum Command {
         /// CSV output file (default: standard output). Written whole or not at all.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Draw the cells over the domain into this SVG file.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
 }
 
@@ -243,6 +246,7 @@ fn cells(
     polygon: Option<&Path>,
     sites: &Path,
     csv: Option<&Path>,
+    svg: Option<&Path>,
 ) -> Result<(), CliError> {
     let domain = load_domain(name, polygon)?;
     let text = read_input(sites)?;
@@ -276,6 +280,12 @@ fn cells(
         d.cells.iter().flatten().count(),
         d.clipped_cells
     );
+    if let Some(path) = svg {
+        write_output(
+            Some(path),
+            &powerpack::io::plots::cells_svg(&domain, &d, &pts),
+        )?;
+    }
     write_output(csv, &out)
 }
 
@@ -500,7 +510,14 @@ fn main() -> ExitCode {
             polygon,
             sites,
             csv,
-        } => cells(name.as_deref(), polygon.as_deref(), sites, csv.as_deref()),
+            svg,
+        } => cells(
+            name.as_deref(),
+            polygon.as_deref(),
+            sites,
+            csv.as_deref(),
+            svg.as_deref(),
+        ),
         Command::Mic {
             name,
             polygon,

@@ -163,3 +163,17 @@ fn sample_points_lie_in_the_cell_of_their_nearest_site() {
         );
     }
 }
+
+#[test]
+fn cells_svg_draws_every_nonempty_cell() {
+    let domain = Domain::embedded("teapot").unwrap();
+    let sites = random_sites(&domain, 120, 9, 500.0);
+    let d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let svg = powerpack::io::plots::cells_svg(&domain, &d, &sites);
+    let cells = d.cells.iter().flatten().count();
+    // One filled path per cell plus the outline and the background rectangle.
+    assert_eq!(svg.matches("<path").count(), cells + 1);
+    assert!(svg.trim_end().ends_with("</svg>"));
+}

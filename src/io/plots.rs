@@ -606,3 +606,72 @@ mod tests {
         assert_eq!(ramp_colour(f64::NAN), "#440154");
     }
 }
+
+/// The restricted power diagram over its domain: every cell's clipped rings filled with a
+/// colour from its area, the sites as dots, the domain outline on top.
+pub fn cells_svg(
+    domain: &Domain,
+    diagram: &crate::power::RestrictedDiagram,
+    sites: &[crate::predicates::WeightedPoint],
+) -> String {
+    let (lo, hi) = domain.bbox();
+    let (w, h) = (hi.x - lo.x, hi.y - lo.y);
+    let s = 800.0 / w.max(h);
+    let m = 20.0;
+    let tx = |p: &Point2| (m + (p.x - lo.x) * s, m + (hi.y - p.y) * s);
+    let mut out = String::new();
+    svg_open(&mut out, w * s + 2.0 * m, h * s + 2.0 * m);
+    let areas: Vec<f64> = diagram.cells.iter().flatten().map(|c| c.area).collect();
+    let (amin, amax) = areas
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    for c in diagram.cells.iter().flatten() {
+        let mut d = String::new();
+        for ring in &c.rings_approx {
+            for (k, v) in ring.iter().enumerate() {
+                let (x, y) = tx(v);
+                let _ = write!(d, "{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y));
+            }
+            d.push_str("Z ");
+        }
+        let t = if amax > amin {
+            (c.area - amin) / (amax - amin)
+        } else {
+            0.5
+        };
+        let _ = writeln!(
+            out,
+            "<path d=\"{}\" fill=\"{}\" fill-opacity=\"0.75\" fill-rule=\"evenodd\" stroke=\"#fff\" stroke-width=\"0.6\"/>",
+            d.trim_end(),
+            ramp_colour(t)
+        );
+    }
+    for (i, p) in sites.iter().enumerate() {
+        if diagram.cells.get(i).is_some_and(|c| c.is_some()) {
+            let (x, y) = tx(&Point2::new(p.x, p.y));
+            let _ = writeln!(
+                out,
+                "<circle cx=\"{}\" cy=\"{}\" r=\"1.5\" fill=\"#111\"/>",
+                px(x),
+                px(y)
+            );
+        }
+    }
+    let mut d = String::new();
+    for ring in domain.rings() {
+        for (k, v) in ring.iter().enumerate() {
+            let (x, y) = tx(v);
+            let _ = write!(d, "{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y));
+        }
+        d.push_str("Z ");
+    }
+    let _ = writeln!(
+        out,
+        "<path d=\"{}\" fill=\"none\" stroke=\"#222\" stroke-width=\"1.2\"/>",
+        d.trim_end()
+    );
+    out.push_str("</svg>\n");
+    out
+}
