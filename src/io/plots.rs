@@ -575,38 +575,6 @@ pub fn psd_svg(psd: &Psd, packing: &Packing) -> String {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ticks_are_round_numbers() {
-        let labels = |a: &Axis| a.ticks.iter().map(|t| t.1.clone()).collect::<Vec<_>>();
-        let a = linear_axis(0.0, 1.0, 5, false);
-        assert_eq!(labels(&a), ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
-        let a = linear_axis(3.0, 3.0, 5, false);
-        assert!(a.lo < 3.0 && a.hi > 3.0 && !a.ticks.is_empty());
-        let a = linear_axis(0.0, 3000.0, 8, false);
-        assert_eq!(
-            labels(&a),
-            ["0", "500", "1000", "1500", "2000", "2500", "3000"]
-        );
-        let a = linear_axis(0.153, 0.648, 5, true);
-        assert_eq!((a.lo, a.hi), (0.1, 0.7000000000000001));
-        assert_eq!(labels(&a).first().map(String::as_str), Some("0.1"));
-        let a = log_axis(2e-4, 1.0);
-        assert_eq!((a.lo, a.hi), (-4.0, 0.0));
-        assert_eq!(labels(&a), ["1e-4", "1e-3", "1e-2", "1e-1", "1e0"]);
-    }
-
-    #[test]
-    fn ramp_ends() {
-        assert_eq!(ramp_colour(0.0), "#440154");
-        assert_eq!(ramp_colour(1.0), "#fde725");
-        assert_eq!(ramp_colour(f64::NAN), "#440154");
-    }
-}
-
 /// The restricted power diagram over its domain: every cell's clipped rings filled with a
 /// colour from its area, the sites as dots, the domain outline on top.
 pub fn cells_svg(
@@ -674,4 +642,36 @@ pub fn cells_svg(
     );
     out.push_str("</svg>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_numbers() {
+        let labels = |a: &Axis| a.ticks.iter().map(|t| t.1.clone()).collect::<Vec<_>>();
+        let a = linear_axis(0.0, 1.0, 5, false);
+        assert_eq!(labels(&a), ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        let a = linear_axis(3.0, 3.0, 5, false);
+        assert!(a.lo < 3.0 && a.hi > 3.0 && !a.ticks.is_empty());
+        let a = linear_axis(0.0, 3000.0, 8, false);
+        assert_eq!(
+            labels(&a),
+            ["0", "500", "1000", "1500", "2000", "2500", "3000"]
+        );
+        let a = linear_axis(0.153, 0.648, 5, true);
+        assert_eq!((a.lo, a.hi), (0.1, 0.7000000000000001));
+        assert_eq!(labels(&a).first().map(String::as_str), Some("0.1"));
+        let a = log_axis(2e-4, 1.0);
+        assert_eq!((a.lo, a.hi), (-4.0, 0.0));
+        assert_eq!(labels(&a), ["1e-4", "1e-3", "1e-2", "1e-1", "1e0"]);
+    }
+
+    #[test]
+    fn ramp_ends() {
+        assert_eq!(ramp_colour(0.0), "#440154");
+        assert_eq!(ramp_colour(1.0), "#fde725");
+        assert_eq!(ramp_colour(f64::NAN), "#440154");
+    }
 }
