@@ -11,7 +11,12 @@
 //! 4. each site moves towards its cell's MIC centre (rounder cells, larger discs);
 //! 5. the common part of `w - t^2` is removed (power diagrams ignore it, and letting it
 //!    drift is what stalls the paper's appending step);
-//! 6. a site whose cell is empty is moved to a random point of the domain.
+//! 6. a site whose cell is empty is moved to a random point of the domain;
+//! 7. every few iterations the target radii are handed out again by rank of the room
+//!    each cell offers (the same multiset of radii).
+//!
+//! Then a collective rearrangement scales all discs together towards their targets and
+//! pushes overlaps apart until they jam, and a last pass gives each disc the room it has.
 //!
 //! The particles are the MICs, with radius `min(MIC radius, target)`: inside their cells,
 //! hence inside the domain and apart from each other. The final packing is checked with
@@ -67,6 +72,11 @@ pub struct SampleOptions {
     pub convergence: f64,
     /// See `convergence`. Default: 60.
     pub patience: usize,
+    /// After the diagram stage: at most this many steps of a collective rearrangement
+    /// that scales all discs together towards their targets and pushes overlapping discs
+    /// apart (and back inside) between steps, stopping when they jam. 0 turns it off.
+    /// Default: 400.
+    pub jam_steps: usize,
     /// Every this many iterations, reassign the target radii among the sites by rank of
     /// their cells' inscribed circles (0: never). Default: 10.
     pub reassign_every: usize,
@@ -90,6 +100,7 @@ impl Default for SampleOptions {
             convergence: 1e-4,
             patience: 60,
             reassign_every: 10,
+            jam_steps: 400,
             grow: true,
         }
     }
@@ -333,6 +344,9 @@ pub fn sample(
             _ => dropped += 1,
         }
     }
+    if options.jam_steps > 0 {
+        jam(&mut particles, domain, options.jam_steps);
+    }
     settle(&mut particles, domain, options.grow);
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
@@ -383,6 +397,158 @@ fn reassign_by_room(discs: &[Option<Circle>], targets: &mut [f64], w: &mut [f64]
         let t = sorted[rank];
         w[i] += t * t - targets[i] * targets[i];
         targets[i] = t;
+    }
+}
+
+/// Collective rearrangement: all discs at `scale * target`, the scale raised step by step
+/// from what the diagram stage achieved; after each raise, sweeps push overlapping pairs
+/// apart (each moves in proportion to the other's area) and protruding discs back inside.
+/// When the sweeps cannot bring the worst overlap below a small fraction of the radii,
+/// the discs have jammed and the last scale that relaxed is kept. Positions and radii are
+/// float constructions; `settle` and the exact check come after.
+fn jam(particles: &mut [Particle], domain: &Domain, steps: usize) {
+    let n = particles.len();
+    if n == 0 {
+        return;
+    }
+    const SWEEPS: usize = 40;
+    const TOLERANCE: f64 = 1e-3;
+    let mut growth = 1.01;
+    let mut failures = 0;
+    let achieved = particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / n as f64;
+    let mut scale = achieved.clamp(0.3, 1.0);
+    let mut best: Vec<Particle> = particles.to_vec();
+    let mut best_scale = 0.0;
+    let edges: Vec<(Point2, Point2)> = domain.edges().map(|(_, _, a, b)| (a, b)).collect();
+    let reach = 2.0 * particles.iter().map(|p| p.target_r).fold(0.0, f64::max);
+    let (lo, hi) = domain.bbox();
+    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
+    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
+    // Boundary edges by grid cell (every cell their bounding box touches): a disc of
+    // radius at most reach / 2 can only touch edges listed in its 3x3 block.
+    let mut edge_grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
+    let edge_grid_ref = &mut edge_grid;
+    let clamp_cell = |v: f64, lo: f64, n: usize| (((v - lo) / reach).max(0.0) as usize).min(n - 1);
+    for (k, (a, b)) in edges.iter().enumerate() {
+        let (x0, x1) = (
+            clamp_cell(a.x.min(b.x), lo.x, cols),
+            clamp_cell(a.x.max(b.x), lo.x, cols),
+        );
+        let (y0, y1) = (
+            clamp_cell(a.y.min(b.y), lo.y, rows),
+            clamp_cell(a.y.max(b.y), lo.y, rows),
+        );
+        for gy in y0..=y1 {
+            for gx in x0..=x1 {
+                edge_grid_ref[gy * cols + gx].push(k);
+            }
+        }
+    }
+    for _ in 0..steps {
+        for p in particles.iter_mut() {
+            p.r = scale * p.target_r;
+        }
+        let mut worst = f64::MAX;
+        let mut candidates: Vec<usize> = Vec::new();
+        for _ in 0..SWEEPS {
+            let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
+            let cell = |p: &Particle| {
+                let cx = (((p.x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
+                let cy = (((p.y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
+                (cx, cy)
+            };
+            for (i, p) in particles.iter().enumerate() {
+                let (cx, cy) = cell(p);
+                grid[cy * cols + cx].push(i);
+            }
+            worst = 0.0;
+            for i in 0..n {
+                let (cx, cy) = cell(&particles[i]);
+                for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
+                    for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
+                        for &j in &grid[gy * cols + gx] {
+                            if j <= i {
+                                continue;
+                            }
+                            let (p, q) = (particles[i], particles[j]);
+                            let (dx, dy) = (q.x - p.x, q.y - p.y);
+                            let d = (dx * dx + dy * dy).sqrt();
+                            let overlap = p.r + q.r - d;
+                            if overlap > 0.0 && d > 0.0 {
+                                worst = worst.max(overlap / p.r.min(q.r));
+                                let (ux, uy) = (dx / d, dy / d);
+                                let (ap, aq) = (p.r * p.r, q.r * q.r);
+                                let (fp, fq) = (aq / (ap + aq), ap / (ap + aq));
+                                particles[i].x -= ux * overlap * fp;
+                                particles[i].y -= uy * overlap * fp;
+                                particles[j].x += ux * overlap * fq;
+                                particles[j].y += uy * overlap * fq;
+                            }
+                        }
+                    }
+                }
+            }
+            for p in particles.iter_mut() {
+                let c = Point2::new(p.x, p.y);
+                let (mut d, mut q, mut inward) = (f64::MAX, c, Point2::new(0.0, 0.0));
+                let (cx, cy) = (clamp_cell(p.x, lo.x, cols), clamp_cell(p.y, lo.y, rows));
+                candidates.clear();
+                for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
+                    for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
+                        candidates.extend_from_slice(&edge_grid[gy * cols + gx]);
+                    }
+                }
+                for &(a, b) in candidates.iter().map(|&k| &edges[k]) {
+                    let (ex, ey) = (b.x - a.x, b.y - a.y);
+                    let len2 = ex * ex + ey * ey;
+                    let t = (((c.x - a.x) * ex + (c.y - a.y) * ey) / len2).clamp(0.0, 1.0);
+                    let f = Point2::new(a.x + t * ex, a.y + t * ey);
+                    let df = ((c.x - f.x).powi(2) + (c.y - f.y).powi(2)).sqrt();
+                    if df < d {
+                        let l = len2.sqrt();
+                        (d, q, inward) = (df, f, Point2::new(-ey / l, ex / l));
+                    }
+                }
+                // No edge nearby: deep inside. Otherwise the side of the nearest edge
+                // tells inside from outside (a float construction, used only to push).
+                let inside =
+                    d == f64::MAX || (c.x - q.x) * inward.x + (c.y - q.y) * inward.y >= 0.0;
+                if d == f64::MAX {
+                    continue;
+                }
+                if !inside || d < p.r {
+                    worst = worst.max(if inside { (p.r - d) / p.r } else { 1.0 });
+                    p.x = q.x + inward.x * p.r;
+                    p.y = q.y + inward.y * p.r;
+                }
+            }
+            if worst < TOLERANCE {
+                break;
+            }
+        }
+        if worst < TOLERANCE {
+            best.copy_from_slice(particles);
+            best_scale = scale;
+            if scale >= 1.0 {
+                break;
+            }
+        } else {
+            // Did not relax: go back to the last state that did and grow more gently;
+            // after a few such failures the discs have jammed.
+            failures += 1;
+            if failures > 6 {
+                break;
+            }
+            if best_scale > 0.0 {
+                particles.copy_from_slice(&best);
+                scale = best_scale;
+            }
+            growth = 1.0 + (growth - 1.0) * 0.5;
+        }
+        scale = (scale * growth).min(1.0);
+    }
+    if best_scale > 0.0 {
+        particles.copy_from_slice(&best);
     }
 }
 
