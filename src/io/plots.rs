@@ -159,6 +159,22 @@ fn svg_open(out: &mut String, width: f64, height: f64) {
     );
 }
 
+/// SVG path data for closed rings, one `M ... Z` subpath per ring, through `tx`.
+fn rings_path<'a>(
+    rings: impl Iterator<Item = &'a [Point2]>,
+    tx: &impl Fn(&Point2) -> (f64, f64),
+) -> String {
+    let mut d = String::new();
+    for ring in rings {
+        for (k, v) in ring.iter().enumerate() {
+            let (x, y) = tx(v);
+            let _ = write!(d, "{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y));
+        }
+        d.push_str("Z ");
+    }
+    d
+}
+
 fn text(out: &mut String, x: f64, y: f64, anchor: &str, body: &str) {
     let _ = writeln!(
         out,
@@ -262,14 +278,7 @@ pub fn packing_svg(domain: &Domain, packing: &Packing) -> String {
     if let Some(name) = domain.name() {
         let _ = writeln!(out, "<title>{}</title>", escape(name));
     }
-    let mut d = String::new();
-    for ring in domain.rings() {
-        for (k, v) in ring.iter().enumerate() {
-            let (x, y) = tx(v);
-            let _ = write!(d, "{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y));
-        }
-        d.push_str("Z ");
-    }
+    let d = rings_path(domain.rings(), &tx);
     let _ = writeln!(
         out,
         "<path d=\"{}\" fill=\"#f2f2f2\" fill-rule=\"evenodd\" stroke=\"#222\" stroke-width=\"1.2\"/>",
@@ -596,14 +605,7 @@ pub fn cells_svg(
             (a.min(x), b.max(x))
         });
     for c in diagram.cells.iter().flatten() {
-        let mut d = String::new();
-        for ring in &c.rings_approx {
-            for (k, v) in ring.iter().enumerate() {
-                let (x, y) = tx(v);
-                let _ = write!(d, "{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y));
-            }
-            d.push_str("Z ");
-        }
+        let d = rings_path(c.rings_approx.iter().map(|r| r.as_slice()), &tx);
         let t = if amax > amin {
             (c.area - amin) / (amax - amin)
         } else {
@@ -627,14 +629,7 @@ pub fn cells_svg(
             );
         }
     }
-    let mut d = String::new();
-    for ring in domain.rings() {
-        for (k, v) in ring.iter().enumerate() {
-            let (x, y) = tx(v);
-            let _ = write!(d, "{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y));
-        }
-        d.push_str("Z ");
-    }
+    let d = rings_path(domain.rings(), &tx);
     let _ = writeln!(
         out,
         "<path d=\"{}\" fill=\"none\" stroke=\"#222\" stroke-width=\"1.2\"/>",
