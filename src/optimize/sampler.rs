@@ -77,6 +77,10 @@ pub struct SampleOptions {
     /// apart (and back inside) between steps, stopping when they jam. 0 turns it off.
     /// Default: 400.
     pub jam_steps: usize,
+    /// After the rearrangement, put new discs into the largest gaps (centred at power
+    /// centres of the discs' own power diagram), each with a radius drawn from the PSD and
+    /// kept only if it fits whole. Default: true.
+    pub fill_gaps: bool,
     /// Every this many iterations, reassign the target radii among the sites by rank of
     /// their cells' inscribed circles (0: never). Default: 10.
     pub reassign_every: usize,
@@ -101,6 +105,7 @@ impl Default for SampleOptions {
             patience: 60,
             reassign_every: 10,
             jam_steps: 400,
+            fill_gaps: true,
             grow: true,
         }
     }
@@ -348,6 +353,9 @@ pub fn sample(
         jam(&mut particles, domain, options.jam_steps);
     }
     settle(&mut particles, domain, options.grow);
+    if options.fill_gaps {
+        fill_gaps(&mut particles, domain, psd, &mut rng);
+    }
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
     dropped += before - particles.len();
@@ -549,6 +557,85 @@ fn jam(particles: &mut [Particle], domain: &Domain, steps: usize) {
     }
     if best_scale > 0.0 {
         particles.copy_from_slice(&best);
+    }
+}
+
+/// Largest-gap insertion: the power centres of the discs' power diagram (weights r^2)
+/// are the centres of the locally largest empty circles. Each gap, largest first, gets a
+/// radius drawn from the PSD; the disc is added at its full target if it fits in the room
+/// left by all discs (including those just added) and the boundary, with the settle
+/// margin. A few draws per gap keep the distribution's shape.
+fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mut impl Rng) {
+    const DRAWS: usize = 4;
+    let sites: Vec<WeightedPoint> = particles
+        .iter()
+        .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
+        .collect();
+    let Ok(tri) = RegularTriangulation::new(&sites) else {
+        return;
+    };
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let mut gaps: Vec<(f64, Point2)> = tri
+        .triangles()
+        .into_iter()
+        .filter_map(|[a, b, c]| {
+            let q = crate::power::power_center_approx(&sites[a], &sites[b], &sites[c]);
+            if !q.x.is_finite() || domain.contains(&q) != Containment::Inside {
+                return None;
+            }
+            let g = [a, b, c]
+                .iter()
+                .map(|&k| {
+                    let p = &particles[k];
+                    ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - p.r
+                })
+                .fold(f64::MAX, f64::min);
+            (g >= psd.min_radius()).then_some((g, q))
+        })
+        .collect();
+    gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let reach = 2.0
+        * psd
+            .max_radius()
+            .max(particles.iter().map(|p| p.r).fold(0.0, f64::max));
+    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
+    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
+    let cell_of = |x: f64, y: f64| {
+        let cx = (((x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
+        let cy = (((y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
+        (cx, cy)
+    };
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
+    for (i, p) in particles.iter().enumerate() {
+        let (cx, cy) = cell_of(p.x, p.y);
+        grid[cy * cols + cx].push(i);
+    }
+    for (_, q) in gaps {
+        let (cx, cy) = cell_of(q.x, q.y);
+        let mut room = domain.distance_to_boundary_approx(&q) - margin;
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
+                for &j in &grid[gy * cols + gx] {
+                    let p = &particles[j];
+                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                    room = room.min(d - p.r - margin);
+                }
+            }
+        }
+        if room < psd.min_radius() {
+            continue;
+        }
+        if let Some(t) = (0..DRAWS).map(|_| psd.sample(rng)).find(|&t| t <= room) {
+            grid[cy * cols + cx].push(particles.len());
+            particles.push(Particle {
+                x: q.x,
+                y: q.y,
+                r: t,
+                target_r: t,
+            });
+        }
     }
 }
 
