@@ -354,7 +354,10 @@ pub fn sample(
     }
     settle(&mut particles, domain, options.grow);
     if options.fill_gaps {
-        fill_gaps(&mut particles, domain, psd, &mut rng);
+        // New discs open new gaps next to them: a second round finds those.
+        for _ in 0..2 {
+            fill_gaps(&mut particles, domain, psd, &mut rng);
+        }
     }
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
