@@ -1,7 +1,7 @@
 //! The validated polygon domain and its queries.
 
 use super::error::DomainError;
-use super::exact::{crossing, ring_edges, ring_orientation, Containment, Crossing};
+use super::exact::{ring_containment, ring_orientation, Containment};
 use super::validate::{bbox, validate_rings};
 use crate::predicates::{Point2, Sign};
 
@@ -116,14 +116,13 @@ impl Domain {
         if !in_bbox {
             return Containment::Outside;
         }
+        // Inside an odd number of rings (the crossing parity over all rings).
         let mut inside = false;
         for ring in self.rings() {
-            for (a, b) in ring_edges(ring) {
-                match crossing(a, b, q) {
-                    Crossing::OnEdge => return Containment::OnBoundary,
-                    Crossing::Right => inside = !inside,
-                    Crossing::None => {}
-                }
+            match ring_containment(ring, q) {
+                Containment::OnBoundary => return Containment::OnBoundary,
+                Containment::Inside => inside = !inside,
+                Containment::Outside => {}
             }
         }
         if inside {

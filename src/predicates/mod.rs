@@ -34,6 +34,7 @@ pub mod oracle;
 pub mod perturbed;
 mod sign;
 
+pub(crate) use bigint::decompose;
 pub use domain::{Field, InputError};
 pub use sign::Sign;
 

@@ -8,6 +8,7 @@
 //! absolute error bound through every operation (see `Ef`). The public tests return
 //! a [`Sign`], like every predicate.
 
+use crate::predicates::decompose;
 use crate::predicates::{Point2, Sign};
 use std::cmp::Ordering;
 
@@ -242,20 +243,6 @@ fn cmp_mag(a: &[u64], b: &[u64]) -> Ordering {
     a.len()
         .cmp(&b.len())
         .then_with(|| a.iter().rev().cmp(b.iter().rev()))
-}
-
-/// `|v| = m * 2^e` with `m` odd (finite, nonzero `v`).
-fn decompose(v: f64) -> (u64, i32) {
-    let bits = v.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i32;
-    let frac = bits & ((1u64 << 52) - 1);
-    let (m, e) = if biased == 0 {
-        (frac, -1074)
-    } else {
-        (frac | (1u64 << 52), biased - 1075)
-    };
-    let tz = m.trailing_zeros();
-    (m >> tz, e + tz as i32)
 }
 
 /// Integers for all `vals`, scaled by one common power of two.
