@@ -10,6 +10,7 @@
 //! - [`measure`], [`Metrics`]: porosity, size errors (per particle, per bin, KS),
 //!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run.
 
+pub mod jamming;
 pub mod metrics;
 pub mod packing;
 mod paper;

@@ -15,12 +15,23 @@
 //! 7. every few iterations the target radii are handed out again by rank of the room
 //!    each cell offers (the same multiset of radii).
 //!
-//! Then a collective rearrangement scales all discs together towards their targets and
-//! pushes overlaps apart until they jam, and a last pass gives each disc the room it has.
+//! Then a compression (`jamming.rs`) inflates the discs towards their targets while a
+//! FIRE relaxation removes the overlaps between discs and with the boundary: first with
+//! one common scale, then each disc at its own pace, so one crowded spot does not hold
+//! the others back. The targets are handed out again by the room each disc has and the
+//! compression repeats (`swaps`). A settle pass gives each disc exactly the room it has,
+//! gaps get extra discs drawn from the distribution, and the targets are matched to the
+//! radii by rank. Several attempts with different seeds and site counts run in parallel
+//! and the best is kept.
 //!
-//! The particles are the MICs, with radius `min(MIC radius, target)`: inside their cells,
-//! hence inside the domain and apart from each other. The final packing is checked with
-//! exact arithmetic before it is returned.
+//! Target radii are stratified inverse-transform draws, so the bin fractions of the
+//! targets follow the distribution to within one particle.
+//!
+//! The diagram stage's discs are the MICs, with radius `min(MIC radius, target)`: inside
+//! their cells, hence inside the domain and apart, which is the valid start the
+//! compression needs. Later positions and radii are float constructions; the settle pass
+//! keeps a margin and the final packing is checked with exact arithmetic before it is
+//! returned.
 //!
 //! The paper's method (`--method paper`) lives in `paper.rs`, with its reading of the
 //! paper's ambiguities.
@@ -72,11 +83,20 @@ pub struct SampleOptions {
     pub convergence: f64,
     /// See `convergence`. Default: 60.
     pub patience: usize,
-    /// After the diagram stage: at most this many steps of a collective rearrangement
-    /// that scales all discs together towards their targets and pushes overlapping discs
-    /// apart (and back inside) between steps, stopping when they jam. 0 turns it off.
-    /// Default: 400.
+    /// After the diagram stage: the budget of FIRE steps of each compression, which grows
+    /// the discs towards their targets (first with one common scale, then each at its own
+    /// pace) while relaxing overlaps between discs and with the boundary. 0 turns the
+    /// compression off. Default: 60 000.
     pub jam_steps: usize,
+    /// Rounds of handing the targets out again by the room each disc has after a
+    /// compression, each followed by another compression. Default: 2.
+    pub swaps: usize,
+    /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
+    /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
+    /// penalty for size errors beyond 8 % per particle or 4 % per bin. Default: 4.
+    pub attempts: usize,
+    /// The largest `fill` tried by the attempts. Default: 0.90.
+    pub fill_max: f64,
     /// After the rearrangement, put new discs into the largest gaps (centred at power
     /// centres of the discs' own power diagram), each with a radius drawn from the PSD and
     /// kept only if it fits whole. Default: true.
@@ -104,7 +124,10 @@ impl Default for SampleOptions {
             convergence: 1e-4,
             patience: 60,
             reassign_every: 10,
-            jam_steps: 400,
+            jam_steps: 60_000,
+            swaps: 2,
+            attempts: 4,
+            fill_max: 0.90,
             fill_gaps: true,
             grow: true,
         }
@@ -250,7 +273,74 @@ pub fn sample(
             dropped,
         );
     }
-    let mut targets: Vec<f64> = (0..n).map(|_| psd.sample(&mut rng)).collect();
+    if options.attempts <= 1 {
+        return attempt(domain, psd, options, n, options.seed, &mut progress);
+    }
+    if !(options.fill_max >= options.fill && options.fill_max < 1.0) {
+        return Err(SampleError::Option(format!(
+            "fill_max must be in [fill, 1), got {}",
+            options.fill_max
+        )));
+    }
+    // Attempt k: its own seed and site count. The first runs here and reports progress;
+    // the others run on the thread pool. Each is deterministic, so the choice is too.
+    let k = options.attempts;
+    let setup = |i: usize| {
+        let fill = options.fill + (options.fill_max - options.fill) * i as f64 / (k - 1) as f64;
+        let n = options
+            .initial
+            .unwrap_or_else(|| (fill * area / psd.mean_disc_area()).round() as usize)
+            .max(1);
+        (
+            n,
+            options
+                .seed
+                .wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64)),
+        )
+    };
+    let (first, rest) = std::thread::scope(|scope| {
+        let others = scope.spawn(|| {
+            use rayon::prelude::*;
+            (1..k)
+                .into_par_iter()
+                .map(|i| {
+                    let (n, seed) = setup(i);
+                    attempt(domain, psd, options, n, seed, &mut |_: &HistoryRow| {})
+                })
+                .collect::<Vec<_>>()
+        });
+        let first = attempt(domain, psd, options, n, options.seed, &mut progress);
+        (first, others.join())
+    });
+    let rest = rest.map_err(|_| SampleError::Option("an attempt panicked".into()))?;
+    let mut best = first?;
+    for r in rest {
+        let r = r?;
+        if score(&r.metrics) < score(&best.metrics) {
+            best = r;
+        }
+    }
+    Ok(best)
+}
+
+/// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
+/// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
+fn score(m: &Metrics) -> f64 {
+    m.porosity + 2.0 * (m.rmspe - 0.08).max(0.0) + 2.0 * (m.bin_rmspe - 0.04).max(0.0)
+}
+
+/// One run of `ours` with `n` sites and its own seed.
+fn attempt(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    n: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(&HistoryRow),
+) -> Result<SampleResult, SampleError> {
+    let area = domain.area();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let mut targets = stratified_targets(psd, n, &mut rng);
     let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, &mut rng)).collect();
     let mut w: Vec<f64> = targets.iter().map(|t| t * t).collect();
     let share = area / targets.iter().map(|t| t * t).sum::<f64>();
@@ -350,7 +440,18 @@ pub fn sample(
         }
     }
     if options.jam_steps > 0 {
-        jam(&mut particles, domain, options.jam_steps);
+        let jam = super::jamming::JamOptions {
+            total_steps: options.jam_steps,
+            ..Default::default()
+        };
+        let start =
+            particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
+        super::jamming::compress_common(&mut particles, domain, start, &jam);
+        super::jamming::compress(&mut particles, domain, &jam);
+        for _ in 0..options.swaps {
+            swap_targets_by_room(&mut particles, domain);
+            super::jamming::compress(&mut particles, domain, &jam);
+        }
     }
     settle(&mut particles, domain, options.grow);
     if options.fill_gaps {
@@ -362,6 +463,9 @@ pub fn sample(
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
     dropped += before - particles.len();
+    if options.reassign_every > 0 {
+        reassign_by_rank(&mut particles);
+    }
     finish(
         particles, domain, psd, history, iterations, relocated, dropped,
     )
@@ -411,155 +515,27 @@ fn reassign_by_room(discs: &[Option<Circle>], targets: &mut [f64], w: &mut [f64]
     }
 }
 
-/// Collective rearrangement: all discs at `scale * target`, the scale raised step by step
-/// from what the diagram stage achieved; after each raise, sweeps push overlapping pairs
-/// apart (each moves in proportion to the other's area) and protruding discs back inside.
-/// When the sweeps cannot bring the worst overlap below a small fraction of the radii,
-/// the discs have jammed and the last scale that relaxed is kept. Positions and radii are
-/// float constructions; `settle` and the exact check come after.
-fn jam(particles: &mut [Particle], domain: &Domain, steps: usize) {
-    let n = particles.len();
-    if n == 0 {
-        return;
-    }
-    const SWEEPS: usize = 40;
-    const TOLERANCE: f64 = 1e-3;
-    let mut growth = 1.01;
-    let mut failures = 0;
-    let achieved = particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / n as f64;
-    let mut scale = achieved.clamp(0.3, 1.0);
-    let mut best: Vec<Particle> = particles.to_vec();
-    let mut best_scale = 0.0;
-    let edges: Vec<(Point2, Point2)> = domain.edges().map(|(_, _, a, b)| (a, b)).collect();
-    let reach = 2.0 * particles.iter().map(|p| p.target_r).fold(0.0, f64::max);
-    let (lo, hi) = domain.bbox();
-    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
-    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
-    // Boundary edges by grid cell (every cell their bounding box touches): a disc of
-    // radius at most reach / 2 can only touch edges listed in its 3x3 block.
-    let mut edge_grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
-    let edge_grid_ref = &mut edge_grid;
-    let clamp_cell = |v: f64, lo: f64, n: usize| (((v - lo) / reach).max(0.0) as usize).min(n - 1);
-    for (k, (a, b)) in edges.iter().enumerate() {
-        let (x0, x1) = (
-            clamp_cell(a.x.min(b.x), lo.x, cols),
-            clamp_cell(a.x.max(b.x), lo.x, cols),
-        );
-        let (y0, y1) = (
-            clamp_cell(a.y.min(b.y), lo.y, rows),
-            clamp_cell(a.y.max(b.y), lo.y, rows),
-        );
-        for gy in y0..=y1 {
-            for gx in x0..=x1 {
-                edge_grid_ref[gy * cols + gx].push(k);
-            }
-        }
-    }
-    for _ in 0..steps {
-        for p in particles.iter_mut() {
-            p.r = scale * p.target_r;
-        }
-        let mut worst = f64::MAX;
-        let mut candidates: Vec<usize> = Vec::new();
-        for _ in 0..SWEEPS {
-            let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
-            let cell = |p: &Particle| {
-                let cx = (((p.x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
-                let cy = (((p.y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
-                (cx, cy)
-            };
-            for (i, p) in particles.iter().enumerate() {
-                let (cx, cy) = cell(p);
-                grid[cy * cols + cx].push(i);
-            }
-            worst = 0.0;
-            for i in 0..n {
-                let (cx, cy) = cell(&particles[i]);
-                for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
-                    for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
-                        for &j in &grid[gy * cols + gx] {
-                            if j <= i {
-                                continue;
-                            }
-                            let (p, q) = (particles[i], particles[j]);
-                            let (dx, dy) = (q.x - p.x, q.y - p.y);
-                            let d = (dx * dx + dy * dy).sqrt();
-                            let overlap = p.r + q.r - d;
-                            if overlap > 0.0 && d > 0.0 {
-                                worst = worst.max(overlap / p.r.min(q.r));
-                                let (ux, uy) = (dx / d, dy / d);
-                                let (ap, aq) = (p.r * p.r, q.r * q.r);
-                                let (fp, fq) = (aq / (ap + aq), ap / (ap + aq));
-                                particles[i].x -= ux * overlap * fp;
-                                particles[i].y -= uy * overlap * fp;
-                                particles[j].x += ux * overlap * fq;
-                                particles[j].y += uy * overlap * fq;
-                            }
-                        }
-                    }
-                }
-            }
-            for p in particles.iter_mut() {
-                let c = Point2::new(p.x, p.y);
-                let (mut d, mut q, mut inward) = (f64::MAX, c, Point2::new(0.0, 0.0));
-                let (cx, cy) = (clamp_cell(p.x, lo.x, cols), clamp_cell(p.y, lo.y, rows));
-                candidates.clear();
-                for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
-                    for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
-                        candidates.extend_from_slice(&edge_grid[gy * cols + gx]);
-                    }
-                }
-                for &(a, b) in candidates.iter().map(|&k| &edges[k]) {
-                    let (ex, ey) = (b.x - a.x, b.y - a.y);
-                    let len2 = ex * ex + ey * ey;
-                    let t = (((c.x - a.x) * ex + (c.y - a.y) * ey) / len2).clamp(0.0, 1.0);
-                    let f = Point2::new(a.x + t * ex, a.y + t * ey);
-                    let df = ((c.x - f.x).powi(2) + (c.y - f.y).powi(2)).sqrt();
-                    if df < d {
-                        let l = len2.sqrt();
-                        (d, q, inward) = (df, f, Point2::new(-ey / l, ex / l));
-                    }
-                }
-                // No edge nearby: deep inside. Otherwise the side of the nearest edge
-                // tells inside from outside (a float construction, used only to push).
-                let inside =
-                    d == f64::MAX || (c.x - q.x) * inward.x + (c.y - q.y) * inward.y >= 0.0;
-                if d == f64::MAX {
-                    continue;
-                }
-                if !inside || d < p.r {
-                    worst = worst.max(if inside { (p.r - d) / p.r } else { 1.0 });
-                    p.x = q.x + inward.x * p.r;
-                    p.y = q.y + inward.y * p.r;
-                }
-            }
-            if worst < TOLERANCE {
-                break;
-            }
-        }
-        if worst < TOLERANCE {
-            best.copy_from_slice(particles);
-            best_scale = scale;
-            if scale >= 1.0 {
-                break;
-            }
-        } else {
-            // Did not relax: go back to the last state that did and grow more gently;
-            // after a few such failures the discs have jammed.
-            failures += 1;
-            if failures > 6 {
-                break;
-            }
-            if best_scale > 0.0 {
-                particles.copy_from_slice(&best);
-                scale = best_scale;
-            }
-            growth = 1.0 + (growth - 1.0) * 0.5;
-        }
-        scale = (scale * growth).min(1.0);
-    }
-    if best_scale > 0.0 {
-        particles.copy_from_slice(&best);
+/// `n` target radii by inverse transform of stratified uniforms (one in each of `n` equal
+/// slices of [0, 1), in random order): the bin fractions of the targets then match the
+/// distribution to within one particle, where independent draws would miss a 10 % bin
+/// by about 13 % of its size at 500 particles.
+fn stratified_targets(psd: &Psd, n: usize, rng: &mut impl Rng) -> Vec<f64> {
+    let mut t: Vec<f64> = (0..n)
+        .map(|k| psd.quantile((k as f64 + rng.gen::<f64>()) / n as f64))
+        .collect();
+    rand::seq::SliceRandom::shuffle(t.as_mut_slice(), rng);
+    t
+}
+
+/// Hands the targets out again by rank of the radii obtained (the same multiset): the
+/// pairing that keeps the per-particle size error smallest.
+fn reassign_by_rank(particles: &mut [Particle]) {
+    let mut order: Vec<usize> = (0..particles.len()).collect();
+    order.sort_by(|&a, &b| particles[a].r.total_cmp(&particles[b].r).then(a.cmp(&b)));
+    let mut sorted: Vec<f64> = particles.iter().map(|p| p.target_r).collect();
+    sorted.sort_by(f64::total_cmp);
+    for (rank, &i) in order.iter().enumerate() {
+        particles[i].target_r = sorted[rank];
     }
 }
 
@@ -639,6 +615,90 @@ fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mu
                 target_r: t,
             });
         }
+    }
+}
+
+/// Hands the targets out again by rank of the room each disc has where it stands (the
+/// largest radius it could take without moving, given the others' radii and the
+/// boundary), then shrinks each disc to fit that room: large targets move to where
+/// there is space, and the growth pass that follows inflates them from there.
+fn swap_targets_by_room(particles: &mut [Particle], domain: &Domain) {
+    let n = particles.len();
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let reach = 2.0
+        * particles
+            .iter()
+            .map(|p| p.r.max(p.target_r))
+            .fold(0.0, f64::max);
+    let grid = DiscGrid::new(domain, reach, particles);
+    let room: Vec<f64> = (0..n)
+        .map(|i| grid.room_except(particles, domain, i, margin))
+        .collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| room[a].total_cmp(&room[b]).then(a.cmp(&b)));
+    let mut sorted: Vec<f64> = particles.iter().map(|p| p.target_r).collect();
+    sorted.sort_by(f64::total_cmp);
+    for (rank, &i) in order.iter().enumerate() {
+        let p = &mut particles[i];
+        p.target_r = sorted[rank];
+        p.r = p.r.min(p.target_r).min(room[i].max(0.0));
+    }
+}
+
+/// Discs by grid cell, for the room left at a point.
+struct DiscGrid {
+    lo: Point2,
+    reach: f64,
+    cols: usize,
+    rows: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl DiscGrid {
+    fn new(domain: &Domain, reach: f64, particles: &[Particle]) -> DiscGrid {
+        let (lo, hi) = domain.bbox();
+        let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
+        let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
+        let mut g = DiscGrid {
+            lo,
+            reach,
+            cols,
+            rows,
+            cells: vec![Vec::new(); cols * rows],
+        };
+        for (i, p) in particles.iter().enumerate() {
+            g.push(i, &p.centre());
+        }
+        g
+    }
+    fn cell(&self, q: &Point2) -> (usize, usize) {
+        let cx = (((q.x - self.lo.x) / self.reach).max(0.0) as usize).min(self.cols - 1);
+        let cy = (((q.y - self.lo.y) / self.reach).max(0.0) as usize).min(self.rows - 1);
+        (cx, cy)
+    }
+    fn push(&mut self, i: usize, q: &Point2) {
+        let (cx, cy) = self.cell(q);
+        self.cells[cy * self.cols + cx].push(i);
+    }
+    /// The radius disc `i` could take where it stands, the others as they are.
+    fn room_except(&self, particles: &[Particle], domain: &Domain, i: usize, margin: f64) -> f64 {
+        let q = particles[i].centre();
+        let (cx, cy) = self.cell(&q);
+        let mut room = domain.distance_to_boundary_approx(&q) - margin;
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
+                for &j in &self.cells[gy * self.cols + gx] {
+                    if j != i {
+                        let p = &particles[j];
+                        let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                        room = room.min(d - p.r - margin);
+                    }
+                }
+            }
+        }
+        room
     }
 }
 

@@ -1,0 +1,636 @@
+//! Compression to jamming: every disc at `s * t_i` (its target times a common scale),
+//! the overlaps between discs and with the boundary relaxed by FIRE (a damped inertial
+//! minimizer of the soft overlap energy), and `s` raised while the relaxation still
+//! removes every overlap. The last scale that relaxed is kept.
+//!
+//! Everything here is a float construction that only moves discs; the sampler's settle
+//! pass and the exact check decide what is written.
+
+use super::packing::Particle;
+use crate::polygon::{Containment, Domain};
+use crate::predicates::Point2;
+
+/// Knobs of the compression, with the sampler's defaults.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct JamOptions {
+    /// Relative growth of the scale after a relaxed level. Default: 0.02.
+    pub growth: f64,
+    /// Stop once a failed level has halved the growth below this. Default: 0.0005.
+    pub min_growth: f64,
+    /// Largest scale tried (1 = every disc at its target). Default: 1.05.
+    pub max_scale: f64,
+    /// A level has relaxed when no overlap exceeds this fraction of the smaller radius.
+    /// Default: 0.002.
+    pub tolerance: f64,
+    /// FIRE steps allowed per level. Default: 1500.
+    pub level_steps: usize,
+    /// FIRE steps allowed in all. Default: 60 000.
+    pub total_steps: usize,
+}
+
+impl Default for JamOptions {
+    fn default() -> Self {
+        JamOptions {
+            growth: 0.02,
+            min_growth: 0.0005,
+            max_scale: 1.0,
+            tolerance: 0.002,
+            level_steps: 1500,
+            total_steps: 60_000,
+        }
+    }
+}
+
+/// What a compression reached.
+#[derive(Clone, Copy, Debug)]
+pub struct JamReport {
+    /// The last scale whose level relaxed (0 when none did).
+    pub scale: f64,
+    /// FIRE steps taken.
+    pub steps: usize,
+    /// Levels tried.
+    pub levels: usize,
+}
+
+/// Boundary edges with inward normals, their vertices' pseudo-normals (the sum of the
+/// two edges' normals, which tells inside from outside at a vertex), and a grid of the
+/// edges by cell.
+struct Boundary {
+    edges: Vec<Edge>,
+    grid: Grid,
+    cell_edges: Vec<Vec<u32>>,
+    /// For cells no edge crosses: whether the cell lies inside the domain.
+    cell_inside: Vec<bool>,
+}
+
+#[derive(Clone, Copy)]
+struct Edge {
+    a: Point2,
+    b: Point2,
+    normal: Point2,
+    /// Pseudo-normal at `a` (shared with the previous edge of the ring).
+    normal_a: Point2,
+    /// Pseudo-normal at `b`.
+    normal_b: Point2,
+}
+
+#[derive(Clone, Copy)]
+struct Grid {
+    lo: Point2,
+    h: f64,
+    cols: usize,
+    rows: usize,
+}
+
+impl Grid {
+    fn new(lo: Point2, hi: Point2, h: f64) -> Grid {
+        let cols = (((hi.x - lo.x) / h).ceil() as usize).clamp(1, 4096);
+        let rows = (((hi.y - lo.y) / h).ceil() as usize).clamp(1, 4096);
+        let h = h
+            .max((hi.x - lo.x) / cols as f64)
+            .max((hi.y - lo.y) / rows as f64);
+        Grid { lo, h, cols, rows }
+    }
+    fn cell(&self, x: f64, y: f64) -> (usize, usize) {
+        let cx = ((x - self.lo.x) / self.h).max(0.0) as usize;
+        let cy = ((y - self.lo.y) / self.h).max(0.0) as usize;
+        (cx.min(self.cols - 1), cy.min(self.rows - 1))
+    }
+    fn index(&self, x: f64, y: f64) -> usize {
+        let (cx, cy) = self.cell(x, y);
+        cy * self.cols + cx
+    }
+}
+
+fn unit(x: f64, y: f64) -> Point2 {
+    let l = x.hypot(y);
+    Point2::new(x / l, y / l)
+}
+
+impl Boundary {
+    fn new(domain: &Domain, h: f64) -> Boundary {
+        let mut edges = Vec::new();
+        for ring in domain.rings() {
+            let m = ring.len();
+            let normal = |k: usize| {
+                let (a, b) = (ring[k], ring[(k + 1) % m]);
+                // Rings are normalised so the interior lies to the left of every edge.
+                unit(-(b.y - a.y), b.x - a.x)
+            };
+            for k in 0..m {
+                let (n_prev, n, n_next) = (normal((k + m - 1) % m), normal(k), normal((k + 1) % m));
+                edges.push(Edge {
+                    a: ring[k],
+                    b: ring[(k + 1) % m],
+                    normal: n,
+                    normal_a: unit(n_prev.x + n.x, n_prev.y + n.y),
+                    normal_b: unit(n.x + n_next.x, n.y + n_next.y),
+                });
+            }
+        }
+        let (lo, hi) = domain.bbox();
+        let grid = Grid::new(lo, hi, h);
+        let mut cell_edges = vec![Vec::new(); grid.cols * grid.rows];
+        for (k, e) in edges.iter().enumerate() {
+            let (x0, y0) = grid.cell(e.a.x.min(e.b.x), e.a.y.min(e.b.y));
+            let (x1, y1) = grid.cell(e.a.x.max(e.b.x), e.a.y.max(e.b.y));
+            for gy in y0..=y1 {
+                for gx in x0..=x1 {
+                    cell_edges[gy * grid.cols + gx].push(k as u32);
+                }
+            }
+        }
+        let cell_inside = (0..grid.cols * grid.rows)
+            .map(|c| {
+                let (gx, gy) = (c % grid.cols, c / grid.cols);
+                let centre = Point2::new(
+                    grid.lo.x + (gx as f64 + 0.5) * grid.h,
+                    grid.lo.y + (gy as f64 + 0.5) * grid.h,
+                );
+                cell_edges[c].is_empty() && domain.contains(&centre) == Containment::Inside
+            })
+            .collect();
+        Boundary {
+            edges,
+            grid,
+            cell_edges,
+            cell_inside,
+        }
+    }
+
+    fn nearest_edge(&self, c: Point2) -> u32 {
+        (0..self.edges.len())
+            .min_by(|&a, &b| {
+                self.edges[a]
+                    .nearest(c)
+                    .0
+                    .total_cmp(&self.edges[b].nearest(c).0)
+            })
+            .unwrap_or(0) as u32
+    }
+}
+
+impl Edge {
+    /// Squared distance from `c` to the edge, the nearest point, and the normal that
+    /// tells the inner side there (the vertex pseudo-normal at an end).
+    fn nearest(&self, c: Point2) -> (f64, Point2, Point2) {
+        let (ex, ey) = (self.b.x - self.a.x, self.b.y - self.a.y);
+        let t = ((c.x - self.a.x) * ex + (c.y - self.a.y) * ey) / (ex * ex + ey * ey);
+        let (q, n) = if t <= 0.0 {
+            (self.a, self.normal_a)
+        } else if t >= 1.0 {
+            (self.b, self.normal_b)
+        } else {
+            (
+                Point2::new(self.a.x + t * ex, self.a.y + t * ey),
+                self.normal,
+            )
+        };
+        ((c.x - q.x).powi(2) + (c.y - q.y).powi(2), q, n)
+    }
+}
+
+/// Discs bucketed by grid cell (a counting sort, rebuilt every step).
+struct CellList {
+    grid: Grid,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl CellList {
+    fn new(grid: Grid, n: usize) -> CellList {
+        CellList {
+            grid,
+            start: vec![0; grid.cols * grid.rows + 1],
+            items: vec![0; n],
+        }
+    }
+    fn rebuild(&mut self, xs: &[Point2]) {
+        self.start.iter_mut().for_each(|s| *s = 0);
+        for p in xs {
+            self.start[self.grid.index(p.x, p.y) + 1] += 1;
+        }
+        for k in 1..self.start.len() {
+            self.start[k] += self.start[k - 1];
+        }
+        let mut fill = self.start.clone();
+        for (i, p) in xs.iter().enumerate() {
+            let c = self.grid.index(p.x, p.y);
+            self.items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+    }
+}
+
+/// Verlet lists: the disc pairs and disc-edge pairs closer than the contact distance plus
+/// a skin, rebuilt once some disc has moved half the skin since the last build.
+struct Neighbours {
+    pairs: Vec<(u32, u32)>,
+    /// `(disc, edge)` for edges within reach of the disc.
+    edges: Vec<(u32, u32)>,
+    anchor: Vec<Point2>,
+    skin: f64,
+}
+
+impl Neighbours {
+    fn build(
+        pos: &[Point2],
+        r: &[f64],
+        boundary: &Boundary,
+        cells: &mut CellList,
+        skin: f64,
+    ) -> Neighbours {
+        cells.rebuild(pos);
+        let g = cells.grid;
+        let mut pairs = Vec::new();
+        let mut edges = Vec::new();
+        for i in 0..pos.len() {
+            let (p, ri) = (pos[i], r[i]);
+            let (cx, cy) = g.cell(p.x, p.y);
+            for gy in cy.saturating_sub(1)..=(cy + 1).min(g.rows - 1) {
+                let row = gy * g.cols;
+                let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 1).min(g.cols - 1));
+                let (s, e) = (cells.start[c0] as usize, cells.start[c1 + 1] as usize);
+                for &j in &cells.items[s..e] {
+                    if (j as usize) <= i {
+                        continue;
+                    }
+                    let q = pos[j as usize];
+                    let reach = ri + r[j as usize] + skin;
+                    if (q.x - p.x).powi(2) + (q.y - p.y).powi(2) < reach * reach {
+                        pairs.push((i as u32, j));
+                    }
+                }
+            }
+            let before = edges.len();
+            let mut nearest = (f64::MAX, p, p, 0u32);
+            let (bx, by) = boundary.grid.cell(p.x, p.y);
+            let bg = boundary.grid;
+            for gy in by.saturating_sub(1)..=(by + 1).min(bg.rows - 1) {
+                for gx in bx.saturating_sub(1)..=(bx + 1).min(bg.cols - 1) {
+                    for &k in &boundary.cell_edges[gy * bg.cols + gx] {
+                        let near = boundary.edges[k as usize].nearest(p);
+                        if near.0 < (ri + skin).powi(2) {
+                            edges.push((i as u32, k));
+                        }
+                        if near.0 < nearest.0 {
+                            nearest = (near.0, near.1, near.2, k);
+                        }
+                    }
+                }
+            }
+            // An edge can sit in several cells.
+            edges[before..].sort_unstable();
+            let mut w = before;
+            for k in before..edges.len() {
+                if k == before || edges[k] != edges[k - 1] {
+                    edges[w] = edges[k];
+                    w += 1;
+                }
+            }
+            edges.truncate(w);
+            if edges.len() == before {
+                // No edge within reach: inside, or (only after a wild move) outside, when
+                // the nearest edge must pull it back.
+                let (d2, q, n, k) = nearest;
+                let outside = if d2 < f64::MAX {
+                    (p.x - q.x) * n.x + (p.y - q.y) * n.y < 0.0
+                } else {
+                    !boundary.cell_inside[boundary.grid.index(p.x, p.y)]
+                };
+                if outside {
+                    let k = if d2 < f64::MAX {
+                        k
+                    } else {
+                        boundary.nearest_edge(p)
+                    };
+                    edges.push((i as u32, k));
+                }
+            }
+        }
+        Neighbours {
+            pairs,
+            edges,
+            anchor: pos.to_vec(),
+            skin,
+        }
+    }
+
+    fn stale(&self, pos: &[Point2]) -> bool {
+        let limit = (0.5 * self.skin).powi(2);
+        pos.iter()
+            .zip(&self.anchor)
+            .any(|(p, a)| (p.x - a.x).powi(2) + (p.y - a.y).powi(2) > limit)
+    }
+}
+
+/// Forces of the energy `sum overlap^2` (pairs and boundary) at radii `r`, and each
+/// disc's largest overlap relative to the smaller radius; returns the largest of all.
+fn forces(
+    pos: &[Point2],
+    r: &[f64],
+    boundary: &Boundary,
+    lists: &Neighbours,
+    f: &mut [Point2],
+    excess: &mut [f64],
+) -> f64 {
+    f.iter_mut().for_each(|v| *v = Point2::new(0.0, 0.0));
+    excess.iter_mut().for_each(|e| *e = 0.0);
+    let mut worst: f64 = 0.0;
+    for &(i, j) in &lists.pairs {
+        let (i, j) = (i as usize, j as usize);
+        let (p, q) = (pos[i], pos[j]);
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let sum = r[i] + r[j];
+        let d2 = dx * dx + dy * dy;
+        if d2 >= sum * sum {
+            continue;
+        }
+        let d = d2.sqrt();
+        let overlap = sum - d;
+        let rel = overlap / r[i].min(r[j]);
+        worst = worst.max(rel);
+        excess[i] = excess[i].max(rel);
+        excess[j] = excess[j].max(rel);
+        // Coincident centres: any direction separates them.
+        let (ux, uy) = if d > 0.0 {
+            (dx / d, dy / d)
+        } else {
+            (1.0, 0.0)
+        };
+        let k = 2.0 * overlap;
+        f[i].x -= k * ux;
+        f[i].y -= k * uy;
+        f[j].x += k * ux;
+        f[j].y += k * uy;
+    }
+    // Each disc's edges are consecutive in the list: the nearest of them decides.
+    let mut k = 0;
+    while k < lists.edges.len() {
+        let i = lists.edges[k].0;
+        let c = pos[i as usize];
+        let mut best = (f64::MAX, c, Point2::new(0.0, 0.0));
+        while k < lists.edges.len() && lists.edges[k].0 == i {
+            let near = boundary.edges[lists.edges[k].1 as usize].nearest(c);
+            if near.0 < best.0 {
+                best = near;
+            }
+            k += 1;
+        }
+        let i = i as usize;
+        let (d2, q, n) = best;
+        let d = d2.sqrt();
+        let inside = (c.x - q.x) * n.x + (c.y - q.y) * n.y >= 0.0;
+        let sd = if inside { d } else { -d };
+        let overlap = r[i] - sd;
+        if overlap > 0.0 {
+            let grad = if d > 0.0 {
+                let s = if inside { 1.0 } else { -1.0 };
+                Point2::new(s * (c.x - q.x) / d, s * (c.y - q.y) / d)
+            } else {
+                n
+            };
+            let rel = overlap / r[i];
+            worst = worst.max(rel);
+            excess[i] = excess[i].max(rel);
+            f[i].x += 2.0 * overlap * grad.x;
+            f[i].y += 2.0 * overlap * grad.y;
+        }
+    }
+    worst
+}
+
+/// FIRE minimization of the overlap energy at radii `r`. Returns whether every overlap
+/// fell below `tolerance` and the steps taken; `excess` holds each disc's overlaps.
+fn relax(
+    pos: &mut [Point2],
+    r: &[f64],
+    boundary: &Boundary,
+    cells: &mut CellList,
+    tolerance: f64,
+    max_steps: usize,
+    excess: &mut [f64],
+) -> (bool, usize) {
+    const DT_START: f64 = 0.05;
+    const DT_MAX: f64 = 0.4;
+    const ALPHA_START: f64 = 0.1;
+    let n = pos.len();
+    let mut v = vec![Point2::new(0.0, 0.0); n];
+    let mut f = vec![Point2::new(0.0, 0.0); n];
+    let (mut dt, mut alpha, mut since_reset) = (DT_START, ALPHA_START, 0usize);
+    let scale = r.iter().sum::<f64>() / n as f64;
+    let skin = 0.3 * scale;
+    let mut lists = Neighbours::build(pos, r, boundary, cells, skin);
+    for step in 0..max_steps {
+        if lists.stale(pos) {
+            lists = Neighbours::build(pos, r, boundary, cells, skin);
+        }
+        let worst = forces(pos, r, boundary, &lists, &mut f, excess);
+        if worst < tolerance {
+            return (true, step);
+        }
+        let (mut power, mut vv, mut ff) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            power += f[i].x * v[i].x + f[i].y * v[i].y;
+            vv += v[i].x * v[i].x + v[i].y * v[i].y;
+            ff += f[i].x * f[i].x + f[i].y * f[i].y;
+        }
+        // At a local minimum with overlaps left the discs are jammed at these radii.
+        if ff.sqrt() < 1e-9 * scale * (n as f64).sqrt() {
+            return (false, step);
+        }
+        if power > 0.0 {
+            let mix = alpha * (vv / ff).sqrt();
+            for i in 0..n {
+                v[i].x = (1.0 - alpha) * v[i].x + mix * f[i].x;
+                v[i].y = (1.0 - alpha) * v[i].y + mix * f[i].y;
+            }
+            since_reset += 1;
+            if since_reset > 5 {
+                dt = (dt * 1.1).min(DT_MAX);
+                alpha *= 0.99;
+            }
+        } else {
+            v.iter_mut().for_each(|x| *x = Point2::new(0.0, 0.0));
+            dt *= 0.5;
+            alpha = ALPHA_START;
+            since_reset = 0;
+        }
+        for i in 0..n {
+            v[i].x += dt * f[i].x;
+            v[i].y += dt * f[i].y;
+            pos[i].x += dt * v[i].x;
+            pos[i].y += dt * v[i].y;
+        }
+    }
+    (false, max_steps)
+}
+
+/// Compresses `particles` with one common scale (radii `scale * target`) until they jam,
+/// starting from `start`. Positions and radii of the last relaxed level are left in
+/// `particles`.
+pub fn compress_common(
+    particles: &mut [Particle],
+    domain: &Domain,
+    start: f64,
+    options: &JamOptions,
+) -> JamReport {
+    let n = particles.len();
+    let mut report = JamReport {
+        scale: 0.0,
+        steps: 0,
+        levels: 0,
+    };
+    if n == 0 {
+        return report;
+    }
+    let t_max = particles.iter().map(|p| p.target_r).fold(0.0, f64::max);
+    let reach = 2.0 * options.max_scale.max(1.0) * t_max;
+    let boundary = Boundary::new(domain, reach);
+    let (lo, hi) = domain.bbox();
+    let mut cells = CellList::new(Grid::new(lo, hi, reach), n);
+    let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
+    let mut best = pos.clone();
+    let mut excess = vec![0.0; n];
+    let mut scale = start.clamp(0.1, options.max_scale);
+    let mut growth = options.growth;
+    let mut r = vec![0.0; n];
+    while report.steps < options.total_steps {
+        report.levels += 1;
+        for (ri, p) in r.iter_mut().zip(particles.iter()) {
+            *ri = scale * p.target_r;
+        }
+        let budget = options.level_steps.min(options.total_steps - report.steps);
+        let (relaxed, steps) = relax(
+            &mut pos,
+            &r,
+            &boundary,
+            &mut cells,
+            options.tolerance,
+            budget,
+            &mut excess,
+        );
+        report.steps += steps;
+        if relaxed {
+            best.copy_from_slice(&pos);
+            report.scale = scale;
+            if scale >= options.max_scale {
+                break;
+            }
+        } else {
+            pos.copy_from_slice(&best);
+            if report.scale == 0.0 {
+                // Not even the start relaxed: shrink until a level does.
+                if scale < 0.2 {
+                    break;
+                }
+                scale *= 0.9;
+                continue;
+            }
+            growth *= 0.5;
+            if growth < options.min_growth {
+                break;
+            }
+            scale = report.scale;
+        }
+        scale = (scale * (1.0 + growth)).min(options.max_scale);
+    }
+    for (p, q) in particles.iter_mut().zip(&best) {
+        p.x = q.x;
+        p.y = q.y;
+        p.r = report.scale * p.target_r;
+    }
+    report
+}
+
+/// Grows every disc towards `max_scale` times its target from its current radius (which
+/// must leave the discs apart and inside), each at its own pace: all discs that are not
+/// blocked grow by a common factor, FIRE relaxes the overlaps, and when a level does not
+/// relax the discs still overlapping are blocked and the level retried without them.
+/// When every disc is blocked or at its cap the factor halves and all are free again.
+/// Positions and radii of the last relaxed level are left in `particles`.
+pub fn compress(particles: &mut [Particle], domain: &Domain, options: &JamOptions) -> JamReport {
+    let n = particles.len();
+    let mut report = JamReport {
+        scale: 0.0,
+        steps: 0,
+        levels: 0,
+    };
+    if n == 0 {
+        return report;
+    }
+    let t_max = particles
+        .iter()
+        .map(|p| p.target_r.max(p.r))
+        .fold(0.0, f64::max);
+    let reach = 2.0 * options.max_scale.max(1.0) * t_max;
+    let boundary = Boundary::new(domain, reach);
+    let (lo, hi) = domain.bbox();
+    let mut cells = CellList::new(Grid::new(lo, hi, reach), n);
+    let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
+    let mut best = pos.clone();
+    let mut scale: Vec<f64> = particles.iter().map(|p| p.r / p.target_r).collect();
+    let mut trial = scale.clone();
+    let mut blocked = vec![false; n];
+    let mut excess = vec![0.0; n];
+    let mut r = vec![0.0; n];
+    let mut growth = options.growth;
+    while report.steps < options.total_steps {
+        let mut changed = false;
+        for i in 0..n {
+            trial[i] = if blocked[i] {
+                scale[i]
+            } else {
+                (scale[i] * (1.0 + growth)).min(options.max_scale)
+            };
+            changed |= trial[i] > scale[i];
+        }
+        if !changed {
+            growth *= 0.5;
+            if growth < options.min_growth {
+                break;
+            }
+            blocked.iter_mut().for_each(|b| *b = false);
+            continue;
+        }
+        report.levels += 1;
+        for i in 0..n {
+            r[i] = trial[i] * particles[i].target_r;
+        }
+        let budget = options.level_steps.min(options.total_steps - report.steps);
+        let (relaxed, steps) = relax(
+            &mut pos,
+            &r,
+            &boundary,
+            &mut cells,
+            options.tolerance,
+            budget,
+            &mut excess,
+        );
+        report.steps += steps;
+        if relaxed {
+            best.copy_from_slice(&pos);
+            scale.copy_from_slice(&trial);
+        } else {
+            let mut any = false;
+            for i in 0..n {
+                if excess[i] >= options.tolerance && trial[i] > scale[i] {
+                    blocked[i] = true;
+                    any = true;
+                }
+            }
+            if !any {
+                blocked.iter_mut().for_each(|b| *b = true);
+            }
+            pos.copy_from_slice(&best);
+        }
+    }
+    for i in 0..n {
+        let p = &mut particles[i];
+        p.x = best[i].x;
+        p.y = best[i].y;
+        p.r = scale[i] * p.target_r;
+    }
+    report.scale = scale.iter().sum::<f64>() / n as f64;
+    report
+}
