@@ -43,6 +43,9 @@ enum Command {
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Independent attempts run in parallel, the best kept (ours only; default 4).
+        #[arg(long)]
+        attempts: Option<usize>,
         /// Output folder (default: powerpack-out/NAME).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -305,6 +308,7 @@ struct SampleArgs<'a> {
     iterations: Option<usize>,
     initial: Option<usize>,
     seed: u64,
+    attempts: Option<usize>,
     out: Option<&'a Path>,
     quiet: bool,
 }
@@ -335,6 +339,9 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
         .with_method(method)
         .with_initial(a.initial)
         .with_seed(a.seed);
+    if let Some(k) = a.attempts {
+        options.attempts = k;
+    }
     if let Some(n) = a.iterations {
         options = options.with_iterations(n);
     } else if method == Method::Paper {
@@ -494,6 +501,7 @@ fn main() -> ExitCode {
             iterations,
             initial,
             seed,
+            attempts,
             out,
             quiet,
         } => sample(&SampleArgs {
@@ -504,6 +512,7 @@ fn main() -> ExitCode {
             iterations: *iterations,
             initial: *initial,
             seed: *seed,
+            attempts: *attempts,
             out: out.as_deref(),
             quiet: *quiet,
         }),

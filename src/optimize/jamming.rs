@@ -421,6 +421,7 @@ fn relax(
     let scale = r.iter().sum::<f64>() / n as f64;
     let skin = 0.3 * scale;
     let mut lists = Neighbours::build(pos, r, boundary, cells, skin);
+    let mut last_worst = f64::MAX;
     for step in 0..max_steps {
         if lists.stale(pos) {
             lists = Neighbours::build(pos, r, boundary, cells, skin);
@@ -428,6 +429,14 @@ fn relax(
         let worst = forces(pos, r, boundary, &lists, &mut f, excess);
         if worst < tolerance {
             return (true, step);
+        }
+        // No progress for a while: jammed at these radii.
+        if step % STALL_WINDOW == 0 {
+            if worst > 0.99 * last_worst {
+                mark_pressing(pos, r, &lists, tolerance, excess);
+                return (false, step);
+            }
+            last_worst = worst;
         }
         let (mut power, mut vv, mut ff) = (0.0, 0.0, 0.0);
         for i in 0..n {
@@ -437,6 +446,7 @@ fn relax(
         }
         // At a local minimum with overlaps left the discs are jammed at these radii.
         if ff.sqrt() < 1e-9 * scale * (n as f64).sqrt() {
+            mark_pressing(pos, r, &lists, tolerance, excess);
             return (false, step);
         }
         if power > 0.0 {
@@ -463,7 +473,37 @@ fn relax(
             pos[i].y += dt * v[i].y;
         }
     }
+    let mut f = vec![Point2::new(0.0, 0.0); n];
+    forces(pos, r, boundary, &lists, &mut f, excess);
+    mark_pressing(pos, r, &lists, tolerance, excess);
     (false, max_steps)
+}
+
+/// Steps between progress checks of a relaxation.
+const STALL_WINDOW: usize = 200;
+
+/// Marks (with `excess = tolerance`) the discs touching a disc whose overlap is above the
+/// tolerance: a disc squeezed against the boundary by its neighbours can be the only one
+/// over the tolerance while the neighbours are the ones that must stop growing.
+fn mark_pressing(
+    pos: &[Point2],
+    r: &[f64],
+    lists: &Neighbours,
+    tolerance: f64,
+    excess: &mut [f64],
+) {
+    let over: Vec<bool> = excess.iter().map(|&e| e >= tolerance).collect();
+    for &(i, j) in &lists.pairs {
+        let (i, j) = (i as usize, j as usize);
+        if over[i] == over[j] {
+            continue;
+        }
+        let d2 = (pos[i].x - pos[j].x).powi(2) + (pos[i].y - pos[j].y).powi(2);
+        if d2 < (r[i] + r[j]).powi(2) {
+            let k = if over[i] { j } else { i };
+            excess[k] = excess[k].max(tolerance);
+        }
+    }
 }
 
 /// Compresses `particles` with one common scale (radii `scale * target`) until they jam,

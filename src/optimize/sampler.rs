@@ -91,6 +91,11 @@ pub struct SampleOptions {
     /// Rounds of handing the targets out again by the room each disc has after a
     /// compression, each followed by another compression. Default: 2.
     pub swaps: usize,
+    /// Rounds of putting new discs into the largest gaps after the compression, each with
+    /// a target from the bin furthest below its share of the count, followed by another
+    /// compression; newcomers that do not reach 90 % of their target are taken out again.
+    /// Default: 2.
+    pub insert_rounds: usize,
     /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
     /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
     /// penalty for size errors beyond 8 % per particle or 4 % per bin. Default: 4.
@@ -126,6 +131,7 @@ impl Default for SampleOptions {
             reassign_every: 10,
             jam_steps: 60_000,
             swaps: 2,
+            insert_rounds: 2,
             attempts: 4,
             fill_max: 0.90,
             fill_gaps: true,
@@ -452,6 +458,24 @@ fn attempt(
             swap_targets_by_room(&mut particles, domain);
             super::jamming::compress(&mut particles, domain, &jam);
         }
+        for _ in 0..options.insert_rounds {
+            let before = particles.len();
+            let added = insert_in_gaps(&mut particles, domain, psd, &mut rng);
+            if added == 0 {
+                break;
+            }
+            super::jamming::compress(&mut particles, domain, &jam);
+            // Keep the newcomers that grew close to their targets; the others would
+            // only carry size error.
+            let mut k = 0;
+            particles.retain(|p| {
+                k += 1;
+                k <= before || p.r >= INSERT_KEEP * p.target_r
+            });
+            if particles.len() == before {
+                break;
+            }
+        }
     }
     settle(&mut particles, domain, options.grow);
     if options.fill_gaps {
@@ -647,6 +671,100 @@ fn swap_targets_by_room(particles: &mut [Particle], domain: &Domain) {
     }
 }
 
+/// The fraction of its target an inserted disc must reach to be kept.
+const INSERT_KEEP: f64 = 0.9;
+
+/// Puts new discs into the gaps of a packing, each at the radius its room allows, for the
+/// compression that follows to inflate by pushing its neighbours aside. The gaps are the
+/// power centres of the discs' power diagram (weights r^2), the centres of the locally
+/// largest empty circles; those with room for half the smallest radius count, largest
+/// first. Each gets a target from the bin furthest below its share of the count among
+/// the bins that start below twice its room, so the bin fractions stay on the
+/// distribution. Returns how many were added.
+fn insert_in_gaps(
+    particles: &mut Vec<Particle>,
+    domain: &Domain,
+    psd: &Psd,
+    rng: &mut impl Rng,
+) -> usize {
+    let sites: Vec<WeightedPoint> = particles
+        .iter()
+        .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
+        .collect();
+    let Ok(tri) = RegularTriangulation::new(&sites) else {
+        return 0;
+    };
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let min_room = 0.5 * psd.min_radius();
+    let mut gaps: Vec<(f64, Point2)> = tri
+        .triangles()
+        .into_iter()
+        .filter_map(|[a, b, c]| {
+            let q = crate::power::power_center_approx(&sites[a], &sites[b], &sites[c]);
+            if !q.x.is_finite() || domain.contains(&q) != Containment::Inside {
+                return None;
+            }
+            let g = [a, b, c]
+                .iter()
+                .map(|&k| {
+                    let p = &particles[k];
+                    ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - p.r
+                })
+                .fold(f64::MAX, f64::min);
+            (g >= min_room).then_some((g, q))
+        })
+        .collect();
+    gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let bins = psd.bins();
+    let probs = psd.bin_probabilities();
+    let mut counts = vec![0usize; bins.len()];
+    for p in particles.iter() {
+        if let Some(b) = psd.bin_index(p.target_r) {
+            counts[b] += 1;
+        }
+    }
+    let reach = 2.0
+        * psd
+            .max_radius()
+            .max(particles.iter().map(|p| p.r).fold(0.0, f64::max));
+    let mut grid = DiscGrid::new(domain, reach, particles);
+    let mut added = 0;
+    for (_, q) in gaps {
+        let room = grid.room(particles, domain, &q, margin);
+        if room < min_room {
+            continue;
+        }
+        let total = (particles.len() + 1) as f64;
+        let Some(bin) = (0..bins.len())
+            .filter(|&b| bins[b].0 <= 2.0 * room)
+            .max_by(|&a, &b| {
+                let da = probs[a] * total - counts[a] as f64;
+                let db = probs[b] * total - counts[b] as f64;
+                da.total_cmp(&db).then(b.cmp(&a))
+            })
+        else {
+            continue;
+        };
+        if probs[bin] * total - (counts[bin] as f64) < 0.0 {
+            continue;
+        }
+        let below: f64 = probs[..bin].iter().sum();
+        let t = psd.quantile(below + rng.gen::<f64>() * probs[bin]);
+        counts[bin] += 1;
+        grid.push(particles.len(), &q);
+        particles.push(Particle {
+            x: q.x,
+            y: q.y,
+            r: room.min(t),
+            target_r: t,
+        });
+        added += 1;
+    }
+    added
+}
+
 /// Discs by grid cell, for the room left at a point.
 struct DiscGrid {
     lo: Point2,
@@ -682,6 +800,22 @@ impl DiscGrid {
         let (cx, cy) = self.cell(q);
         self.cells[cy * self.cols + cx].push(i);
     }
+    /// The radius a disc at `q` could take, the discs as they are.
+    fn room(&self, particles: &[Particle], domain: &Domain, q: &Point2, margin: f64) -> f64 {
+        let (cx, cy) = self.cell(q);
+        let mut room = domain.distance_to_boundary_approx(q) - margin;
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
+                for &j in &self.cells[gy * self.cols + gx] {
+                    let p = &particles[j];
+                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                    room = room.min(d - p.r - margin);
+                }
+            }
+        }
+        room
+    }
+
     /// The radius disc `i` could take where it stands, the others as they are.
     fn room_except(&self, particles: &[Particle], domain: &Domain, i: usize, margin: f64) -> f64 {
         let q = particles[i].centre();
