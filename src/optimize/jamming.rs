@@ -588,8 +588,14 @@ pub fn compress_common(
 /// blocked grow by a common factor, FIRE relaxes the overlaps, and when a level does not
 /// relax the discs still overlapping are blocked and the level retried without them.
 /// When every disc is blocked or at its cap the factor halves and all are free again.
-/// Positions and radii of the last relaxed level are left in `particles`.
-pub fn compress(particles: &mut [Particle], domain: &Domain, options: &JamOptions) -> JamReport {
+/// Disc `i` grows to at most `caps[i]` (a radius). Positions and radii of the last
+/// relaxed level are left in `particles`.
+pub fn compress(
+    particles: &mut [Particle],
+    domain: &Domain,
+    caps: &[f64],
+    options: &JamOptions,
+) -> JamReport {
     let n = particles.len();
     let mut report = JamReport {
         scale: 0.0,
@@ -601,9 +607,10 @@ pub fn compress(particles: &mut [Particle], domain: &Domain, options: &JamOption
     }
     let t_max = particles
         .iter()
-        .map(|p| p.target_r.max(p.r))
+        .zip(caps)
+        .map(|(p, &c)| p.target_r.max(p.r).max(c))
         .fold(0.0, f64::max);
-    let reach = 2.0 * options.max_scale.max(1.0) * t_max;
+    let reach = 2.0 * t_max;
     let boundary = Boundary::new(domain, reach);
     let (lo, hi) = domain.bbox();
     let mut cells = CellList::new(Grid::new(lo, hi, reach), n);
@@ -621,7 +628,7 @@ pub fn compress(particles: &mut [Particle], domain: &Domain, options: &JamOption
             trial[i] = if blocked[i] {
                 scale[i]
             } else {
-                (scale[i] * (1.0 + growth)).min(options.max_scale)
+                (scale[i] * (1.0 + growth)).min(caps[i] / particles[i].target_r)
             };
             changed |= trial[i] > scale[i];
         }

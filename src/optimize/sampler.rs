@@ -91,6 +91,9 @@ pub struct SampleOptions {
     /// Rounds of handing the targets out again by the room each disc has after a
     /// compression, each followed by another compression. Default: 2.
     pub swaps: usize,
+    /// How far above its target a disc may grow where it has room, as a fraction of the
+    /// target, never past the top of the target's bin. Default: 0.05.
+    pub oversize: f64,
     /// Rounds of putting new discs into the largest gaps after the compression, each with
     /// a target from the bin furthest below its share of the count, followed by another
     /// compression; newcomers that do not reach 90 % of their target are taken out again.
@@ -132,6 +135,7 @@ impl Default for SampleOptions {
             jam_steps: 60_000,
             swaps: 2,
             insert_rounds: 2,
+            oversize: 0.10,
             attempts: 4,
             fill_max: 0.90,
             fill_gaps: true,
@@ -453,10 +457,12 @@ fn attempt(
         let start =
             particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
         super::jamming::compress_common(&mut particles, domain, start, &jam);
-        super::jamming::compress(&mut particles, domain, &jam);
+        let c = caps(&particles, psd, options.oversize);
+        super::jamming::compress(&mut particles, domain, &c, &jam);
         for _ in 0..options.swaps {
             swap_targets_by_room(&mut particles, domain);
-            super::jamming::compress(&mut particles, domain, &jam);
+            let c = caps(&particles, psd, options.oversize);
+            super::jamming::compress(&mut particles, domain, &c, &jam);
         }
         for _ in 0..options.insert_rounds {
             let before = particles.len();
@@ -464,7 +470,8 @@ fn attempt(
             if added == 0 {
                 break;
             }
-            super::jamming::compress(&mut particles, domain, &jam);
+            let c = caps(&particles, psd, options.oversize);
+            super::jamming::compress(&mut particles, domain, &c, &jam);
             // Keep the newcomers that grew close to their targets; the others would
             // only carry size error.
             let mut k = 0;
@@ -669,6 +676,26 @@ fn swap_targets_by_room(particles: &mut [Particle], domain: &Domain) {
         p.target_r = sorted[rank];
         p.r = p.r.min(p.target_r).min(room[i].max(0.0));
     }
+}
+
+/// How large each disc may grow: `1 + oversize` times its target, but never past the top
+/// of its target's bin, so growing never moves a disc into another bin.
+fn caps(particles: &[Particle], psd: &Psd, oversize: f64) -> Vec<f64> {
+    let bins = psd.bins();
+    particles
+        .iter()
+        .map(|p| {
+            let t = p.target_r;
+            let top = psd.bin_index(t).map_or(t, |b| bins[b].1);
+            // The top edge itself counts in the next bin up, except for the last bin.
+            let top = if top < psd.max_radius() && top > 0.0 {
+                f64::from_bits(top.to_bits() - 1)
+            } else {
+                top
+            };
+            ((1.0 + oversize) * t).min(top).max(t)
+        })
+        .collect()
 }
 
 /// The fraction of its target an inserted disc must reach to be kept.
@@ -880,7 +907,7 @@ fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
     for i in order {
         let p = particles[i];
         let c = Point2::new(p.x, p.y);
-        let cap = if grow { p.target_r } else { p.r };
+        let cap = if grow { p.target_r.max(p.r) } else { p.r };
         let mut room = cap.min(domain.distance_to_boundary_approx(&c) - margin);
         let (cx, cy) = cell_of(&p);
         for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
