@@ -32,10 +32,10 @@ impl Default for JamOptions {
     fn default() -> Self {
         JamOptions {
             growth: 0.02,
-            min_growth: 0.0005,
+            min_growth: 0.002,
             max_scale: 1.0,
             tolerance: 0.002,
-            level_steps: 1500,
+            level_steps: 800,
             total_steps: 60_000,
         }
     }

@@ -122,7 +122,7 @@ impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             method: Method::Ours,
-            iterations: 300,
+            iterations: 60,
             initial: None,
             seed: 1,
             fill: 0.86,
@@ -336,7 +336,7 @@ pub fn sample(
 /// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
 /// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
 fn score(m: &Metrics) -> f64 {
-    m.porosity + 2.0 * (m.rmspe - 0.08).max(0.0) + 2.0 * (m.bin_rmspe - 0.04).max(0.0)
+    m.porosity + 5.0 * (m.rmspe - 0.08).max(0.0) + 5.0 * (m.bin_rmspe - 0.04).max(0.0)
 }
 
 /// One run of `ours` with `n` sites and its own seed.
@@ -572,11 +572,12 @@ fn reassign_by_rank(particles: &mut [Particle]) {
 
 /// Largest-gap insertion: the power centres of the discs' power diagram (weights r^2)
 /// are the centres of the locally largest empty circles. Each gap, largest first, gets a
-/// radius drawn from the PSD; the disc is added at its full target if it fits in the room
-/// left by all discs (including those just added) and the boundary, with the settle
-/// margin. A few draws per gap keep the distribution's shape.
+/// disc at its full target, with the target drawn (within the room left by all discs,
+/// including those just added, and the boundary, with the settle margin) from the bin
+/// furthest below its share of the count; gaps where only bins that have their share
+/// would fit stay empty, so the bin fractions stay on the distribution.
 fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mut impl Rng) {
-    const DRAWS: usize = 4;
+    let mut balance = BinBalance::new(psd, particles);
     let sites: Vec<WeightedPoint> = particles
         .iter()
         .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
@@ -637,7 +638,7 @@ fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mu
         if room < psd.min_radius() {
             continue;
         }
-        if let Some(t) = (0..DRAWS).map(|_| psd.sample(rng)).find(|&t| t <= room) {
+        if let Some(t) = balance.pick(psd, room, room, rng) {
             grid[cy * cols + cx].push(particles.len());
             particles.push(Particle {
                 x: q.x,
@@ -698,6 +699,63 @@ fn caps(particles: &[Particle], psd: &Psd, oversize: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The count of targets per bin, to pick new discs' targets where the count lags most.
+struct BinBalance {
+    bins: Vec<(f64, f64, f64)>,
+    probs: Vec<f64>,
+    counts: Vec<usize>,
+}
+
+impl BinBalance {
+    fn new(psd: &Psd, particles: &[Particle]) -> BinBalance {
+        let bins = psd.bins();
+        let mut counts = vec![0; bins.len()];
+        for p in particles {
+            if let Some(b) = psd.bin_index(p.target_r) {
+                counts[b] += 1;
+            }
+        }
+        BinBalance {
+            bins,
+            probs: psd.bin_probabilities(),
+            counts,
+        }
+    }
+
+    /// A target for one more disc: from the bin furthest below its share of the count
+    /// among the bins starting at or below `start_below`, drawn within that bin up to
+    /// `at_most`. `None` when every such bin already has its share.
+    fn pick(
+        &mut self,
+        psd: &Psd,
+        start_below: f64,
+        at_most: f64,
+        rng: &mut impl Rng,
+    ) -> Option<f64> {
+        let total = self.counts.iter().sum::<usize>() as f64 + 1.0;
+        let deficit = |b: usize| self.probs[b] * total - self.counts[b] as f64;
+        let bin = (0..self.bins.len())
+            .filter(|&b| self.bins[b].0 <= start_below && self.bins[b].0 <= at_most)
+            .max_by(|&a, &b| deficit(a).total_cmp(&deficit(b)).then(b.cmp(&a)))?;
+        if deficit(bin) <= 0.0 {
+            return None;
+        }
+        let (lo, hi, _) = self.bins[bin];
+        // The distribution is linear within a bin: the part of it up to `at_most`.
+        let part = if hi > lo {
+            ((at_most - lo) / (hi - lo)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let below: f64 = self.probs[..bin].iter().sum();
+        let t = psd
+            .quantile(below + rng.gen::<f64>() * part * self.probs[bin])
+            .min(at_most);
+        self.counts[bin] += 1;
+        Some(t)
+    }
+}
+
 /// The fraction of its target an inserted disc must reach to be kept.
 const INSERT_KEEP: f64 = 0.9;
 
@@ -744,14 +802,7 @@ fn insert_in_gaps(
         })
         .collect();
     gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let bins = psd.bins();
-    let probs = psd.bin_probabilities();
-    let mut counts = vec![0usize; bins.len()];
-    for p in particles.iter() {
-        if let Some(b) = psd.bin_index(p.target_r) {
-            counts[b] += 1;
-        }
-    }
+    let mut balance = BinBalance::new(psd, particles);
     let reach = 2.0
         * psd
             .max_radius()
@@ -763,23 +814,9 @@ fn insert_in_gaps(
         if room < min_room {
             continue;
         }
-        let total = (particles.len() + 1) as f64;
-        let Some(bin) = (0..bins.len())
-            .filter(|&b| bins[b].0 <= 2.0 * room)
-            .max_by(|&a, &b| {
-                let da = probs[a] * total - counts[a] as f64;
-                let db = probs[b] * total - counts[b] as f64;
-                da.total_cmp(&db).then(b.cmp(&a))
-            })
-        else {
+        let Some(t) = balance.pick(psd, 2.0 * room, f64::INFINITY, rng) else {
             continue;
         };
-        if probs[bin] * total - (counts[bin] as f64) < 0.0 {
-            continue;
-        }
-        let below: f64 = probs[..bin].iter().sum();
-        let t = psd.quantile(below + rng.gen::<f64>() * probs[bin]);
-        counts[bin] += 1;
         grid.push(particles.len(), &q);
         particles.push(Particle {
             x: q.x,
