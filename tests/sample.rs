@@ -118,3 +118,16 @@ fn cli_writes_every_file_or_none() {
     );
     assert!(!bad.exists());
 }
+
+/// The default run on the bunny: the quality the README reports, as a floor.
+#[test]
+fn default_bunny_is_dense_and_faithful() {
+    let domain = Domain::embedded("bunny").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    let r = sample(&domain, &psd, &SampleOptions::default(), |_| {}).unwrap();
+    r.packing.validate(&domain).unwrap();
+    let m = &r.metrics;
+    assert!(m.porosity < 0.15, "porosity {}", m.porosity);
+    assert!(m.rmspe < 0.05, "size RMSPE {}", m.rmspe);
+    assert!(m.bin_rmspe < 0.05, "bin RMSPE {}", m.bin_rmspe);
+}

@@ -961,3 +961,57 @@ fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
         particles[i].r = room.max(0.0);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stratified_targets_follow_the_bins_to_one_particle() {
+        let psd = Psd::parse("paper").unwrap();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        for n in [10, 99, 500] {
+            let t = stratified_targets(&psd, n, &mut rng);
+            let f = psd.bin_fractions(&t);
+            for (got, want) in f.iter().zip(psd.bin_probabilities()) {
+                assert!(
+                    (got - want).abs() * n as f64 <= 1.0 + 1e-9,
+                    "{n}: {got} {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn caps_never_lift_a_disc_into_the_next_bin() {
+        let psd = Psd::parse("paper").unwrap();
+        let ps: Vec<Particle> = [20.0, 29.0, 29.99, 30.0, 79.0, 140.0, 150.0]
+            .iter()
+            .map(|&t| Particle::new(0.0, 0.0, t, t))
+            .collect();
+        for (p, c) in ps.iter().zip(caps(&ps, &psd, 0.1)) {
+            assert!(c >= p.target_r && c <= 1.1 * p.target_r + 1e-9);
+            assert_eq!(
+                psd.bin_index(c),
+                psd.bin_index(p.target_r),
+                "{}",
+                p.target_r
+            );
+        }
+    }
+
+    #[test]
+    fn bin_balance_fills_the_lagging_bin_within_the_room() {
+        let psd = Psd::parse("paper").unwrap();
+        // Ten small discs, no others: the medium bin lags most.
+        let ps: Vec<Particle> = (0..10)
+            .map(|_| Particle::new(0.0, 0.0, 25.0, 25.0))
+            .collect();
+        let mut b = BinBalance::new(&psd, &ps);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+        let t = b.pick(&psd, 50.0, 50.0, &mut rng).unwrap();
+        assert!((30.0..=50.0).contains(&t), "{t}");
+        // Only the small bin fits, and it has more than its share: nothing.
+        assert!(b.pick(&psd, 25.0, 25.0, &mut rng).is_none());
+    }
+}

@@ -1,0 +1,91 @@
+//! The compression that inflates discs towards their targets: it must end relaxed (no
+//! overlap beyond its tolerance, nothing outside), respect each disc's cap, and reach
+//! the targets when there is room for them.
+
+use powerpack::optimize::jamming::{compress, compress_common, JamOptions};
+use powerpack::optimize::Particle;
+use powerpack::polygon::Domain;
+use powerpack::predicates::Point2;
+use rand::{Rng, SeedableRng};
+
+fn square(side: f64) -> Domain {
+    Domain::new(
+        vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(side, 0.0),
+            Point2::new(side, side),
+            Point2::new(0.0, side),
+        ],
+        vec![],
+    )
+    .unwrap()
+}
+
+/// `n` discs at random points of the square, each at 1 % of its target (apart, almost
+/// surely, and inside).
+fn seeds(n: usize, side: f64, seed: u64) -> Vec<Particle> {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            let t = rng.gen_range(10.0..30.0);
+            let (x, y) = (rng.gen_range(t..side - t), rng.gen_range(t..side - t));
+            Particle::new(x, y, 0.01 * t, t)
+        })
+        .collect()
+}
+
+/// The largest overlap relative to the smaller radius, and the largest protrusion
+/// relative to the radius, by brute force.
+fn worst_overlap(ps: &[Particle], side: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (i, p) in ps.iter().enumerate() {
+        for q in &ps[i + 1..] {
+            let d = (p.x - q.x).hypot(p.y - q.y);
+            worst = worst.max((p.r + q.r - d) / p.r.min(q.r));
+        }
+        let wall = p.x.min(p.y).min(side - p.x).min(side - p.y);
+        worst = worst.max((p.r - wall) / p.r);
+    }
+    worst
+}
+
+#[test]
+fn loose_discs_reach_their_targets() {
+    let side = 1000.0;
+    let mut ps = seeds(200, side, 1);
+    // 200 discs of mean radius 20 cover about 27 % of the square: room for all.
+    let caps: Vec<f64> = ps.iter().map(|p| p.target_r).collect();
+    compress(&mut ps, &square(side), &caps, &JamOptions::default());
+    let o = JamOptions::default();
+    assert!(
+        worst_overlap(&ps, side) <= o.tolerance,
+        "{}",
+        worst_overlap(&ps, side)
+    );
+    for p in &ps {
+        assert!(p.r <= p.target_r * (1.0 + 1e-12));
+        assert!(p.r >= 0.99 * p.target_r, "{} of {}", p.r, p.target_r);
+    }
+}
+
+#[test]
+fn crowded_discs_jam_relaxed_and_dense() {
+    let side = 600.0;
+    let mut ps = seeds(400, side, 2);
+    // Targets cover about 150 % of the square: they must stop short, relaxed.
+    let o = JamOptions::default();
+    compress_common(&mut ps, &square(side), 0.01, &o);
+    let common = ps[0].r / ps[0].target_r;
+    assert!(ps.iter().all(|p| (p.r / p.target_r - common).abs() < 1e-12));
+    assert!(worst_overlap(&ps, side) <= o.tolerance);
+    let caps: Vec<f64> = ps.iter().map(|p| 1.05 * p.target_r).collect();
+    compress(&mut ps, &square(side), &caps, &o);
+    assert!(worst_overlap(&ps, side) <= o.tolerance);
+    for (p, c) in ps.iter().zip(&caps) {
+        assert!(p.r <= c * (1.0 + 1e-12));
+    }
+    let covered: f64 = ps.iter().map(|p| std::f64::consts::PI * p.r * p.r).sum();
+    let fraction = covered / (side * side);
+    // A jammed random packing of discs covers 0.80-0.86 of the plane; walls cost a little.
+    assert!(fraction > 0.78, "covered {fraction}");
+}
