@@ -494,6 +494,7 @@ fn attempt(
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
     dropped += before - particles.len();
+    repair_bins(&mut particles, domain, psd);
     if options.reassign_every > 0 {
         reassign_by_rank(&mut particles);
     }
@@ -556,6 +557,70 @@ fn stratified_targets(psd: &Psd, n: usize, rng: &mut impl Rng) -> Vec<f64> {
         .collect();
     rand::seq::SliceRandom::shuffle(t.as_mut_slice(), rng);
     t
+}
+
+/// Moves discs between neighbouring bins when one holds fewer radii than its share and
+/// the other more: up, a disc whose room reaches the upper bin's lower edge grows to
+/// exactly that edge, those needing the least growth first (growing into its own room
+/// never creates an overlap); down, a disc just above the edge shrinks to just below it.
+fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
+    let bins = psd.bins();
+    let probs = psd.bin_probabilities();
+    let n = particles.len() as f64;
+    let mut counts = vec![0usize; bins.len()];
+    for p in particles.iter() {
+        if let Some(b) = psd.bin_index(p.r) {
+            counts[b] += 1;
+        }
+    }
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let reach = 2.0
+        * particles
+            .iter()
+            .map(|p| p.r)
+            .fold(psd.max_radius(), f64::max);
+    let grid = DiscGrid::new(domain, reach, particles);
+    for b in 1..bins.len() {
+        let edge = bins[b].0;
+        let mut below: Vec<usize> = (0..particles.len())
+            .filter(|&i| psd.bin_index(particles[i].r) == Some(b - 1) && particles[i].r < edge)
+            .collect();
+        below.sort_by(|&x, &y| particles[y].r.total_cmp(&particles[x].r).then(x.cmp(&y)));
+        for i in below {
+            let lagging = (counts[b] as f64) < probs[b] * n - 0.5;
+            let surplus = counts[b - 1] as f64 > probs[b - 1] * n + 0.5;
+            if !(lagging && surplus) {
+                break;
+            }
+            if grid.room_except(particles, domain, i, margin) >= edge {
+                particles[i].r = edge;
+                counts[b - 1] -= 1;
+                counts[b] += 1;
+            }
+        }
+        // The other way: a lagging lower bin takes the discs of a crowded upper bin that
+        // sit just above the edge, shrunk (by at most 10 %) to just below it.
+        let mut above: Vec<usize> = (0..particles.len())
+            .filter(|&i| {
+                let r = particles[i].r;
+                psd.bin_index(r) == Some(b) && r >= edge && 0.9 * r < edge
+            })
+            .collect();
+        above.sort_by(|&x, &y| particles[x].r.total_cmp(&particles[y].r).then(x.cmp(&y)));
+        let just_below = f64::from_bits(edge.to_bits() - 1);
+        for i in above {
+            let lagging = (counts[b - 1] as f64) < probs[b - 1] * n - 0.5;
+            let surplus = counts[b] as f64 > probs[b] * n + 0.5;
+            if !(lagging && surplus) || psd.bin_index(just_below) != Some(b - 1) {
+                break;
+            }
+            particles[i].r = just_below;
+            counts[b] -= 1;
+            counts[b - 1] += 1;
+        }
+    }
 }
 
 /// Hands the targets out again by rank of the radii obtained (the same multiset): the
