@@ -1066,6 +1066,35 @@ mod tests {
     }
 
     #[test]
+    fn repair_moves_edge_discs_into_lagging_bins_without_overlaps() {
+        let psd = Psd::parse("paper").unwrap();
+        let side = 2000.0;
+        let domain = Domain::new(
+            vec![
+                Point2::new(0.0, 0.0),
+                Point2::new(side, 0.0),
+                Point2::new(side, side),
+                Point2::new(0.0, side),
+            ],
+            vec![],
+        )
+        .unwrap();
+        // Ten discs just under the small bin's top, far apart, and one pair that touches.
+        let mut ps: Vec<Particle> = (0..10)
+            .map(|k| Particle::new(100.0 + 150.0 * k as f64, 500.0, 29.0, 29.0))
+            .collect();
+        ps.push(Particle::new(1000.0, 1000.0, 29.5, 29.5));
+        ps.push(Particle::new(1059.0, 1000.0, 29.5, 29.5));
+        repair_bins(&mut ps, &domain, &psd);
+        let f = psd.bin_fractions(&ps.iter().map(|p| p.r).collect::<Vec<_>>());
+        assert!(f[1] > 0.3, "{f:?}");
+        assert!(ps.iter().all(|p| p.r == 30.0 || p.r == 29.0 || p.r == 29.5));
+        // The touching pair has no room to grow.
+        assert_eq!((ps[10].r, ps[11].r), (29.5, 29.5));
+        Packing::new(ps).validate(&domain).unwrap();
+    }
+
+    #[test]
     fn bin_balance_fills_the_lagging_bin_within_the_room() {
         let psd = Psd::parse("paper").unwrap();
         // Ten small discs, no others: the medium bin lags most.
