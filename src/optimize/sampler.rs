@@ -42,7 +42,7 @@ use super::psd::Psd;
 use crate::polygon::{Containment, Domain};
 use crate::power::{RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};
-use crate::skeleton::{convex_mic, polygon_mic, Circle};
+use crate::skeleton::{convex_mic, polygon_mic_with, Circle, MicOptions};
 use rand::{Rng, SeedableRng};
 
 /// Which optimizer runs.
@@ -232,10 +232,17 @@ pub(super) fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
         .filter(|r| signed(r) < 0.0)
         .cloned()
         .collect();
-    polygon_mic(outer, &holes)
-        .or_else(|_| polygon_mic(outer, &[]))
+    // The disc is a certified lower bound either way; a gap of 1e-4 of the cell's size
+    // costs nothing visible and saves most of the branch and bound.
+    let options = MicOptions::default().with_rel_tolerance(CELL_MIC_TOLERANCE);
+    polygon_mic_with(outer, &holes, &options)
+        .or_else(|_| polygon_mic_with(outer, &[], &options))
         .ok()
 }
+
+/// The branch-and-bound gap of non-convex cells' inscribed circles, relative to the
+/// cell's size.
+const CELL_MIC_TOLERANCE: f64 = 1e-4;
 
 /// Samples discs in `domain` following `psd`. `progress` is called after each iteration.
 pub fn sample(
