@@ -177,3 +177,46 @@ fn cells_svg_draws_every_nonempty_cell() {
     assert_eq!(svg.matches("<path").count(), cells + 1);
     assert!(svg.trim_end().ends_with("</svg>"));
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config::with_cases(256))]
+
+    /// Every piece lies in its site's power region: each vertex of each ring, and each
+    /// edge midpoint, is no farther in power distance from its site than from any other
+    /// site (constructions, so up to a rounding tolerance). That the pieces lie in the
+    /// domain does not hold yet: Sutherland-Hodgman leaves zero-width bridges along
+    /// bisectors between the pieces of a split cell, which can run outside the domain.
+    #[test]
+    fn pieces_lie_in_their_power_region(
+        shape in 0usize..7,
+        n in 5usize..250,
+        seed in 0u64..1_000_000,
+        weight in proptest::sample::select(vec![0.0, 100.0, 5000.0, 50_000.0]),
+    ) {
+        let domain = Domain::embedded(embedded_names()[shape]).unwrap();
+        let sites = random_sites(&domain, n, seed, weight);
+        let d = RegularTriangulation::new(&sites).unwrap().restricted_to(&domain);
+        let (lo, hi) = domain.bbox();
+        let scale = (hi.x - lo.x).max(hi.y - lo.y);
+        let pow = |s: &WeightedPoint, q: &Point2| (s.x - q.x).powi(2) + (s.y - q.y).powi(2) - s.w;
+        for c in d.cells.iter().flatten() {
+            let own = &sites[c.site];
+            for ring in &c.rings_approx {
+                for k in 0..ring.len() {
+                    let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                    for q in [a, Point2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y))] {
+                        let mine = pow(own, &q);
+                        let best = sites.iter().map(|s| pow(s, &q)).fold(f64::MAX, f64::min);
+                        let tol = 1e-9 * (scale * scale + weight);
+                        proptest::prop_assert!(
+                            mine <= best + tol,
+                            "site {}: vertex {q:?} is {} closer to another site",
+                            c.site,
+                            mine - best
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

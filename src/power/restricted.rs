@@ -26,6 +26,9 @@ pub struct RestrictedCell {
     /// Its centroid (construction); meaningless when the area is zero.
     pub centroid_approx: Point2,
     /// The clipped rings: pieces of the outer ring counterclockwise, of holes clockwise.
+    /// A cell that the domain splits can come out as one ring whose pieces are joined by
+    /// zero-width bridges along a bisector (Sutherland-Hodgman's output), which may run
+    /// outside the domain; areas and centroids are unaffected.
     pub rings_approx: Vec<Vec<Point2>>,
     /// Sites whose restricted cells share boundary with this one, with the shared length.
     /// Both come from constructions (bridges cancel up to rounding), so a neighbour whose
