@@ -101,7 +101,10 @@ pub struct SampleOptions {
     pub insert_rounds: usize,
     /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
     /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
-    /// penalty for size errors beyond 8 % per particle or 4 % per bin. Default: 4.
+    /// penalty for size errors beyond 8 % per particle or 4 % per bin. 0 (the default)
+    /// picks the count from the problem size: about 2 400 sites over all attempts, at
+    /// least 4 and at most 8, since small problems vary more from seed to seed and cost
+    /// little.
     pub attempts: usize,
     /// The largest `fill` tried by the attempts. Default: 0.90.
     pub fill_max: f64,
@@ -136,7 +139,7 @@ impl Default for SampleOptions {
             swaps: 2,
             insert_rounds: 2,
             oversize: 0.10,
-            attempts: 4,
+            attempts: 0,
             fill_max: 0.90,
             fill_gaps: true,
             grow: true,
@@ -290,7 +293,11 @@ pub fn sample(
             dropped,
         );
     }
-    if options.attempts <= 1 {
+    let k = match options.attempts {
+        0 => (AUTO_ATTEMPT_SITES / n as f64).round().clamp(4.0, 8.0) as usize,
+        k => k,
+    };
+    if k == 1 {
         return attempt(domain, psd, options, n, options.seed, &mut progress);
     }
     if !(options.fill_max >= options.fill && options.fill_max < 1.0) {
@@ -301,7 +308,6 @@ pub fn sample(
     }
     // Attempt k: its own seed and site count. The first runs here and reports progress;
     // the others run on the thread pool. Each is deterministic, so the choice is too.
-    let k = options.attempts;
     let setup = |i: usize| {
         let fill = options.fill + (options.fill_max - options.fill) * i as f64 / (k - 1) as f64;
         let n = options
@@ -339,6 +345,9 @@ pub fn sample(
     }
     Ok(best)
 }
+
+/// Sites over all attempts when their count is chosen automatically.
+const AUTO_ATTEMPT_SITES: f64 = 2400.0;
 
 /// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
 /// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
