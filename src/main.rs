@@ -367,12 +367,19 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
         b
     };
     let t0 = Instant::now();
-    let result = sampler::sample(&domain, &psd, &options, |row| {
-        bar.set_position(row.iteration as u64);
-        bar.set_message(format!(
-            "porosity {:.4}  particles {}",
-            row.porosity, row.particles
-        ));
+    let result = sampler::sample_reporting(&domain, &psd, &options, |p| match p {
+        sampler::Progress::Iteration(row) => {
+            bar.set_position(row.iteration as u64);
+            bar.set_message(format!(
+                "porosity {:.4}  particles {}",
+                row.porosity, row.particles
+            ));
+        }
+        sampler::Progress::Stage(stage) => {
+            // The later stages have no count: keep the bar moving while they run.
+            bar.enable_steady_tick(std::time::Duration::from_millis(120));
+            bar.set_message(stage.to_string());
+        }
     })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();

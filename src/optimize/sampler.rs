@@ -247,12 +247,35 @@ pub(super) fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
 /// cell's size.
 const CELL_MIC_TOLERANCE: f64 = 1e-4;
 
+/// What a run reports as it goes.
+#[derive(Clone, Copy, Debug)]
+pub enum Progress<'a> {
+    /// An iteration of the diagram stage (of the first attempt) ended.
+    Iteration(&'a HistoryRow),
+    /// A later stage of the first attempt began.
+    Stage(&'static str),
+}
+
 /// Samples discs in `domain` following `psd`. `progress` is called after each iteration.
 pub fn sample(
     domain: &Domain,
     psd: &Psd,
     options: &SampleOptions,
     mut progress: impl FnMut(&HistoryRow),
+) -> Result<SampleResult, SampleError> {
+    sample_reporting(domain, psd, options, |p| {
+        if let Progress::Iteration(row) = p {
+            progress(row)
+        }
+    })
+}
+
+/// [`sample`], reporting the later stages too (they take most of the time of `ours`).
+pub fn sample_reporting(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    mut progress: impl FnMut(Progress),
 ) -> Result<SampleResult, SampleError> {
     if !(options.fill > 0.0 && options.fill < 1.0) {
         return Err(SampleError::Option(format!(
@@ -276,7 +299,7 @@ pub fn sample(
             psd,
             (initial, options.iterations.max(1), cap.max(initial)),
             &mut rng,
-            &mut progress,
+            |row: &HistoryRow| progress(Progress::Iteration(row)),
         )?;
         let iterations = history.len();
         settle(&mut particles, domain, false);
@@ -328,11 +351,12 @@ pub fn sample(
                 .into_par_iter()
                 .map(|i| {
                     let (n, seed) = setup(i);
-                    attempt(domain, psd, options, n, seed, &mut |_: &HistoryRow| {})
+                    attempt(domain, psd, options, n, seed, &mut |_: Progress| {})
                 })
                 .collect::<Vec<_>>()
         });
         let first = attempt(domain, psd, options, n, options.seed, &mut progress);
+        progress(Progress::Stage("waiting for the other attempts"));
         (first, others.join())
     });
     let rest = rest.map_err(|_| SampleError::Option("an attempt panicked".into()))?;
@@ -362,7 +386,7 @@ fn attempt(
     options: &SampleOptions,
     n: usize,
     seed: u64,
-    progress: &mut dyn FnMut(&HistoryRow),
+    progress: &mut dyn FnMut(Progress),
 ) -> Result<SampleResult, SampleError> {
     let area = domain.area();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
@@ -438,7 +462,7 @@ fn attempt(
             loss: loss / n as f64,
             particles: discs.iter().flatten().count(),
         };
-        progress(&row);
+        progress(Progress::Iteration(&row));
         history.push(row);
         let k = options.patience;
         if history.len() > k {
@@ -472,14 +496,17 @@ fn attempt(
         };
         let start =
             particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
+        progress(Progress::Stage("compressing"));
         super::jamming::compress_common(&mut particles, domain, start, &jam);
         let c = caps(&particles, psd, options.oversize);
         super::jamming::compress(&mut particles, domain, &c, &jam);
+        progress(Progress::Stage("handing out targets by room"));
         for _ in 0..options.swaps {
             swap_targets_by_room(&mut particles, domain);
             let c = caps(&particles, psd, options.oversize);
             super::jamming::compress(&mut particles, domain, &c, &jam);
         }
+        progress(Progress::Stage("inserting discs into gaps"));
         for _ in 0..options.insert_rounds {
             let before = particles.len();
             let added = insert_in_gaps(&mut particles, domain, psd, &mut rng);
@@ -501,6 +528,7 @@ fn attempt(
         }
     }
     settle(&mut particles, domain, options.grow);
+    progress(Progress::Stage("filling gaps, exact check"));
     if options.fill_gaps {
         // New discs open new gaps next to them: a second round finds those.
         for _ in 0..2 {
