@@ -43,8 +43,8 @@ enum Command {
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Independent attempts run in parallel, the best kept (ours only; default: 4 to 8,
-        /// by problem size).
+        /// Independent attempts run in parallel, the best kept (ours only; default: up to 8,
+        /// fewer for larger problems).
         #[arg(long)]
         attempts: Option<usize>,
         /// Output folder (default: powerpack-out/NAME).

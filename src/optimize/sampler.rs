@@ -103,8 +103,8 @@ pub struct SampleOptions {
     /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
     /// penalty for size errors beyond 8 % per particle or 4 % per bin. 0 (the default)
     /// picks the count from the problem size: about 2 400 sites over all attempts, at
-    /// least 4 and at most 8, since small problems vary more from seed to seed and cost
-    /// little.
+    /// most 8, since small problems vary more from seed to seed and cost little, and a
+    /// large one (over 3 200 sites) runs once.
     pub attempts: usize,
     /// The largest `fill` tried by the attempts. Default: 0.90.
     pub fill_max: f64,
@@ -317,7 +317,7 @@ pub fn sample_reporting(
         );
     }
     let k = match options.attempts {
-        0 => (AUTO_ATTEMPT_SITES / n as f64).round().clamp(4.0, 8.0) as usize,
+        0 => (AUTO_ATTEMPT_SITES / n as f64).round().clamp(1.0, 8.0) as usize,
         k => k,
     };
     if k == 1 {
