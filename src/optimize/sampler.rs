@@ -405,6 +405,16 @@ fn attempt(
             .collect();
         let tri = RegularTriangulation::new(&sites)?;
         let diagram = tri.restricted_to(domain);
+        // The cells' inscribed circles are independent: spread them over the cores.
+        let mics: Vec<Option<Circle>> = {
+            use rayon::prelude::*;
+            diagram
+                .cells
+                .par_iter()
+                .with_min_len(64)
+                .map(|c| c.as_ref().and_then(cell_mic))
+                .collect()
+        };
         let mut loss = 0.0;
         for i in 0..n {
             let Some(cell) = &diagram.cells[i] else {
@@ -414,7 +424,7 @@ fn attempt(
                 relocated += 1;
                 continue;
             };
-            discs[i] = cell_mic(cell);
+            discs[i] = mics[i];
             let want = share * targets[i] * targets[i];
             let deficit = want - cell.area;
             loss += (deficit / want).powi(2);
