@@ -131,3 +131,27 @@ fn default_bunny_is_dense_and_faithful() {
     assert!(m.rmspe < 0.05, "size RMSPE {}", m.rmspe);
     assert!(m.bin_rmspe < 0.05, "bin RMSPE {}", m.bin_rmspe);
 }
+
+/// `sample` spreads its attempts over rayon's pool: calling it from inside the pool, on
+/// every pool thread at once, must not deadlock.
+#[test]
+fn sampling_from_inside_the_thread_pool_finishes() {
+    use rayon::prelude::*;
+    let domain = Domain::embedded("dragon").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    // Every thread of the global pool (which `sample` itself uses) runs a sample.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build_global();
+    let threads = rayon::current_num_threads() as u64;
+    let porosities: Vec<f64> = (0..threads)
+        .into_par_iter()
+        .map(|s| {
+            let mut o = quick().with_seed(s);
+            o.attempts = 3;
+            o.swaps = 1;
+            sample(&domain, &psd, &o, |_| {}).unwrap().metrics.porosity
+        })
+        .collect();
+    assert_eq!(porosities.len() as u64, threads);
+}

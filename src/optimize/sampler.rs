@@ -89,7 +89,8 @@ pub struct SampleOptions {
     /// compression off. Default: 60 000.
     pub jam_steps: usize,
     /// Rounds of handing the targets out again by the room each disc has after a
-    /// compression, each followed by another compression. Default: 2.
+    /// compression, each followed by another compression; the best state is kept, and
+    /// the rounds stop after two without a gain in disc area. Default: 20.
     pub swaps: usize,
     /// How far above its target a disc may grow where it has room, as a fraction of the
     /// target, never past the top of the target's bin. Default: 0.05.
@@ -102,9 +103,9 @@ pub struct SampleOptions {
     /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
     /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
     /// penalty for size errors beyond 8 % per particle or 4 % per bin. 0 (the default)
-    /// picks the count from the problem size: about 2 400 sites over all attempts, at
+    /// picks the count from the problem size: about 1 200 sites over all attempts, at
     /// most 8, since small problems vary more from seed to seed and cost little, and a
-    /// large one (over 3 200 sites) runs once.
+    /// large one (over 1 600 sites) runs once.
     pub attempts: usize,
     /// The largest `fill` tried by the attempts. Default: 0.90.
     pub fill_max: f64,
@@ -136,7 +137,7 @@ impl Default for SampleOptions {
             patience: 60,
             reassign_every: 10,
             jam_steps: 60_000,
-            swaps: 2,
+            swaps: 20,
             insert_rounds: 2,
             oversize: 0.10,
             attempts: 0,
@@ -344,22 +345,32 @@ pub fn sample_reporting(
                 .wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64)),
         )
     };
-    let (first, rest) = std::thread::scope(|scope| {
-        let others = scope.spawn(|| {
-            use rayon::prelude::*;
-            (1..k)
-                .into_par_iter()
-                .map(|i| {
-                    let (n, seed) = setup(i);
-                    attempt(domain, psd, options, n, seed, &mut |_: Progress| {})
-                })
-                .collect::<Vec<_>>()
-        });
+    // In place: the scope's body (attempt 0, which reports progress) runs on this thread,
+    // and a pool thread that calls `sample` runs the spawned attempts itself while it
+    // waits, so calling from inside rayon's pool cannot deadlock.
+    let mut rest: Vec<Option<Result<SampleResult, SampleError>>> = (1..k).map(|_| None).collect();
+    let first = rayon::in_place_scope(|scope| {
+        for (slot, i) in rest.iter_mut().zip(1..k) {
+            let setup = &setup;
+            scope.spawn(move |_| {
+                let (n, seed) = setup(i);
+                *slot = Some(attempt(
+                    domain,
+                    psd,
+                    options,
+                    n,
+                    seed,
+                    &mut |_: Progress| {},
+                ));
+            });
+        }
         let first = attempt(domain, psd, options, n, options.seed, &mut progress);
         progress(Progress::Stage("waiting for the other attempts"));
-        (first, others.join())
+        first
     });
-    let rest = rest.map_err(|_| SampleError::Option("an attempt panicked".into()))?;
+    let rest = rest
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(SampleError::Option("an attempt did not run".into()))));
     let mut best = first?;
     for r in rest {
         let r = r?;
@@ -371,7 +382,7 @@ pub fn sample_reporting(
 }
 
 /// Sites over all attempts when their count is chosen automatically.
-const AUTO_ATTEMPT_SITES: f64 = 2400.0;
+const AUTO_ATTEMPT_SITES: f64 = 1200.0;
 
 /// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
 /// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
@@ -511,11 +522,25 @@ fn attempt(
         let c = caps(&particles, psd, options.oversize);
         super::jamming::compress(&mut particles, domain, &c, &jam);
         progress(Progress::Stage("handing out targets by room"));
+        // Each round can undo some of the last one's gains: keep the best state, and stop
+        // after two rounds without a gain.
+        let covered = |ps: &[Particle]| ps.iter().map(|p| p.r * p.r).sum::<f64>();
+        let (mut best, mut best_covered, mut idle) = (particles.clone(), covered(&particles), 0);
         for _ in 0..options.swaps {
             swap_targets_by_room(&mut particles, domain);
             let c = caps(&particles, psd, options.oversize);
             super::jamming::compress(&mut particles, domain, &c, &jam);
+            let now = covered(&particles);
+            if now > best_covered {
+                (best, best_covered, idle) = (particles.clone(), now, 0);
+            } else {
+                idle += 1;
+                if idle >= 2 {
+                    break;
+                }
+            }
         }
+        particles = best;
         progress(Progress::Stage("inserting discs into gaps"));
         for _ in 0..options.insert_rounds {
             let before = particles.len();
