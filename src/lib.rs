@@ -8,6 +8,8 @@
 //! - [`polygon`]: polygon domains with holes: exact validation, containment, shape formats.
 //! - [`skeleton`]: weighted straight skeletons and maximum inscribed circles of cells.
 //! - [`optimize`]: particle-size distributions, packings with exact validation, metrics.
+//! - [`baselines`]: the peers we compare with (Poisson disk, SPH, advancing front) and
+//!   the `table` / `pareto` runners.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -21,6 +23,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod baselines;
 pub mod hull3d;
 pub mod io;
 pub mod optimize;

@@ -31,7 +31,9 @@ enum Command {
         /// uniform, trimodal) or a CSV file of the cumulative distribution `radius,F`.
         #[arg(long, default_value = "paper")]
         psd: String,
-        /// Optimizer: ours (default) or paper.
+        /// Method: ours (default), paper, or a baseline: poisson, sph, front. The
+        /// baselines poisson and sph also write particles_unfixed.csv (the packing before
+        /// the overlap fix).
         #[arg(long, default_value = "ours")]
         method: String,
         /// Maximum iterations (default: 300 for ours, the paper's 3000 for paper).
@@ -68,6 +70,44 @@ enum Command {
     },
     /// List the embedded shapes (usable by name wherever a polygon is expected).
     Shapes,
+    /// Every method (ours, paper, poisson, sph, front) on every shape, in parallel:
+    /// writes table.md (with the paper's Table 1 beside), table.json and
+    /// contact-sheet.svg into the output folder.
+    Table {
+        /// Shapes, comma-separated: embedded names or polygon files (default: all
+        /// embedded shapes).
+        #[arg(long)]
+        shapes: Option<String>,
+        /// Size distribution: a spec, a preset or a CDF file (as for `sample`).
+        #[arg(long, default_value = "paper")]
+        psd: String,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder (default: powerpack-out/table).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run time against error: ours and paper at several iteration budgets on every
+    /// shape; writes pareto.md, pareto.csv and pareto.svg into the output folder.
+    Pareto {
+        /// Shapes, comma-separated: embedded names or polygon files (default: all
+        /// embedded shapes).
+        #[arg(long)]
+        shapes: Option<String>,
+        /// Iteration budgets, comma-separated.
+        #[arg(long, default_value = "30,100,300,1000,3000")]
+        budgets: String,
+        /// Size distribution: a spec, a preset or a CDF file (as for `sample`).
+        #[arg(long, default_value = "paper")]
+        psd: String,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder (default: powerpack-out/pareto).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Maximum inscribed circle of a polygon: prints `cx cy r`.
     Mic {
         /// An embedded shape name.
@@ -143,8 +183,16 @@ enum CliError {
     Psd(#[from] powerpack::optimize::psd::PsdError),
     #[error("{0}")]
     Sample(#[from] powerpack::optimize::sampler::SampleError),
-    #[error("unknown method `{0}`: use ours or paper")]
+    #[error("unknown method `{0}`: use ours, paper, poisson, sph or front")]
     Method(String),
+    #[error("{0}")]
+    Baseline(#[from] powerpack::baselines::BaselineError),
+    #[error("{0}")]
+    Table(#[from] powerpack::baselines::table::TableError),
+    #[error("--budgets: `{0}` is not a list of positive whole numbers")]
+    Budgets(String),
+    #[error("--shapes: the list is empty")]
+    NoShapes,
     #[error("{0}")]
     Skeleton(#[from] powerpack::skeleton::SkeletonError),
 }
@@ -329,7 +377,10 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     let method = match a.method {
         "ours" => Method::Ours,
         "paper" => Method::Paper,
-        other => return Err(CliError::Method(other.to_string())),
+        other => match powerpack::baselines::Baseline::from_name(other) {
+            Some(b) => return sample_baseline(a, &domain, &psd, b),
+            None => return Err(CliError::Method(other.to_string())),
+        },
     };
     let mut options = SampleOptions::default()
         .with_method(method)
@@ -425,6 +476,270 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
             break;
         }
     }
+    Ok(())
+}
+
+fn parse_psd(spec: &str) -> Result<powerpack::optimize::psd::Psd, CliError> {
+    use powerpack::optimize::psd::Psd;
+    Ok(if Path::new(spec).is_file() {
+        Psd::from_file(spec)?
+    } else {
+        Psd::parse(spec)?
+    })
+}
+
+fn create_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
+        source,
+    })
+}
+
+/// Prints lines to standard output; a closed standard output (e.g. piped into `head`)
+/// is not an error of the run.
+fn print_lines(lines: &[String]) {
+    let mut out = std::io::stdout().lock();
+    for l in lines {
+        if writeln!(out, "{l}").is_err() {
+            break;
+        }
+    }
+}
+
+/// `sample --method poisson|sph|front`: the same run folder as `ours`, plus
+/// particles_unfixed.csv for poisson and sph.
+fn sample_baseline(
+    a: &SampleArgs,
+    domain: &powerpack::polygon::Domain,
+    psd: &powerpack::optimize::psd::Psd,
+    baseline: powerpack::baselines::Baseline,
+) -> Result<(), CliError> {
+    use powerpack::baselines::{self, Baseline, BaselineOptions};
+    use powerpack::io::{particles, plots};
+    let options = BaselineOptions::default().with_seed(a.seed);
+    let label = domain.name().unwrap_or("polygon").to_string();
+    let dir = a
+        .out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| Path::new("powerpack-out").join(&label));
+    let t0 = Instant::now();
+    let result = baselines::run(baseline, domain, psd, &options)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let m = &result.metrics;
+    let summary = serde_json::json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "shape": label,
+        "domain_area": domain.area(),
+        "psd": psd.to_string(),
+        "method": baseline.name(),
+        "options": &options,
+        "metrics": m,
+        "overlaps_before_fix": result.overlaps_before_fix,
+        "max_relative_overlap_before_fix": result.max_relative_overlap_before_fix,
+        "outside_before_fix": result.outside_before_fix,
+        "fix_rounds": result.fix_rounds,
+        "dropped_particles": result.dropped,
+        "shrunk_particles": result.shrunk,
+        "work": result.work,
+        "seconds": seconds,
+    });
+    let mut files = vec![
+        ("particles.csv", particles::write_csv(&result.packing)),
+        (
+            "summary.json",
+            serde_json::to_string_pretty(&summary).expect("json") + "\n",
+        ),
+        ("packing.svg", plots::packing_svg(domain, &result.packing)),
+        ("history.csv", plots::history_csv(&result.history)),
+        ("psd.svg", plots::psd_svg(psd, &result.packing)),
+    ];
+    if result.history.len() >= 2 {
+        files.push(("porosity.svg", plots::history_svg(&result.history)));
+    }
+    if matches!(baseline, Baseline::Poisson | Baseline::Sph) {
+        files.push((
+            "particles_unfixed.csv",
+            particles::write_csv(&result.unfixed),
+        ));
+    }
+    create_dir(&dir)?;
+    for (file, text) in &files {
+        write_output(Some(&dir.join(file)), text)?;
+    }
+    print_lines(&[
+        format!(
+            "powerpack sample: {label}, PSD {psd}, method {}",
+            baseline.name()
+        ),
+        format!("  particles        {}", m.count),
+        format!("  porosity         {:.4}", m.porosity),
+        format!("  size RMSPE       {:.4} (per particle)", m.rmspe),
+        format!("  bin RMSPE        {:.4}", m.bin_rmspe),
+        format!("  KS distance      {:.4}", m.ks),
+        format!(
+            "  before the fix   {} overlapping pairs, max relative overlap {:.4}",
+            result.overlaps_before_fix, result.max_relative_overlap_before_fix
+        ),
+        format!("  overlaps         {} (exact check)", m.overlaps),
+        format!("  time             {seconds:.2} s"),
+        format!("  output           {}", dir.display()),
+    ]);
+    Ok(())
+}
+
+/// Shapes named on the command line: embedded names or polygon files.
+fn load_shapes(list: Option<&str>) -> Result<Vec<powerpack::polygon::Domain>, CliError> {
+    use powerpack::polygon::Domain;
+    let Some(list) = list else {
+        return Ok(powerpack::polygon::embedded_names()
+            .iter()
+            .map(|n| Domain::embedded(n))
+            .collect::<Result<_, _>>()?);
+    };
+    let domains: Vec<Domain> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            let path = Path::new(s);
+            if path.is_file() {
+                let d = Domain::from_file(path)?;
+                Ok(match d.name() {
+                    Some(_) => d,
+                    None => {
+                        let stem = path
+                            .file_stem()
+                            .map_or_else(|| s.to_string(), |x| x.to_string_lossy().into_owned());
+                        d.with_name(stem)
+                    }
+                })
+            } else {
+                Domain::embedded(s)
+            }
+        })
+        .collect::<Result<_, powerpack::polygon::DomainError>>()?;
+    if domains.is_empty() {
+        return Err(CliError::NoShapes);
+    }
+    Ok(domains)
+}
+
+fn progress_line(done: usize, total: usize, r: &powerpack::baselines::table::RunRecord) {
+    let budget = r.budget.map(|b| format!(" @{b}")).unwrap_or_default();
+    eprintln!(
+        "[{done:>3}/{total}] {:<8} {:<8}{budget:<6} porosity {:.3}  RMSPE {:.3}  {:>5} particles  {:.2} s",
+        r.shape,
+        r.method.name(),
+        r.metrics.porosity,
+        r.metrics.rmspe,
+        r.metrics.count,
+        r.seconds
+    );
+}
+
+fn table(shapes: Option<&str>, psd: &str, seed: u64, out: Option<&Path>) -> Result<(), CliError> {
+    use powerpack::baselines::table as t;
+    let domains = load_shapes(shapes)?;
+    let psd = parse_psd(psd)?;
+    let dir = out.map_or_else(
+        || Path::new("powerpack-out").join("table"),
+        Path::to_path_buf,
+    );
+    let jobs = t::table_jobs(domains.len());
+    eprintln!(
+        "powerpack table: {} shapes x {} methods = {} jobs on {} threads",
+        domains.len(),
+        t::TableMethod::ALL.len(),
+        jobs.len(),
+        rayon::current_num_threads()
+    );
+    let t0 = Instant::now();
+    let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let md = t::table_markdown(&records, &psd, wall);
+    let json: Vec<serde_json::Value> = records
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "shape": r.shape,
+                "method": r.method.name(),
+                "metrics": r.metrics,
+                "overlaps_before_fix": r.overlaps_before_fix,
+                "max_relative_overlap_before_fix": r.max_relative_overlap_before_fix,
+                "iterations": r.iterations,
+                "seconds": r.seconds,
+            })
+        })
+        .collect();
+    create_dir(&dir)?;
+    write_output(Some(&dir.join("table.md")), &md)?;
+    write_output(
+        Some(&dir.join("table.json")),
+        &(serde_json::to_string_pretty(&json).expect("json") + "\n"),
+    )?;
+    write_output(
+        Some(&dir.join("contact-sheet.svg")),
+        &t::contact_sheet_svg(&records, &domains),
+    )?;
+    print!("{md}");
+    eprintln!("wall time {wall:.1} s; written to {}", dir.display());
+    Ok(())
+}
+
+fn pareto(
+    shapes: Option<&str>,
+    budgets: &str,
+    psd: &str,
+    seed: u64,
+    out: Option<&Path>,
+) -> Result<(), CliError> {
+    use powerpack::baselines::table as t;
+    let domains = load_shapes(shapes)?;
+    let psd = parse_psd(psd)?;
+    let budgets: Vec<usize> = budgets
+        .split(',')
+        .map(|b| b.trim().parse::<usize>().ok().filter(|&n| n > 0))
+        .collect::<Option<_>>()
+        .filter(|v: &Vec<usize>| !v.is_empty())
+        .ok_or_else(|| CliError::Budgets(budgets.to_string()))?;
+    let dir = out.map_or_else(
+        || Path::new("powerpack-out").join("pareto"),
+        Path::to_path_buf,
+    );
+    let jobs = t::pareto_jobs(domains.len(), &budgets);
+    eprintln!(
+        "powerpack pareto: {} shapes x 2 methods x {} budgets = {} jobs on {} threads",
+        domains.len(),
+        budgets.len(),
+        jobs.len(),
+        rayon::current_num_threads()
+    );
+    let t0 = Instant::now();
+    let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let md = t::pareto_markdown(&records, &psd, wall);
+    let mut csv =
+        String::from("shape,method,budget,iterations,porosity,rmspe,bin_rmspe,particles,seconds\n");
+    for r in &records {
+        csv.push_str(&format!(
+            "{},{},{},{},{:?},{:?},{:?},{},{:?}\n",
+            r.shape,
+            r.method.name(),
+            r.budget.unwrap_or(0),
+            r.iterations,
+            r.metrics.porosity,
+            r.metrics.rmspe,
+            r.metrics.bin_rmspe,
+            r.metrics.count,
+            r.seconds
+        ));
+    }
+    create_dir(&dir)?;
+    write_output(Some(&dir.join("pareto.md")), &md)?;
+    write_output(Some(&dir.join("pareto.csv")), &csv)?;
+    write_output(Some(&dir.join("pareto.svg")), &t::pareto_svg(&records))?;
+    print!("{md}");
+    eprintln!("wall time {wall:.1} s; written to {}", dir.display());
     Ok(())
 }
 
@@ -538,6 +853,19 @@ fn main() -> ExitCode {
             shapes();
             Ok(())
         }
+        Command::Table {
+            shapes,
+            psd,
+            seed,
+            out,
+        } => table(shapes.as_deref(), psd, *seed, out.as_deref()),
+        Command::Pareto {
+            shapes,
+            budgets,
+            psd,
+            seed,
+            out,
+        } => pareto(shapes.as_deref(), budgets, psd, *seed, out.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,287 @@
+//! Advancing-front packing (Feng, Han & Owen 2003), with radii from the PSD.
+//!
+//! The front grows outwards from the domain's deepest point (its maximum inscribed
+//! circle's centre, the origin). The open disc nearest the origin is taken; a new disc
+//! is placed *tangent to it and to one more object* — a neighbouring disc, a boundary
+//! edge or a boundary vertex — choosing among all such positions the one nearest the
+//! origin, as Feng, Han and Owen do, so the front stays compact and every new disc is
+//! wedged into the packing. When no position fits, the disc is closed. Each placement
+//! looks only at a fixed neighbourhood (cell lists), so the run is linear in the number
+//! of discs.
+//!
+//! Radii: a pool of `pool` radii drawn from the PSD is tried largest first; the one
+//! placed is replaced by a new draw. A radius that does not fit here waits for a spot
+//! where it does, so the placed radii are the drawn multiset less at most `pool` left at
+//! the end: the discs sit at exactly their drawn radii (per-particle RMSPE 0) and the
+//! bin fractions follow the PSD.
+//!
+//! Tangency is constructed with a gap of `2^-30` of the coordinates' magnitude (about
+//! 3e-6 for a 3000-unit shape) so that rounding does not make a tangent pair overlap;
+//! acceptance is the exact test.
+//!
+//! History rows: one per `history_every` placements; `porosity` so far, `loss` the
+//! fraction of discs still open, `particles`.
+
+use super::{BaselineError, DiscGrid, RawRun};
+use crate::optimize::{BoundaryIndex, HistoryRow, Particle, Psd};
+use crate::polygon::Domain;
+use crate::predicates::Point2;
+use rand::SeedableRng;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Knobs of the advancing-front baseline.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FrontOptions {
+    /// Radii drawn ahead and tried largest first. Default: 16 (a larger pool packs
+    /// denser but leaves more radii unused at the end, which shows in the bin error).
+    pub pool: usize,
+    /// Placements per history row. Default: 50.
+    pub history_every: usize,
+}
+
+impl Default for FrontOptions {
+    fn default() -> Self {
+        FrontOptions {
+            pool: 16,
+            history_every: 50,
+        }
+    }
+}
+
+/// Boundary edges (interior on their left: outer ring counterclockwise, holes
+/// clockwise) bucketed by the cells their boxes cover.
+struct EdgeGrid {
+    edges: Vec<(Point2, Point2)>,
+    x0: f64,
+    y0: f64,
+    side: f64,
+    cols: usize,
+    rows: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+impl EdgeGrid {
+    fn new(domain: &Domain, side: f64) -> EdgeGrid {
+        let (lo, hi) = domain.bbox();
+        let cols = (((hi.x - lo.x) / side).ceil() as usize).clamp(1, 2048);
+        let rows = (((hi.y - lo.y) / side).ceil() as usize).clamp(1, 2048);
+        let side = side
+            .max((hi.x - lo.x) / cols as f64)
+            .max((hi.y - lo.y) / rows as f64);
+        let mut g = EdgeGrid {
+            edges: domain.edges().map(|(_, _, a, b)| (a, b)).collect(),
+            x0: lo.x,
+            y0: lo.y,
+            side,
+            cols,
+            rows,
+            cells: vec![Vec::new(); cols * rows],
+        };
+        for k in 0..g.edges.len() {
+            let (a, b) = g.edges[k];
+            let (ax, ay) = g.cell(a.x.min(b.x), a.y.min(b.y));
+            let (bx, by) = g.cell(a.x.max(b.x), a.y.max(b.y));
+            for gy in ay..=by {
+                for gx in ax..=bx {
+                    g.cells[gy * g.cols + gx].push(k as u32);
+                }
+            }
+        }
+        g
+    }
+
+    fn cell(&self, x: f64, y: f64) -> (usize, usize) {
+        let c = |v: f64, n: usize| {
+            if v.is_nan() || v < 0.0 {
+                0
+            } else {
+                (v as usize).min(n - 1)
+            }
+        };
+        (
+            c(((x - self.x0) / self.side).floor(), self.cols),
+            c(((y - self.y0) / self.side).floor(), self.rows),
+        )
+    }
+
+    /// Edges whose box comes within about `reach` of `c` (a candidate generator only:
+    /// missing one loses a position, never validity).
+    fn near(&self, c: &Point2, reach: f64, out: &mut Vec<usize>) {
+        out.clear();
+        let (ax, ay) = self.cell(c.x - reach, c.y - reach);
+        let (bx, by) = self.cell(c.x + reach, c.y + reach);
+        for gy in ay..=by {
+            for gx in ax..=bx {
+                out.extend(self.cells[gy * self.cols + gx].iter().map(|&k| k as usize));
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+/// The two points at distance `ra` from `a` and `rb` from `b` (float construction).
+fn circle_circle(a: &Point2, ra: f64, b: &Point2, rb: f64, out: &mut Vec<Point2>) {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let d = dx.hypot(dy);
+    if d == 0.0 || d > ra + rb || d < (ra - rb).abs() {
+        return;
+    }
+    let along = (ra * ra - rb * rb + d * d) / (2.0 * d);
+    let across = (ra * ra - along * along).max(0.0).sqrt();
+    let (ux, uy) = (dx / d, dy / d);
+    let m = Point2::new(a.x + along * ux, a.y + along * uy);
+    out.push(Point2::new(m.x - across * uy, m.y + across * ux));
+    out.push(Point2::new(m.x + across * uy, m.y - across * ux));
+}
+
+/// The points at distance `off` on the interior (left) side of the line `p0 p1` and at
+/// distance `ra` from `a` (float construction).
+fn line_circle(p0: &Point2, p1: &Point2, off: f64, a: &Point2, ra: f64, out: &mut Vec<Point2>) {
+    let (dx, dy) = (p1.x - p0.x, p1.y - p0.y);
+    let len = dx.hypot(dy);
+    if len == 0.0 {
+        return;
+    }
+    let (tx, ty) = (dx / len, dy / len);
+    let (nx, ny) = (-ty, tx);
+    // Signed distance of a from the offset line, then the foot and the half chord.
+    let s = (a.x - p0.x) * nx + (a.y - p0.y) * ny - off;
+    if s.abs() > ra {
+        return;
+    }
+    let half = (ra * ra - s * s).sqrt();
+    let foot = Point2::new(a.x - s * nx, a.y - s * ny);
+    out.push(Point2::new(foot.x + half * tx, foot.y + half * ty));
+    out.push(Point2::new(foot.x - half * tx, foot.y - half * ty));
+}
+
+/// Runs the advancing-front baseline (module documentation).
+pub(crate) fn run(
+    domain: &Domain,
+    psd: &Psd,
+    o: &FrontOptions,
+    seed: u64,
+) -> Result<RawRun, BaselineError> {
+    if o.pool == 0 || o.history_every == 0 {
+        return Err(BaselineError::Option(
+            "front: pool and history_every must be > 0".into(),
+        ));
+    }
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let boundary = BoundaryIndex::new(domain);
+    let (lo, hi) = domain.bbox();
+    let r_max = psd.max_radius();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let gap = scale * (2f64).powi(-30);
+    let edges = EdgeGrid::new(domain, 2.0 * r_max);
+    let mut grid = DiscGrid::new(lo, hi, 2.0 * r_max);
+    let origin = crate::skeleton::polygon_mic(domain.outer(), domain.holes())
+        .map(|c| c.center_approx)
+        .map_err(|_| BaselineError::NothingFits)?;
+    let dist_to_origin = |p: &Point2| (p.x - origin.x).hypot(p.y - origin.y);
+    let key = |p: &Particle| dist_to_origin(&p.centre()).to_bits();
+    let mut pool: Vec<f64> = (0..o.pool).map(|_| psd.sample(&mut rng)).collect();
+    let mut discs: Vec<Particle> = Vec::new();
+    let mut history = Vec::new();
+    let area = domain.area();
+    let mut covered = 0.0;
+    let mut candidates_tried = 0usize;
+    let mut open: BinaryHeap<Reverse<(u64, usize)>> = BinaryHeap::new();
+    let mut open_count = 0usize;
+
+    // The first disc at the origin: the largest pool radius that fits.
+    pool.sort_by(|a, b| b.total_cmp(a));
+    if let Some(k) = (0..pool.len()).find(|&k| grid.fits(&discs, &boundary, &origin, pool[k])) {
+        let p = Particle::new(origin.x, origin.y, pool[k], pool[k]);
+        grid.insert(0, &p);
+        discs.push(p);
+        covered += p.area();
+        open.push(Reverse((key(&p), 0)));
+        open_count += 1;
+        pool[k] = psd.sample(&mut rng);
+    }
+    let mut neighbours: Vec<usize> = Vec::new();
+    let mut near_edges: Vec<usize> = Vec::new();
+    let mut cands: Vec<Point2> = Vec::new();
+    while let Some(Reverse((_, a_idx))) = open.pop() {
+        let a = discs[a_idx];
+        let ac = a.centre();
+        pool.sort_by(|x, y| y.total_cmp(x));
+        let pool_max = pool[0];
+        neighbours.clear();
+        grid.for_each_near(&ac, a.r + 2.0 * pool_max + r_max + gap, |j| {
+            if j != a_idx {
+                neighbours.push(j);
+            }
+        });
+        neighbours.sort_unstable();
+        edges.near(&ac, a.r + 2.0 * pool_max + gap, &mut near_edges);
+        let mut placed = None;
+        for (k, &r) in pool.iter().enumerate() {
+            if k > 0 && r == pool[k - 1] {
+                continue;
+            }
+            cands.clear();
+            let ra = a.r + r + gap;
+            for &j in &neighbours {
+                let b = &discs[j];
+                circle_circle(&ac, ra, &b.centre(), b.r + r + gap, &mut cands);
+            }
+            for &e in &near_edges {
+                let (p0, p1) = edges.edges[e];
+                line_circle(&p0, &p1, r + gap, &ac, ra, &mut cands);
+                circle_circle(&ac, ra, &p0, r + gap, &mut cands);
+            }
+            if neighbours.is_empty() {
+                // A lone disc: a few positions around it start the front.
+                for s in 0..12 {
+                    let t = f64::from(s) * std::f64::consts::TAU / 12.0;
+                    cands.push(Point2::new(ac.x + ra * t.cos(), ac.y + ra * t.sin()));
+                }
+            }
+            cands.sort_by(|p, q| dist_to_origin(p).total_cmp(&dist_to_origin(q)));
+            for c in &cands {
+                candidates_tried += 1;
+                if grid.fits(&discs, &boundary, c, r) {
+                    placed = Some((k, *c));
+                    break;
+                }
+            }
+            if placed.is_some() {
+                break;
+            }
+        }
+        let Some((k, c)) = placed else {
+            open_count -= 1;
+            continue;
+        };
+        let p = Particle::new(c.x, c.y, pool[k], pool[k]);
+        let idx = discs.len();
+        grid.insert(idx, &p);
+        discs.push(p);
+        covered += p.area();
+        pool[k] = psd.sample(&mut rng);
+        // The new disc joins the front; the current one stays open for another try.
+        open.push(Reverse((key(&p), idx)));
+        open.push(Reverse((key(&a), a_idx)));
+        open_count += 1;
+        if discs.len() % o.history_every == 0 {
+            history.push(HistoryRow {
+                iteration: discs.len(),
+                porosity: 1.0 - covered / area,
+                loss: open_count as f64 / discs.len() as f64,
+                particles: discs.len(),
+            });
+        }
+    }
+    Ok(RawRun {
+        unfixed: discs.clone(),
+        fixed: discs,
+        fix_rounds: 0,
+        dropped: 0,
+        work: candidates_tried,
+        history,
+    })
+}
