@@ -624,6 +624,31 @@ fn load_shapes(list: Option<&str>) -> Result<Vec<powerpack::polygon::Domain>, Cl
     Ok(domains)
 }
 
+/// The machine's load and this process's CPU time, for the tables' header: times are
+/// wall-clock per job, so other work on the machine inflates them. Empty where
+/// `/proc` is missing.
+fn machine_context(t0: Instant) -> String {
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|l| l.split_whitespace().next().map(str::to_string));
+    // utime + stime of this process, in clock ticks (100 per second on Linux).
+    let cpu = std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            let rest = &s[s.rfind(')')? + 2..];
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            Some((f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?) / 100.0)
+        });
+    match (load, cpu) {
+        (Some(l), Some(c)) => format!(
+            "CPU time of the whole run {c:.1} s over {:.1} s wall; 1-minute load average at \
+             the end {l} (other work on the machine stretches the times).",
+            t0.elapsed().as_secs_f64()
+        ),
+        _ => String::new(),
+    }
+}
+
 fn progress_line(done: usize, total: usize, r: &powerpack::baselines::table::RunRecord) {
     let budget = r.budget.map(|b| format!(" @{b}")).unwrap_or_default();
     eprintln!(
@@ -656,7 +681,7 @@ fn table(shapes: Option<&str>, psd: &str, seed: u64, out: Option<&Path>) -> Resu
     let t0 = Instant::now();
     let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
     let wall = t0.elapsed().as_secs_f64();
-    let md = t::table_markdown(&records, &psd, wall);
+    let md = t::table_markdown(&records, &psd, wall, &machine_context(t0));
     let json: Vec<serde_json::Value> = records
         .iter()
         .map(|r| {
@@ -717,7 +742,7 @@ fn pareto(
     let t0 = Instant::now();
     let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
     let wall = t0.elapsed().as_secs_f64();
-    let md = t::pareto_markdown(&records, &psd, wall);
+    let md = t::pareto_markdown(&records, &psd, wall, &machine_context(t0));
     let mut csv =
         String::from("shape,method,budget,iterations,porosity,rmspe,bin_rmspe,particles,seconds\n");
     for r in &records {

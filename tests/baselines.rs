@@ -202,7 +202,7 @@ fn table_runner_and_markdown() {
     let records = table::run_jobs(&domains, &psd, 1, &jobs, |_, _, _| {}).unwrap();
     assert_eq!(records.len(), 2);
     assert_eq!(records[0].method.name(), "poisson");
-    let md = table::table_markdown(&records, &psd, 1.0);
+    let md = table::table_markdown(&records, &psd, 1.0, "");
     // The paper's Table 1 figure for Poisson on the teapot sits beside ours.
     assert!(md.contains("| teapot | poisson |"), "{md}");
     assert!(md.contains("0.713"), "{md}");

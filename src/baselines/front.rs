@@ -1,7 +1,8 @@
 //! Advancing-front packing (Feng, Han & Owen 2003), with radii from the PSD.
 //!
-//! The front grows outwards from the domain's deepest point (its maximum inscribed
-//! circle's centre, the origin). The open disc nearest the origin is taken; a new disc
+//! The first front grows outwards from the domain's deepest point (its maximum inscribed
+//! circle's centre, the origin); when it is done, random darts look for room it left
+//! (a part beyond a narrow passage) and start a new front there, its own origin. The open disc nearest the origin is taken; a new disc
 //! is placed *tangent to it and to one more object* — a neighbouring disc, a boundary
 //! edge or a boundary vertex — choosing among all such positions the one nearest the
 //! origin, as Feng, Han and Owen do, so the front stays compact and every new disc is
@@ -26,7 +27,7 @@ use super::{BaselineError, DiscGrid, RawRun};
 use crate::optimize::{BoundaryIndex, HistoryRow, Particle, Psd};
 use crate::polygon::Domain;
 use crate::predicates::Point2;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -36,6 +37,10 @@ pub struct FrontOptions {
     /// Radii drawn ahead and tried largest first. Default: 16 (a larger pool packs
     /// denser but leaves more radii unused at the end, which shows in the bin error).
     pub pool: usize,
+    /// When the fronts are done, random darts look for room left (a part a front could
+    /// not reach through a narrow passage) and start a new front there; this many
+    /// misses in a row end the run. Default: 3000.
+    pub reseed_failures: usize,
     /// Placements per history row. Default: 50.
     pub history_every: usize,
 }
@@ -44,6 +49,7 @@ impl Default for FrontOptions {
     fn default() -> Self {
         FrontOptions {
             pool: 16,
+            reseed_failures: 3000,
             history_every: 50,
         }
     }
@@ -157,6 +163,128 @@ fn line_circle(p0: &Point2, p1: &Point2, off: f64, a: &Point2, ra: f64, out: &mu
     out.push(Point2::new(foot.x - half * tx, foot.y - half * ty));
 }
 
+/// The packing being built: discs, their grid, the radius pool, counters.
+struct Builder<'a> {
+    o: &'a FrontOptions,
+    psd: &'a Psd,
+    boundary: BoundaryIndex,
+    edges: EdgeGrid,
+    grid: DiscGrid,
+    rng: rand_pcg::Pcg64,
+    pool: Vec<f64>,
+    discs: Vec<Particle>,
+    history: Vec<HistoryRow>,
+    area: f64,
+    covered: f64,
+    candidates_tried: usize,
+    open_count: usize,
+    gap: f64,
+    r_max: f64,
+}
+
+impl Builder<'_> {
+    fn add(&mut self, c: Point2, pool_index: usize) -> usize {
+        let r = self.pool[pool_index];
+        let p = Particle::new(c.x, c.y, r, r);
+        let idx = self.discs.len();
+        self.grid.insert(idx, &p);
+        self.discs.push(p);
+        self.covered += p.area();
+        self.pool[pool_index] = self.psd.sample(&mut self.rng);
+        self.open_count += 1;
+        if self.discs.len() % self.o.history_every == 0 {
+            self.history.push(HistoryRow {
+                iteration: self.discs.len(),
+                porosity: 1.0 - self.covered / self.area,
+                loss: self.open_count as f64 / self.discs.len() as f64,
+                particles: self.discs.len(),
+            });
+        }
+        idx
+    }
+
+    /// The largest pool radius whose disc fits at `c` (exact test), if any.
+    fn seed_at(&mut self, c: &Point2) -> Option<usize> {
+        self.pool.sort_by(|a, b| b.total_cmp(a));
+        self.candidates_tried += 1;
+        (0..self.pool.len()).find(|&k| self.grid.fits(&self.discs, &self.boundary, c, self.pool[k]))
+    }
+
+    /// Grows one front from the disc `first` (module documentation) until every disc
+    /// of it is closed.
+    fn grow_from(&mut self, first: usize) {
+        let origin = self.discs[first].centre();
+        let dist = |p: &Point2| (p.x - origin.x).hypot(p.y - origin.y);
+        let key = |p: &Particle| dist(&p.centre()).to_bits();
+        let mut open: BinaryHeap<Reverse<(u64, usize)>> = BinaryHeap::new();
+        open.push(Reverse((key(&self.discs[first]), first)));
+        let mut neighbours: Vec<usize> = Vec::new();
+        let mut near_edges: Vec<usize> = Vec::new();
+        let mut cands: Vec<Point2> = Vec::new();
+        let gap = self.gap;
+        while let Some(Reverse((_, a_idx))) = open.pop() {
+            let a = self.discs[a_idx];
+            let ac = a.centre();
+            self.pool.sort_by(|x, y| y.total_cmp(x));
+            let pool_max = self.pool[0];
+            neighbours.clear();
+            self.grid
+                .for_each_near(&ac, a.r + 2.0 * pool_max + self.r_max + gap, |j| {
+                    if j != a_idx {
+                        neighbours.push(j);
+                    }
+                });
+            neighbours.sort_unstable();
+            self.edges
+                .near(&ac, a.r + 2.0 * pool_max + gap, &mut near_edges);
+            let mut placed = None;
+            for k in 0..self.pool.len() {
+                let r = self.pool[k];
+                if k > 0 && r == self.pool[k - 1] {
+                    continue;
+                }
+                cands.clear();
+                let ra = a.r + r + gap;
+                for &j in &neighbours {
+                    let b = &self.discs[j];
+                    circle_circle(&ac, ra, &b.centre(), b.r + r + gap, &mut cands);
+                }
+                for &e in &near_edges {
+                    let (p0, p1) = self.edges.edges[e];
+                    line_circle(&p0, &p1, r + gap, &ac, ra, &mut cands);
+                    circle_circle(&ac, ra, &p0, r + gap, &mut cands);
+                }
+                if neighbours.is_empty() {
+                    // A lone disc: a few positions around it start the front.
+                    for s in 0..12 {
+                        let t = f64::from(s) * std::f64::consts::TAU / 12.0;
+                        cands.push(Point2::new(ac.x + ra * t.cos(), ac.y + ra * t.sin()));
+                    }
+                }
+                cands.sort_by(|p, q| dist(p).total_cmp(&dist(q)));
+                for c in &cands {
+                    self.candidates_tried += 1;
+                    if self.grid.fits(&self.discs, &self.boundary, c, r) {
+                        placed = Some((k, *c));
+                        break;
+                    }
+                }
+                if placed.is_some() {
+                    break;
+                }
+            }
+            let Some((k, c)) = placed else {
+                self.open_count -= 1;
+                continue;
+            };
+            let idx = self.add(c, k);
+            // The new disc joins the front; the current one stays open for another try.
+            open.push(Reverse((key(&self.discs[idx]), idx)));
+            open.push(Reverse((key(&a), a_idx)));
+        }
+    }
+}
+
 /// Runs the advancing-front baseline (module documentation).
 pub(crate) fn run(
     domain: &Domain,
@@ -164,124 +292,63 @@ pub(crate) fn run(
     o: &FrontOptions,
     seed: u64,
 ) -> Result<RawRun, BaselineError> {
-    if o.pool == 0 || o.history_every == 0 {
+    if o.pool == 0 || o.history_every == 0 || o.reseed_failures == 0 {
         return Err(BaselineError::Option(
-            "front: pool and history_every must be > 0".into(),
+            "front: pool, reseed_failures and history_every must be > 0".into(),
         ));
     }
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let boundary = BoundaryIndex::new(domain);
     let (lo, hi) = domain.bbox();
     let r_max = psd.max_radius();
     let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
-    let gap = scale * (2f64).powi(-30);
-    let edges = EdgeGrid::new(domain, 2.0 * r_max);
-    let mut grid = DiscGrid::new(lo, hi, 2.0 * r_max);
+    let pool: Vec<f64> = (0..o.pool).map(|_| psd.sample(&mut rng)).collect();
+    let mut b = Builder {
+        o,
+        psd,
+        boundary: BoundaryIndex::new(domain),
+        edges: EdgeGrid::new(domain, 2.0 * r_max),
+        grid: DiscGrid::new(lo, hi, 2.0 * r_max),
+        rng,
+        pool,
+        discs: Vec::new(),
+        history: Vec::new(),
+        area: domain.area(),
+        covered: 0.0,
+        candidates_tried: 0,
+        open_count: 0,
+        gap: scale * (2f64).powi(-30),
+        r_max,
+    };
+    // The first front starts at the domain's deepest point.
     let origin = crate::skeleton::polygon_mic(domain.outer(), domain.holes())
         .map(|c| c.center_approx)
         .map_err(|_| BaselineError::NothingFits)?;
-    let dist_to_origin = |p: &Point2| (p.x - origin.x).hypot(p.y - origin.y);
-    let key = |p: &Particle| dist_to_origin(&p.centre()).to_bits();
-    let mut pool: Vec<f64> = (0..o.pool).map(|_| psd.sample(&mut rng)).collect();
-    let mut discs: Vec<Particle> = Vec::new();
-    let mut history = Vec::new();
-    let area = domain.area();
-    let mut covered = 0.0;
-    let mut candidates_tried = 0usize;
-    let mut open: BinaryHeap<Reverse<(u64, usize)>> = BinaryHeap::new();
-    let mut open_count = 0usize;
-
-    // The first disc at the origin: the largest pool radius that fits.
-    pool.sort_by(|a, b| b.total_cmp(a));
-    if let Some(k) = (0..pool.len()).find(|&k| grid.fits(&discs, &boundary, &origin, pool[k])) {
-        let p = Particle::new(origin.x, origin.y, pool[k], pool[k]);
-        grid.insert(0, &p);
-        discs.push(p);
-        covered += p.area();
-        open.push(Reverse((key(&p), 0)));
-        open_count += 1;
-        pool[k] = psd.sample(&mut rng);
-    }
-    let mut neighbours: Vec<usize> = Vec::new();
-    let mut near_edges: Vec<usize> = Vec::new();
-    let mut cands: Vec<Point2> = Vec::new();
-    while let Some(Reverse((_, a_idx))) = open.pop() {
-        let a = discs[a_idx];
-        let ac = a.centre();
-        pool.sort_by(|x, y| y.total_cmp(x));
-        let pool_max = pool[0];
-        neighbours.clear();
-        grid.for_each_near(&ac, a.r + 2.0 * pool_max + r_max + gap, |j| {
-            if j != a_idx {
-                neighbours.push(j);
-            }
-        });
-        neighbours.sort_unstable();
-        edges.near(&ac, a.r + 2.0 * pool_max + gap, &mut near_edges);
-        let mut placed = None;
-        for (k, &r) in pool.iter().enumerate() {
-            if k > 0 && r == pool[k - 1] {
-                continue;
-            }
-            cands.clear();
-            let ra = a.r + r + gap;
-            for &j in &neighbours {
-                let b = &discs[j];
-                circle_circle(&ac, ra, &b.centre(), b.r + r + gap, &mut cands);
-            }
-            for &e in &near_edges {
-                let (p0, p1) = edges.edges[e];
-                line_circle(&p0, &p1, r + gap, &ac, ra, &mut cands);
-                circle_circle(&ac, ra, &p0, r + gap, &mut cands);
-            }
-            if neighbours.is_empty() {
-                // A lone disc: a few positions around it start the front.
-                for s in 0..12 {
-                    let t = f64::from(s) * std::f64::consts::TAU / 12.0;
-                    cands.push(Point2::new(ac.x + ra * t.cos(), ac.y + ra * t.sin()));
-                }
-            }
-            cands.sort_by(|p, q| dist_to_origin(p).total_cmp(&dist_to_origin(q)));
-            for c in &cands {
-                candidates_tried += 1;
-                if grid.fits(&discs, &boundary, c, r) {
-                    placed = Some((k, *c));
-                    break;
-                }
-            }
-            if placed.is_some() {
+    let mut start = b.seed_at(&origin).map(|k| (origin, k));
+    // Then, while random darts still find room (parts the fronts could not reach through
+    // a narrow passage), a new front from there.
+    loop {
+        if let Some((c, k)) = start {
+            let first = b.add(c, k);
+            b.grow_from(first);
+        }
+        start = None;
+        for _ in 0..o.reseed_failures {
+            let c = Point2::new(b.rng.gen_range(lo.x..=hi.x), b.rng.gen_range(lo.y..=hi.y));
+            if let Some(k) = b.seed_at(&c) {
+                start = Some((c, k));
                 break;
             }
         }
-        let Some((k, c)) = placed else {
-            open_count -= 1;
-            continue;
-        };
-        let p = Particle::new(c.x, c.y, pool[k], pool[k]);
-        let idx = discs.len();
-        grid.insert(idx, &p);
-        discs.push(p);
-        covered += p.area();
-        pool[k] = psd.sample(&mut rng);
-        // The new disc joins the front; the current one stays open for another try.
-        open.push(Reverse((key(&p), idx)));
-        open.push(Reverse((key(&a), a_idx)));
-        open_count += 1;
-        if discs.len() % o.history_every == 0 {
-            history.push(HistoryRow {
-                iteration: discs.len(),
-                porosity: 1.0 - covered / area,
-                loss: open_count as f64 / discs.len() as f64,
-                particles: discs.len(),
-            });
+        if start.is_none() {
+            break;
         }
     }
     Ok(RawRun {
-        unfixed: discs.clone(),
-        fixed: discs,
+        unfixed: b.discs.clone(),
+        fixed: b.discs,
         fix_rounds: 0,
         dropped: 0,
-        work: candidates_tried,
-        history,
+        work: b.candidates_tried,
+        history: b.history,
     })
 }

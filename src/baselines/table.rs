@@ -250,7 +250,13 @@ fn fmt_opt(v: Option<f64>) -> String {
 }
 
 /// `table.md`: one row per shape and method, then the per-method means.
-pub fn table_markdown(records: &[RunRecord], psd: &Psd, wall_seconds: f64) -> String {
+/// `context` is one more sentence for the header (say, the machine's load), or empty.
+pub fn table_markdown(
+    records: &[RunRecord],
+    psd: &Psd,
+    wall_seconds: f64,
+    context: &str,
+) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# powerpack table\n");
     let _ = writeln!(
@@ -259,7 +265,7 @@ pub fn table_markdown(records: &[RunRecord], psd: &Psd, wall_seconds: f64) -> St
          \"paper T1\" is the porosity the paper's Table 1 publishes for that method \
          (Poisson, SPH, and its own method beside `paper`). Overlaps are counted \
          before the fix (SPH only overlaps); every packing below passed the exact \
-         check with 0 overlaps.\n",
+         check with 0 overlaps. {context}\n",
         rayon::current_num_threads()
     );
     let _ = writeln!(
@@ -440,7 +446,13 @@ pub fn pareto_points(records: &[RunRecord]) -> Vec<(TableMethod, usize, [f64; 5]
 }
 
 /// `pareto.md`: per method and budget, means over the shapes.
-pub fn pareto_markdown(records: &[RunRecord], psd: &Psd, wall_seconds: f64) -> String {
+/// `context` as for [`table_markdown`].
+pub fn pareto_markdown(
+    records: &[RunRecord],
+    psd: &Psd,
+    wall_seconds: f64,
+    context: &str,
+) -> String {
     let shapes: std::collections::BTreeSet<&str> =
         records.iter().map(|r| r.shape.as_str()).collect();
     let mut s = String::new();
@@ -448,7 +460,7 @@ pub fn pareto_markdown(records: &[RunRecord], psd: &Psd, wall_seconds: f64) -> S
     let _ = writeln!(
         s,
         "PSD `{psd}`; seed 1; means over {} shapes ({}); wall time {wall_seconds:.1} s on \
-         {} threads (jobs run in parallel, so times are per job, not per batch).\n",
+         {} threads (jobs run in parallel, so times are per job, not per batch). {context}\n",
         shapes.len(),
         shapes.into_iter().collect::<Vec<_>>().join(", "),
         rayon::current_num_threads()
@@ -568,15 +580,33 @@ pub fn pareto_svg(records: &[RunRecord]) -> String {
                 d.join(" "),
                 colours[c]
             );
-            for (x, y, b) in &line {
+            // Budgets that land on (nearly) the same point share one label.
+            let mut k = 0;
+            while k < line.len() {
+                let (x, y, _) = line[k];
+                let mut same = k + 1;
+                while same < line.len()
+                    && (line[same].0 - x).abs() < 12.0
+                    && (line[same].1 - y).abs() < 8.0
+                {
+                    same += 1;
+                }
+                let budgets: Vec<String> = line[k..same].iter().map(|p| p.2.to_string()).collect();
+                for p in &line[k..same] {
+                    let _ = writeln!(
+                        out,
+                        "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"{}\"/>",
+                        p.0, p.1, colours[c]
+                    );
+                }
                 let _ = writeln!(
                     out,
-                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{}\"/>\
-                     <text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\">{b}</text>",
-                    colours[c],
+                    "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\">{}</text>",
                     x + 5.0,
-                    y - 5.0
+                    y - 5.0,
+                    budgets.join(", ")
                 );
+                k = same;
             }
             let _ = writeln!(
                 out,
