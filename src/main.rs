@@ -78,6 +78,9 @@ enum Command {
         /// embedded shapes).
         #[arg(long)]
         shapes: Option<String>,
+        /// Methods, comma-separated (default: ours,paper,poisson,sph,front).
+        #[arg(long)]
+        methods: Option<String>,
         /// Size distribution: a spec, a preset or a CDF file (as for `sample`).
         #[arg(long, default_value = "paper")]
         psd: String,
@@ -662,19 +665,37 @@ fn progress_line(done: usize, total: usize, r: &powerpack::baselines::table::Run
     );
 }
 
-fn table(shapes: Option<&str>, psd: &str, seed: u64, out: Option<&Path>) -> Result<(), CliError> {
+fn table(
+    shapes: Option<&str>,
+    methods: Option<&str>,
+    psd: &str,
+    seed: u64,
+    out: Option<&Path>,
+) -> Result<(), CliError> {
     use powerpack::baselines::table as t;
     let domains = load_shapes(shapes)?;
+    let methods: Vec<t::TableMethod> = match methods {
+        None => t::TableMethod::ALL.to_vec(),
+        Some(list) => list
+            .split(',')
+            .map(str::trim)
+            .filter(|m| !m.is_empty())
+            .map(|m| t::TableMethod::from_name(m).ok_or_else(|| CliError::Method(m.to_string())))
+            .collect::<Result<_, _>>()?,
+    };
+    if methods.is_empty() {
+        return Err(CliError::Method(String::new()));
+    }
     let psd = parse_psd(psd)?;
     let dir = out.map_or_else(
         || Path::new("powerpack-out").join("table"),
         Path::to_path_buf,
     );
-    let jobs = t::table_jobs(domains.len());
+    let jobs = t::table_jobs(domains.len(), &methods);
     eprintln!(
         "powerpack table: {} shapes x {} methods = {} jobs on {} threads",
         domains.len(),
-        t::TableMethod::ALL.len(),
+        methods.len(),
         jobs.len(),
         rayon::current_num_threads()
     );
@@ -880,10 +901,17 @@ fn main() -> ExitCode {
         }
         Command::Table {
             shapes,
+            methods,
             psd,
             seed,
             out,
-        } => table(shapes.as_deref(), psd, *seed, out.as_deref()),
+        } => table(
+            shapes.as_deref(),
+            methods.as_deref(),
+            psd,
+            *seed,
+            out.as_deref(),
+        ),
         Command::Pareto {
             shapes,
             budgets,

@@ -194,10 +194,8 @@ fn typed_errors() {
 #[test]
 fn table_runner_and_markdown() {
     let domains = vec![Domain::embedded("teapot").unwrap()];
-    let jobs = vec![
-        (0, TableMethod::from_name("poisson").unwrap(), None),
-        (0, TableMethod::from_name("front").unwrap(), None),
-    ];
+    let methods = ["poisson", "front"].map(|m| TableMethod::from_name(m).unwrap());
+    let jobs = table::table_jobs(1, &methods);
     let psd = paper_psd();
     let records = table::run_jobs(&domains, &psd, 1, &jobs, |_, _, _| {}).unwrap();
     assert_eq!(records.len(), 2);
@@ -263,7 +261,8 @@ fn cli_sample_baselines_write_the_run_folder() {
 #[test]
 fn cli_errors_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [&[&str]; 4] = [
+    let cases: [&[&str]; 5] = [
+        &["table", "--shapes", "teapot", "--methods", "front,bogus"],
         &["sample", "teapot", "--method", "bogus"],
         &["table", "--shapes", "nosuchshape"],
         &["pareto", "--shapes", "teapot", "--budgets", "30,x"],

@@ -225,10 +225,10 @@ pub fn run_jobs(
         .collect()
 }
 
-/// Every table method on every domain, one job each.
-pub fn table_jobs(domains: usize) -> Vec<Job> {
+/// Each of `methods` on every domain, one job each, shape by shape.
+pub fn table_jobs(domains: usize, methods: &[TableMethod]) -> Vec<Job> {
     (0..domains)
-        .flat_map(|d| TableMethod::ALL.into_iter().map(move |m| (d, m, None)))
+        .flat_map(|d| methods.iter().map(move |&m| (d, m, None)))
         .collect()
 }
 
