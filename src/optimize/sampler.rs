@@ -15,12 +15,23 @@
 //! 7. every few iterations the target radii are handed out again by rank of the room
 //!    each cell offers (the same multiset of radii).
 //!
-//! Then a collective rearrangement scales all discs together towards their targets and
-//! pushes overlaps apart until they jam, and a last pass gives each disc the room it has.
+//! Then a compression (`jamming.rs`) inflates the discs towards their targets while a
+//! FIRE relaxation removes the overlaps between discs and with the boundary: first with
+//! one common scale, then each disc at its own pace, so one crowded spot does not hold
+//! the others back. The targets are handed out again by the room each disc has and the
+//! compression repeats (`swaps`). A settle pass gives each disc exactly the room it has,
+//! gaps get extra discs drawn from the distribution, and the targets are matched to the
+//! radii by rank. Several attempts with different seeds and site counts run in parallel
+//! and the best is kept.
 //!
-//! The particles are the MICs, with radius `min(MIC radius, target)`: inside their cells,
-//! hence inside the domain and apart from each other. The final packing is checked with
-//! exact arithmetic before it is returned.
+//! Target radii are stratified inverse-transform draws, so the bin fractions of the
+//! targets follow the distribution to within one particle.
+//!
+//! The diagram stage's discs are the MICs, with radius `min(MIC radius, target)`: inside
+//! their cells, hence inside the domain and apart, which is the valid start the
+//! compression needs. Later positions and radii are float constructions; the settle pass
+//! keeps a margin and the final packing is checked with exact arithmetic before it is
+//! returned.
 //!
 //! The paper's method (`--method paper`) lives in `paper.rs`, with its reading of the
 //! paper's ambiguities.
@@ -72,11 +83,28 @@ pub struct SampleOptions {
     pub convergence: f64,
     /// See `convergence`. Default: 60.
     pub patience: usize,
-    /// After the diagram stage: at most this many steps of a collective rearrangement
-    /// that scales all discs together towards their targets and pushes overlapping discs
-    /// apart (and back inside) between steps, stopping when they jam. 0 turns it off.
-    /// Default: 400.
+    /// After the diagram stage: the budget of FIRE steps of each compression, which grows
+    /// the discs towards their targets (first with one common scale, then each at its own
+    /// pace) while relaxing overlaps between discs and with the boundary. 0 turns the
+    /// compression off. Default: 60 000.
     pub jam_steps: usize,
+    /// Rounds of handing the targets out again by the room each disc has after a
+    /// compression, each followed by another compression. Default: 2.
+    pub swaps: usize,
+    /// How far above its target a disc may grow where it has room, as a fraction of the
+    /// target, never past the top of the target's bin. Default: 0.05.
+    pub oversize: f64,
+    /// Rounds of putting new discs into the largest gaps after the compression, each with
+    /// a target from the bin furthest below its share of the count, followed by another
+    /// compression; newcomers that do not reach 90 % of their target are taken out again.
+    /// Default: 2.
+    pub insert_rounds: usize,
+    /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
+    /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
+    /// penalty for size errors beyond 8 % per particle or 4 % per bin. Default: 4.
+    pub attempts: usize,
+    /// The largest `fill` tried by the attempts. Default: 0.90.
+    pub fill_max: f64,
     /// After the rearrangement, put new discs into the largest gaps (centred at power
     /// centres of the discs' own power diagram), each with a radius drawn from the PSD and
     /// kept only if it fits whole. Default: true.
@@ -104,7 +132,12 @@ impl Default for SampleOptions {
             convergence: 1e-4,
             patience: 60,
             reassign_every: 10,
-            jam_steps: 400,
+            jam_steps: 60_000,
+            swaps: 2,
+            insert_rounds: 2,
+            oversize: 0.10,
+            attempts: 4,
+            fill_max: 0.90,
             fill_gaps: true,
             grow: true,
         }
@@ -250,7 +283,74 @@ pub fn sample(
             dropped,
         );
     }
-    let mut targets: Vec<f64> = (0..n).map(|_| psd.sample(&mut rng)).collect();
+    if options.attempts <= 1 {
+        return attempt(domain, psd, options, n, options.seed, &mut progress);
+    }
+    if !(options.fill_max >= options.fill && options.fill_max < 1.0) {
+        return Err(SampleError::Option(format!(
+            "fill_max must be in [fill, 1), got {}",
+            options.fill_max
+        )));
+    }
+    // Attempt k: its own seed and site count. The first runs here and reports progress;
+    // the others run on the thread pool. Each is deterministic, so the choice is too.
+    let k = options.attempts;
+    let setup = |i: usize| {
+        let fill = options.fill + (options.fill_max - options.fill) * i as f64 / (k - 1) as f64;
+        let n = options
+            .initial
+            .unwrap_or_else(|| (fill * area / psd.mean_disc_area()).round() as usize)
+            .max(1);
+        (
+            n,
+            options
+                .seed
+                .wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64)),
+        )
+    };
+    let (first, rest) = std::thread::scope(|scope| {
+        let others = scope.spawn(|| {
+            use rayon::prelude::*;
+            (1..k)
+                .into_par_iter()
+                .map(|i| {
+                    let (n, seed) = setup(i);
+                    attempt(domain, psd, options, n, seed, &mut |_: &HistoryRow| {})
+                })
+                .collect::<Vec<_>>()
+        });
+        let first = attempt(domain, psd, options, n, options.seed, &mut progress);
+        (first, others.join())
+    });
+    let rest = rest.map_err(|_| SampleError::Option("an attempt panicked".into()))?;
+    let mut best = first?;
+    for r in rest {
+        let r = r?;
+        if score(&r.metrics) < score(&best.metrics) {
+            best = r;
+        }
+    }
+    Ok(best)
+}
+
+/// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
+/// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
+fn score(m: &Metrics) -> f64 {
+    m.porosity + 2.0 * (m.rmspe - 0.08).max(0.0) + 2.0 * (m.bin_rmspe - 0.04).max(0.0)
+}
+
+/// One run of `ours` with `n` sites and its own seed.
+fn attempt(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    n: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(&HistoryRow),
+) -> Result<SampleResult, SampleError> {
+    let area = domain.area();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let mut targets = stratified_targets(psd, n, &mut rng);
     let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, &mut rng)).collect();
     let mut w: Vec<f64> = targets.iter().map(|t| t * t).collect();
     let share = area / targets.iter().map(|t| t * t).sum::<f64>();
@@ -350,7 +450,39 @@ pub fn sample(
         }
     }
     if options.jam_steps > 0 {
-        jam(&mut particles, domain, options.jam_steps);
+        let jam = super::jamming::JamOptions {
+            total_steps: options.jam_steps,
+            ..Default::default()
+        };
+        let start =
+            particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
+        super::jamming::compress_common(&mut particles, domain, start, &jam);
+        let c = caps(&particles, psd, options.oversize);
+        super::jamming::compress(&mut particles, domain, &c, &jam);
+        for _ in 0..options.swaps {
+            swap_targets_by_room(&mut particles, domain);
+            let c = caps(&particles, psd, options.oversize);
+            super::jamming::compress(&mut particles, domain, &c, &jam);
+        }
+        for _ in 0..options.insert_rounds {
+            let before = particles.len();
+            let added = insert_in_gaps(&mut particles, domain, psd, &mut rng);
+            if added == 0 {
+                break;
+            }
+            let c = caps(&particles, psd, options.oversize);
+            super::jamming::compress(&mut particles, domain, &c, &jam);
+            // Keep the newcomers that grew close to their targets; the others would
+            // only carry size error.
+            let mut k = 0;
+            particles.retain(|p| {
+                k += 1;
+                k <= before || p.r >= INSERT_KEEP * p.target_r
+            });
+            if particles.len() == before {
+                break;
+            }
+        }
     }
     settle(&mut particles, domain, options.grow);
     if options.fill_gaps {
@@ -362,6 +494,9 @@ pub fn sample(
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
     dropped += before - particles.len();
+    if options.reassign_every > 0 {
+        reassign_by_rank(&mut particles);
+    }
     finish(
         particles, domain, psd, history, iterations, relocated, dropped,
     )
@@ -411,155 +546,27 @@ fn reassign_by_room(discs: &[Option<Circle>], targets: &mut [f64], w: &mut [f64]
     }
 }
 
-/// Collective rearrangement: all discs at `scale * target`, the scale raised step by step
-/// from what the diagram stage achieved; after each raise, sweeps push overlapping pairs
-/// apart (each moves in proportion to the other's area) and protruding discs back inside.
-/// When the sweeps cannot bring the worst overlap below a small fraction of the radii,
-/// the discs have jammed and the last scale that relaxed is kept. Positions and radii are
-/// float constructions; `settle` and the exact check come after.
-fn jam(particles: &mut [Particle], domain: &Domain, steps: usize) {
-    let n = particles.len();
-    if n == 0 {
-        return;
-    }
-    const SWEEPS: usize = 40;
-    const TOLERANCE: f64 = 1e-3;
-    let mut growth = 1.01;
-    let mut failures = 0;
-    let achieved = particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / n as f64;
-    let mut scale = achieved.clamp(0.3, 1.0);
-    let mut best: Vec<Particle> = particles.to_vec();
-    let mut best_scale = 0.0;
-    let edges: Vec<(Point2, Point2)> = domain.edges().map(|(_, _, a, b)| (a, b)).collect();
-    let reach = 2.0 * particles.iter().map(|p| p.target_r).fold(0.0, f64::max);
-    let (lo, hi) = domain.bbox();
-    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
-    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
-    // Boundary edges by grid cell (every cell their bounding box touches): a disc of
-    // radius at most reach / 2 can only touch edges listed in its 3x3 block.
-    let mut edge_grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
-    let edge_grid_ref = &mut edge_grid;
-    let clamp_cell = |v: f64, lo: f64, n: usize| (((v - lo) / reach).max(0.0) as usize).min(n - 1);
-    for (k, (a, b)) in edges.iter().enumerate() {
-        let (x0, x1) = (
-            clamp_cell(a.x.min(b.x), lo.x, cols),
-            clamp_cell(a.x.max(b.x), lo.x, cols),
-        );
-        let (y0, y1) = (
-            clamp_cell(a.y.min(b.y), lo.y, rows),
-            clamp_cell(a.y.max(b.y), lo.y, rows),
-        );
-        for gy in y0..=y1 {
-            for gx in x0..=x1 {
-                edge_grid_ref[gy * cols + gx].push(k);
-            }
-        }
-    }
-    for _ in 0..steps {
-        for p in particles.iter_mut() {
-            p.r = scale * p.target_r;
-        }
-        let mut worst = f64::MAX;
-        let mut candidates: Vec<usize> = Vec::new();
-        for _ in 0..SWEEPS {
-            let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
-            let cell = |p: &Particle| {
-                let cx = (((p.x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
-                let cy = (((p.y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
-                (cx, cy)
-            };
-            for (i, p) in particles.iter().enumerate() {
-                let (cx, cy) = cell(p);
-                grid[cy * cols + cx].push(i);
-            }
-            worst = 0.0;
-            for i in 0..n {
-                let (cx, cy) = cell(&particles[i]);
-                for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
-                    for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
-                        for &j in &grid[gy * cols + gx] {
-                            if j <= i {
-                                continue;
-                            }
-                            let (p, q) = (particles[i], particles[j]);
-                            let (dx, dy) = (q.x - p.x, q.y - p.y);
-                            let d = (dx * dx + dy * dy).sqrt();
-                            let overlap = p.r + q.r - d;
-                            if overlap > 0.0 && d > 0.0 {
-                                worst = worst.max(overlap / p.r.min(q.r));
-                                let (ux, uy) = (dx / d, dy / d);
-                                let (ap, aq) = (p.r * p.r, q.r * q.r);
-                                let (fp, fq) = (aq / (ap + aq), ap / (ap + aq));
-                                particles[i].x -= ux * overlap * fp;
-                                particles[i].y -= uy * overlap * fp;
-                                particles[j].x += ux * overlap * fq;
-                                particles[j].y += uy * overlap * fq;
-                            }
-                        }
-                    }
-                }
-            }
-            for p in particles.iter_mut() {
-                let c = Point2::new(p.x, p.y);
-                let (mut d, mut q, mut inward) = (f64::MAX, c, Point2::new(0.0, 0.0));
-                let (cx, cy) = (clamp_cell(p.x, lo.x, cols), clamp_cell(p.y, lo.y, rows));
-                candidates.clear();
-                for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
-                    for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
-                        candidates.extend_from_slice(&edge_grid[gy * cols + gx]);
-                    }
-                }
-                for &(a, b) in candidates.iter().map(|&k| &edges[k]) {
-                    let (ex, ey) = (b.x - a.x, b.y - a.y);
-                    let len2 = ex * ex + ey * ey;
-                    let t = (((c.x - a.x) * ex + (c.y - a.y) * ey) / len2).clamp(0.0, 1.0);
-                    let f = Point2::new(a.x + t * ex, a.y + t * ey);
-                    let df = ((c.x - f.x).powi(2) + (c.y - f.y).powi(2)).sqrt();
-                    if df < d {
-                        let l = len2.sqrt();
-                        (d, q, inward) = (df, f, Point2::new(-ey / l, ex / l));
-                    }
-                }
-                // No edge nearby: deep inside. Otherwise the side of the nearest edge
-                // tells inside from outside (a float construction, used only to push).
-                let inside =
-                    d == f64::MAX || (c.x - q.x) * inward.x + (c.y - q.y) * inward.y >= 0.0;
-                if d == f64::MAX {
-                    continue;
-                }
-                if !inside || d < p.r {
-                    worst = worst.max(if inside { (p.r - d) / p.r } else { 1.0 });
-                    p.x = q.x + inward.x * p.r;
-                    p.y = q.y + inward.y * p.r;
-                }
-            }
-            if worst < TOLERANCE {
-                break;
-            }
-        }
-        if worst < TOLERANCE {
-            best.copy_from_slice(particles);
-            best_scale = scale;
-            if scale >= 1.0 {
-                break;
-            }
-        } else {
-            // Did not relax: go back to the last state that did and grow more gently;
-            // after a few such failures the discs have jammed.
-            failures += 1;
-            if failures > 6 {
-                break;
-            }
-            if best_scale > 0.0 {
-                particles.copy_from_slice(&best);
-                scale = best_scale;
-            }
-            growth = 1.0 + (growth - 1.0) * 0.5;
-        }
-        scale = (scale * growth).min(1.0);
-    }
-    if best_scale > 0.0 {
-        particles.copy_from_slice(&best);
+/// `n` target radii by inverse transform of stratified uniforms (one in each of `n` equal
+/// slices of [0, 1), in random order): the bin fractions of the targets then match the
+/// distribution to within one particle, where independent draws would miss a 10 % bin
+/// by about 13 % of its size at 500 particles.
+fn stratified_targets(psd: &Psd, n: usize, rng: &mut impl Rng) -> Vec<f64> {
+    let mut t: Vec<f64> = (0..n)
+        .map(|k| psd.quantile((k as f64 + rng.gen::<f64>()) / n as f64))
+        .collect();
+    rand::seq::SliceRandom::shuffle(t.as_mut_slice(), rng);
+    t
+}
+
+/// Hands the targets out again by rank of the radii obtained (the same multiset): the
+/// pairing that keeps the per-particle size error smallest.
+fn reassign_by_rank(particles: &mut [Particle]) {
+    let mut order: Vec<usize> = (0..particles.len()).collect();
+    order.sort_by(|&a, &b| particles[a].r.total_cmp(&particles[b].r).then(a.cmp(&b)));
+    let mut sorted: Vec<f64> = particles.iter().map(|p| p.target_r).collect();
+    sorted.sort_by(f64::total_cmp);
+    for (rank, &i) in order.iter().enumerate() {
+        particles[i].target_r = sorted[rank];
     }
 }
 
@@ -642,6 +649,220 @@ fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mu
     }
 }
 
+/// Hands the targets out again by rank of the room each disc has where it stands (the
+/// largest radius it could take without moving, given the others' radii and the
+/// boundary), then shrinks each disc to fit that room: large targets move to where
+/// there is space, and the growth pass that follows inflates them from there.
+fn swap_targets_by_room(particles: &mut [Particle], domain: &Domain) {
+    let n = particles.len();
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let reach = 2.0
+        * particles
+            .iter()
+            .map(|p| p.r.max(p.target_r))
+            .fold(0.0, f64::max);
+    let grid = DiscGrid::new(domain, reach, particles);
+    let room: Vec<f64> = (0..n)
+        .map(|i| grid.room_except(particles, domain, i, margin))
+        .collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| room[a].total_cmp(&room[b]).then(a.cmp(&b)));
+    let mut sorted: Vec<f64> = particles.iter().map(|p| p.target_r).collect();
+    sorted.sort_by(f64::total_cmp);
+    for (rank, &i) in order.iter().enumerate() {
+        let p = &mut particles[i];
+        p.target_r = sorted[rank];
+        p.r = p.r.min(p.target_r).min(room[i].max(0.0));
+    }
+}
+
+/// How large each disc may grow: `1 + oversize` times its target, but never past the top
+/// of its target's bin, so growing never moves a disc into another bin.
+fn caps(particles: &[Particle], psd: &Psd, oversize: f64) -> Vec<f64> {
+    let bins = psd.bins();
+    particles
+        .iter()
+        .map(|p| {
+            let t = p.target_r;
+            let top = psd.bin_index(t).map_or(t, |b| bins[b].1);
+            // The top edge itself counts in the next bin up, except for the last bin.
+            let top = if top < psd.max_radius() && top > 0.0 {
+                f64::from_bits(top.to_bits() - 1)
+            } else {
+                top
+            };
+            ((1.0 + oversize) * t).min(top).max(t)
+        })
+        .collect()
+}
+
+/// The fraction of its target an inserted disc must reach to be kept.
+const INSERT_KEEP: f64 = 0.9;
+
+/// Puts new discs into the gaps of a packing, each at the radius its room allows, for the
+/// compression that follows to inflate by pushing its neighbours aside. The gaps are the
+/// power centres of the discs' power diagram (weights r^2), the centres of the locally
+/// largest empty circles; those with room for half the smallest radius count, largest
+/// first. Each gets a target from the bin furthest below its share of the count among
+/// the bins that start below twice its room, so the bin fractions stay on the
+/// distribution. Returns how many were added.
+fn insert_in_gaps(
+    particles: &mut Vec<Particle>,
+    domain: &Domain,
+    psd: &Psd,
+    rng: &mut impl Rng,
+) -> usize {
+    let sites: Vec<WeightedPoint> = particles
+        .iter()
+        .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
+        .collect();
+    let Ok(tri) = RegularTriangulation::new(&sites) else {
+        return 0;
+    };
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let min_room = 0.5 * psd.min_radius();
+    let mut gaps: Vec<(f64, Point2)> = tri
+        .triangles()
+        .into_iter()
+        .filter_map(|[a, b, c]| {
+            let q = crate::power::power_center_approx(&sites[a], &sites[b], &sites[c]);
+            if !q.x.is_finite() || domain.contains(&q) != Containment::Inside {
+                return None;
+            }
+            let g = [a, b, c]
+                .iter()
+                .map(|&k| {
+                    let p = &particles[k];
+                    ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - p.r
+                })
+                .fold(f64::MAX, f64::min);
+            (g >= min_room).then_some((g, q))
+        })
+        .collect();
+    gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let bins = psd.bins();
+    let probs = psd.bin_probabilities();
+    let mut counts = vec![0usize; bins.len()];
+    for p in particles.iter() {
+        if let Some(b) = psd.bin_index(p.target_r) {
+            counts[b] += 1;
+        }
+    }
+    let reach = 2.0
+        * psd
+            .max_radius()
+            .max(particles.iter().map(|p| p.r).fold(0.0, f64::max));
+    let mut grid = DiscGrid::new(domain, reach, particles);
+    let mut added = 0;
+    for (_, q) in gaps {
+        let room = grid.room(particles, domain, &q, margin);
+        if room < min_room {
+            continue;
+        }
+        let total = (particles.len() + 1) as f64;
+        let Some(bin) = (0..bins.len())
+            .filter(|&b| bins[b].0 <= 2.0 * room)
+            .max_by(|&a, &b| {
+                let da = probs[a] * total - counts[a] as f64;
+                let db = probs[b] * total - counts[b] as f64;
+                da.total_cmp(&db).then(b.cmp(&a))
+            })
+        else {
+            continue;
+        };
+        if probs[bin] * total - (counts[bin] as f64) < 0.0 {
+            continue;
+        }
+        let below: f64 = probs[..bin].iter().sum();
+        let t = psd.quantile(below + rng.gen::<f64>() * probs[bin]);
+        counts[bin] += 1;
+        grid.push(particles.len(), &q);
+        particles.push(Particle {
+            x: q.x,
+            y: q.y,
+            r: room.min(t),
+            target_r: t,
+        });
+        added += 1;
+    }
+    added
+}
+
+/// Discs by grid cell, for the room left at a point.
+struct DiscGrid {
+    lo: Point2,
+    reach: f64,
+    cols: usize,
+    rows: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl DiscGrid {
+    fn new(domain: &Domain, reach: f64, particles: &[Particle]) -> DiscGrid {
+        let (lo, hi) = domain.bbox();
+        let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
+        let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
+        let mut g = DiscGrid {
+            lo,
+            reach,
+            cols,
+            rows,
+            cells: vec![Vec::new(); cols * rows],
+        };
+        for (i, p) in particles.iter().enumerate() {
+            g.push(i, &p.centre());
+        }
+        g
+    }
+    fn cell(&self, q: &Point2) -> (usize, usize) {
+        let cx = (((q.x - self.lo.x) / self.reach).max(0.0) as usize).min(self.cols - 1);
+        let cy = (((q.y - self.lo.y) / self.reach).max(0.0) as usize).min(self.rows - 1);
+        (cx, cy)
+    }
+    fn push(&mut self, i: usize, q: &Point2) {
+        let (cx, cy) = self.cell(q);
+        self.cells[cy * self.cols + cx].push(i);
+    }
+    /// The radius a disc at `q` could take, the discs as they are.
+    fn room(&self, particles: &[Particle], domain: &Domain, q: &Point2, margin: f64) -> f64 {
+        let (cx, cy) = self.cell(q);
+        let mut room = domain.distance_to_boundary_approx(q) - margin;
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
+                for &j in &self.cells[gy * self.cols + gx] {
+                    let p = &particles[j];
+                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                    room = room.min(d - p.r - margin);
+                }
+            }
+        }
+        room
+    }
+
+    /// The radius disc `i` could take where it stands, the others as they are.
+    fn room_except(&self, particles: &[Particle], domain: &Domain, i: usize, margin: f64) -> f64 {
+        let q = particles[i].centre();
+        let (cx, cy) = self.cell(&q);
+        let mut room = domain.distance_to_boundary_approx(&q) - margin;
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
+                for &j in &self.cells[gy * self.cols + gx] {
+                    if j != i {
+                        let p = &particles[j];
+                        let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                        room = room.min(d - p.r - margin);
+                    }
+                }
+            }
+        }
+        room
+    }
+}
+
 /// Float margin kept below every clearance, relative to the domain's coordinate scale:
 /// cell vertices are constructions whose absolute error grows with the coordinates, so a
 /// small disc far from the origin needs more than a few of its own ulps.
@@ -686,7 +907,7 @@ fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
     for i in order {
         let p = particles[i];
         let c = Point2::new(p.x, p.y);
-        let cap = if grow { p.target_r } else { p.r };
+        let cap = if grow { p.target_r.max(p.r) } else { p.r };
         let mut room = cap.min(domain.distance_to_boundary_approx(&c) - margin);
         let (cx, cy) = cell_of(&p);
         for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
