@@ -704,7 +704,7 @@ fn table(
         domains.len(),
         methods.len(),
         jobs.len(),
-        rayon::current_num_threads()
+        powerpack::baselines::table::worker_count()
     );
     let t0 = Instant::now();
     let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
@@ -765,7 +765,7 @@ fn pareto(
         domains.len(),
         budgets.len(),
         jobs.len(),
-        rayon::current_num_threads()
+        powerpack::baselines::table::worker_count()
     );
     let t0 = Instant::now();
     let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;

@@ -280,3 +280,28 @@ fn cli_errors_exit_2() {
         assert!(err.starts_with("powerpack: error:"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn table_runs_ours_jobs_side_by_side() {
+    // The sampler waits on rayon's pool for its own attempts; the table's workers must
+    // not occupy that pool (this used to deadlock with one `ours` job per worker).
+    let square = Domain::new(
+        vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(600.0, 0.0),
+            Point2::new(600.0, 600.0),
+            Point2::new(0.0, 600.0),
+        ],
+        vec![],
+    )
+    .unwrap()
+    .with_name("square");
+    let domains = vec![square.clone(), square];
+    let ours = TableMethod::from_name("ours").unwrap();
+    let jobs: Vec<table::Job> = (0..4).map(|k| (k % 2, ours, Some(10))).collect();
+    let records = table::run_jobs(&domains, &paper_psd(), 1, &jobs, |_, _, _| {}).unwrap();
+    assert_eq!(records.len(), 4);
+    for (r, d) in records.iter().zip(domains.iter().cycle()) {
+        r.packing.validate(d).unwrap();
+    }
+}

@@ -168,10 +168,16 @@ pub fn run_one(
     }
 }
 
+/// How many jobs run at once: rayon's thread count (`RAYON_NUM_THREADS`, else the
+/// number of cores).
+pub fn worker_count() -> usize {
+    rayon::current_num_threads()
+}
+
 /// One job of a batch: a domain index, a method, an optional iteration budget.
 pub type Job = (usize, TableMethod, Option<usize>);
 
-/// Runs `jobs` in parallel (rayon), the slowest kinds first so the batch ends together,
+/// Runs `jobs` in parallel ([`worker_count`] threads), the slowest kinds first so the batch ends together,
 /// and returns the records in job order. `progress(done, total, record)` is called as
 /// each job ends.
 ///
@@ -201,9 +207,11 @@ pub fn run_jobs(
     let done = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<Result<RunRecord, TableError>>>> =
         (0..jobs.len()).map(|_| Mutex::new(None)).collect();
-    rayon::scope(|scope| {
-        for _ in 0..rayon::current_num_threads().min(jobs.len()) {
-            scope.spawn(|_| loop {
+    // Plain threads, not rayon's pool: the sampler runs its own attempts on rayon's pool
+    // and waits for them, so pool threads parked in a job here would deadlock it.
+    std::thread::scope(|scope| {
+        for _ in 0..worker_count().min(jobs.len()) {
+            scope.spawn(|| loop {
                 let q = next.fetch_add(1, Ordering::SeqCst);
                 let Some(&k) = order.get(q) else { break };
                 let (d, m, it) = jobs[k];
@@ -266,7 +274,7 @@ pub fn table_markdown(
          (Poisson, SPH, and its own method beside `paper`). Overlaps are counted \
          before the fix (SPH only overlaps); every packing below passed the exact \
          check with 0 overlaps. {context}\n",
-        rayon::current_num_threads()
+        worker_count()
     );
     let _ = writeln!(
         s,
@@ -463,7 +471,7 @@ pub fn pareto_markdown(
          {} threads (jobs run in parallel, so times are per job, not per batch). {context}\n",
         shapes.len(),
         shapes.into_iter().collect::<Vec<_>>().join(", "),
-        rayon::current_num_threads()
+        worker_count()
     );
     let _ = writeln!(
         s,
