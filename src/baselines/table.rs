@@ -530,7 +530,8 @@ pub fn pareto_svg(records: &[RunRecord]) -> String {
                 (a.min(v), b.max(v))
             });
         let pad = ((v1 - v0) * 0.1).max(1e-3);
-        let (v0, v1) = (v0 - pad, v1 + pad);
+        // Porosity and RMSPE are never negative: the axis need not be either.
+        let (v0, v1) = ((v0 - pad).max(0.0), v1 + pad);
         let sx = |t: f64| x0 + (t.max(1e-3).log10() - t0) / (t1 - t0) * pw;
         let sy = |v: f64| top + ph - (v - v0) / (v1 - v0) * ph;
         let _ = writeln!(
@@ -589,24 +590,22 @@ pub fn pareto_svg(records: &[RunRecord]) -> String {
                 colours[c]
             );
             // Budgets that land on (nearly) the same point share one label.
-            let mut k = 0;
-            while k < line.len() {
-                let (x, y, _) = line[k];
-                let mut same = k + 1;
-                while same < line.len()
-                    && (line[same].0 - x).abs() < 12.0
-                    && (line[same].1 - y).abs() < 8.0
+            let mut labels: Vec<(f64, f64, Vec<String>)> = Vec::new();
+            for &(x, y, b) in &line {
+                let _ = writeln!(
+                    out,
+                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{}\"/>",
+                    colours[c]
+                );
+                match labels
+                    .iter_mut()
+                    .find(|l| (l.0 - x).abs() < 40.0 && (l.1 - y).abs() < 10.0)
                 {
-                    same += 1;
+                    Some(l) => l.2.push(b.to_string()),
+                    None => labels.push((x, y, vec![b.to_string()])),
                 }
-                let budgets: Vec<String> = line[k..same].iter().map(|p| p.2.to_string()).collect();
-                for p in &line[k..same] {
-                    let _ = writeln!(
-                        out,
-                        "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"{}\"/>",
-                        p.0, p.1, colours[c]
-                    );
-                }
+            }
+            for (x, y, budgets) in labels {
                 let _ = writeln!(
                     out,
                     "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\">{}</text>",
@@ -614,7 +613,6 @@ pub fn pareto_svg(records: &[RunRecord]) -> String {
                     y - 5.0,
                     budgets.join(", ")
                 );
-                k = same;
             }
             let _ = writeln!(
                 out,
