@@ -42,7 +42,7 @@ use super::psd::Psd;
 use crate::polygon::{Containment, Domain};
 use crate::power::{RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};
-use crate::skeleton::{convex_mic, polygon_mic, Circle};
+use crate::skeleton::{convex_mic, polygon_mic_with, Circle, MicOptions};
 use rand::{Rng, SeedableRng};
 
 /// Which optimizer runs.
@@ -122,7 +122,7 @@ impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             method: Method::Ours,
-            iterations: 300,
+            iterations: 60,
             initial: None,
             seed: 1,
             fill: 0.86,
@@ -232,10 +232,17 @@ pub(super) fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
         .filter(|r| signed(r) < 0.0)
         .cloned()
         .collect();
-    polygon_mic(outer, &holes)
-        .or_else(|_| polygon_mic(outer, &[]))
+    // The disc is a certified lower bound either way; a gap of 1e-4 of the cell's size
+    // costs nothing visible and saves most of the branch and bound.
+    let options = MicOptions::default().with_rel_tolerance(CELL_MIC_TOLERANCE);
+    polygon_mic_with(outer, &holes, &options)
+        .or_else(|_| polygon_mic_with(outer, &[], &options))
         .ok()
 }
+
+/// The branch-and-bound gap of non-convex cells' inscribed circles, relative to the
+/// cell's size.
+const CELL_MIC_TOLERANCE: f64 = 1e-4;
 
 /// Samples discs in `domain` following `psd`. `progress` is called after each iteration.
 pub fn sample(
@@ -336,7 +343,7 @@ pub fn sample(
 /// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
 /// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
 fn score(m: &Metrics) -> f64 {
-    m.porosity + 2.0 * (m.rmspe - 0.08).max(0.0) + 2.0 * (m.bin_rmspe - 0.04).max(0.0)
+    m.porosity + 5.0 * (m.rmspe - 0.08).max(0.0) + 5.0 * (m.bin_rmspe - 0.04).max(0.0)
 }
 
 /// One run of `ours` with `n` sites and its own seed.
@@ -494,6 +501,7 @@ fn attempt(
     let before = particles.len();
     particles.retain(|p| p.r > 0.0);
     dropped += before - particles.len();
+    repair_bins(&mut particles, domain, psd);
     if options.reassign_every > 0 {
         reassign_by_rank(&mut particles);
     }
@@ -558,6 +566,70 @@ fn stratified_targets(psd: &Psd, n: usize, rng: &mut impl Rng) -> Vec<f64> {
     t
 }
 
+/// Moves discs between neighbouring bins when one holds fewer radii than its share and
+/// the other more: up, a disc whose room reaches the upper bin's lower edge grows to
+/// exactly that edge, those needing the least growth first (growing into its own room
+/// never creates an overlap); down, a disc just above the edge shrinks to just below it.
+fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
+    let bins = psd.bins();
+    let probs = psd.bin_probabilities();
+    let n = particles.len() as f64;
+    let mut counts = vec![0usize; bins.len()];
+    for p in particles.iter() {
+        if let Some(b) = psd.bin_index(p.r) {
+            counts[b] += 1;
+        }
+    }
+    let (lo, hi) = domain.bbox();
+    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+    let margin = SETTLE_MARGIN * scale;
+    let reach = 2.0
+        * particles
+            .iter()
+            .map(|p| p.r)
+            .fold(psd.max_radius(), f64::max);
+    let grid = DiscGrid::new(domain, reach, particles);
+    for b in 1..bins.len() {
+        let edge = bins[b].0;
+        let mut below: Vec<usize> = (0..particles.len())
+            .filter(|&i| psd.bin_index(particles[i].r) == Some(b - 1) && particles[i].r < edge)
+            .collect();
+        below.sort_by(|&x, &y| particles[y].r.total_cmp(&particles[x].r).then(x.cmp(&y)));
+        for i in below {
+            let lagging = (counts[b] as f64) < probs[b] * n - 0.5;
+            let surplus = counts[b - 1] as f64 > probs[b - 1] * n + 0.5;
+            if !(lagging && surplus) {
+                break;
+            }
+            if grid.room_except(particles, domain, i, margin) >= edge {
+                particles[i].r = edge;
+                counts[b - 1] -= 1;
+                counts[b] += 1;
+            }
+        }
+        // The other way: a lagging lower bin takes the discs of a crowded upper bin that
+        // sit just above the edge, shrunk (by at most 10 %) to just below it.
+        let mut above: Vec<usize> = (0..particles.len())
+            .filter(|&i| {
+                let r = particles[i].r;
+                psd.bin_index(r) == Some(b) && r >= edge && 0.9 * r < edge
+            })
+            .collect();
+        above.sort_by(|&x, &y| particles[x].r.total_cmp(&particles[y].r).then(x.cmp(&y)));
+        let just_below = f64::from_bits(edge.to_bits() - 1);
+        for i in above {
+            let lagging = (counts[b - 1] as f64) < probs[b - 1] * n - 0.5;
+            let surplus = counts[b] as f64 > probs[b] * n + 0.5;
+            if !(lagging && surplus) || psd.bin_index(just_below) != Some(b - 1) {
+                break;
+            }
+            particles[i].r = just_below;
+            counts[b] -= 1;
+            counts[b - 1] += 1;
+        }
+    }
+}
+
 /// Hands the targets out again by rank of the radii obtained (the same multiset): the
 /// pairing that keeps the per-particle size error smallest.
 fn reassign_by_rank(particles: &mut [Particle]) {
@@ -572,11 +644,12 @@ fn reassign_by_rank(particles: &mut [Particle]) {
 
 /// Largest-gap insertion: the power centres of the discs' power diagram (weights r^2)
 /// are the centres of the locally largest empty circles. Each gap, largest first, gets a
-/// radius drawn from the PSD; the disc is added at its full target if it fits in the room
-/// left by all discs (including those just added) and the boundary, with the settle
-/// margin. A few draws per gap keep the distribution's shape.
+/// disc at its full target, with the target drawn (within the room left by all discs,
+/// including those just added, and the boundary, with the settle margin) from the bin
+/// furthest below its share of the count; gaps where only bins that have their share
+/// would fit stay empty, so the bin fractions stay on the distribution.
 fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mut impl Rng) {
-    const DRAWS: usize = 4;
+    let mut balance = BinBalance::new(psd, particles);
     let sites: Vec<WeightedPoint> = particles
         .iter()
         .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
@@ -637,7 +710,7 @@ fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mu
         if room < psd.min_radius() {
             continue;
         }
-        if let Some(t) = (0..DRAWS).map(|_| psd.sample(rng)).find(|&t| t <= room) {
+        if let Some(t) = balance.pick(psd, room, room, rng) {
             grid[cy * cols + cx].push(particles.len());
             particles.push(Particle {
                 x: q.x,
@@ -698,6 +771,63 @@ fn caps(particles: &[Particle], psd: &Psd, oversize: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The count of targets per bin, to pick new discs' targets where the count lags most.
+struct BinBalance {
+    bins: Vec<(f64, f64, f64)>,
+    probs: Vec<f64>,
+    counts: Vec<usize>,
+}
+
+impl BinBalance {
+    fn new(psd: &Psd, particles: &[Particle]) -> BinBalance {
+        let bins = psd.bins();
+        let mut counts = vec![0; bins.len()];
+        for p in particles {
+            if let Some(b) = psd.bin_index(p.target_r) {
+                counts[b] += 1;
+            }
+        }
+        BinBalance {
+            bins,
+            probs: psd.bin_probabilities(),
+            counts,
+        }
+    }
+
+    /// A target for one more disc: from the bin furthest below its share of the count
+    /// among the bins starting at or below `start_below`, drawn within that bin up to
+    /// `at_most`. `None` when every such bin already has its share.
+    fn pick(
+        &mut self,
+        psd: &Psd,
+        start_below: f64,
+        at_most: f64,
+        rng: &mut impl Rng,
+    ) -> Option<f64> {
+        let total = self.counts.iter().sum::<usize>() as f64 + 1.0;
+        let deficit = |b: usize| self.probs[b] * total - self.counts[b] as f64;
+        let bin = (0..self.bins.len())
+            .filter(|&b| self.bins[b].0 <= start_below && self.bins[b].0 <= at_most)
+            .max_by(|&a, &b| deficit(a).total_cmp(&deficit(b)).then(b.cmp(&a)))?;
+        if deficit(bin) <= 0.0 {
+            return None;
+        }
+        let (lo, hi, _) = self.bins[bin];
+        // The distribution is linear within a bin: the part of it up to `at_most`.
+        let part = if hi > lo {
+            ((at_most - lo) / (hi - lo)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let below: f64 = self.probs[..bin].iter().sum();
+        let t = psd
+            .quantile(below + rng.gen::<f64>() * part * self.probs[bin])
+            .min(at_most);
+        self.counts[bin] += 1;
+        Some(t)
+    }
+}
+
 /// The fraction of its target an inserted disc must reach to be kept.
 const INSERT_KEEP: f64 = 0.9;
 
@@ -744,14 +874,7 @@ fn insert_in_gaps(
         })
         .collect();
     gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let bins = psd.bins();
-    let probs = psd.bin_probabilities();
-    let mut counts = vec![0usize; bins.len()];
-    for p in particles.iter() {
-        if let Some(b) = psd.bin_index(p.target_r) {
-            counts[b] += 1;
-        }
-    }
+    let mut balance = BinBalance::new(psd, particles);
     let reach = 2.0
         * psd
             .max_radius()
@@ -763,23 +886,9 @@ fn insert_in_gaps(
         if room < min_room {
             continue;
         }
-        let total = (particles.len() + 1) as f64;
-        let Some(bin) = (0..bins.len())
-            .filter(|&b| bins[b].0 <= 2.0 * room)
-            .max_by(|&a, &b| {
-                let da = probs[a] * total - counts[a] as f64;
-                let db = probs[b] * total - counts[b] as f64;
-                da.total_cmp(&db).then(b.cmp(&a))
-            })
-        else {
+        let Some(t) = balance.pick(psd, 2.0 * room, f64::INFINITY, rng) else {
             continue;
         };
-        if probs[bin] * total - (counts[bin] as f64) < 0.0 {
-            continue;
-        }
-        let below: f64 = probs[..bin].iter().sum();
-        let t = psd.quantile(below + rng.gen::<f64>() * probs[bin]);
-        counts[bin] += 1;
         grid.push(particles.len(), &q);
         particles.push(Particle {
             x: q.x,
@@ -922,5 +1031,88 @@ fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
             }
         }
         particles[i].r = room.max(0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stratified_targets_follow_the_bins_to_one_particle() {
+        let psd = Psd::parse("paper").unwrap();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        for n in [10, 99, 500] {
+            let t = stratified_targets(&psd, n, &mut rng);
+            let f = psd.bin_fractions(&t);
+            for (got, want) in f.iter().zip(psd.bin_probabilities()) {
+                assert!(
+                    (got - want).abs() * n as f64 <= 1.0 + 1e-9,
+                    "{n}: {got} {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn caps_never_lift_a_disc_into_the_next_bin() {
+        let psd = Psd::parse("paper").unwrap();
+        let ps: Vec<Particle> = [20.0, 29.0, 29.99, 30.0, 79.0, 140.0, 150.0]
+            .iter()
+            .map(|&t| Particle::new(0.0, 0.0, t, t))
+            .collect();
+        for (p, c) in ps.iter().zip(caps(&ps, &psd, 0.1)) {
+            assert!(c >= p.target_r && c <= 1.1 * p.target_r + 1e-9);
+            assert_eq!(
+                psd.bin_index(c),
+                psd.bin_index(p.target_r),
+                "{}",
+                p.target_r
+            );
+        }
+    }
+
+    #[test]
+    fn repair_moves_edge_discs_into_lagging_bins_without_overlaps() {
+        let psd = Psd::parse("paper").unwrap();
+        let side = 2000.0;
+        let domain = Domain::new(
+            vec![
+                Point2::new(0.0, 0.0),
+                Point2::new(side, 0.0),
+                Point2::new(side, side),
+                Point2::new(0.0, side),
+            ],
+            vec![],
+        )
+        .unwrap();
+        // Ten discs just under the small bin's top, far apart, and one pair that touches.
+        let mut ps: Vec<Particle> = (0..10)
+            .map(|k| Particle::new(100.0 + 150.0 * k as f64, 500.0, 29.0, 29.0))
+            .collect();
+        ps.push(Particle::new(1000.0, 1000.0, 29.5, 29.5));
+        ps.push(Particle::new(1059.0, 1000.0, 29.5, 29.5));
+        repair_bins(&mut ps, &domain, &psd);
+        let f = psd.bin_fractions(&ps.iter().map(|p| p.r).collect::<Vec<_>>());
+        assert!(f[1] > 0.3, "{f:?}");
+        assert!(ps.iter().all(|p| p.r == 30.0 || p.r == 29.0 || p.r == 29.5));
+        // The touching pair has no room to grow.
+        assert_eq!((ps[10].r, ps[11].r), (29.5, 29.5));
+        Packing::new(ps).validate(&domain).unwrap();
+    }
+
+    #[test]
+    fn bin_balance_fills_the_lagging_bin_within_the_room() {
+        let psd = Psd::parse("paper").unwrap();
+        // Ten small discs, no others: the medium bin lags most.
+        let ps: Vec<Particle> = (0..10)
+            .map(|_| Particle::new(0.0, 0.0, 25.0, 25.0))
+            .collect();
+        let mut b = BinBalance::new(&psd, &ps);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+        let t = b.pick(&psd, 50.0, 50.0, &mut rng).unwrap();
+        assert!((30.0..=50.0).contains(&t), "{t}");
+        // Only the small bin fits, and it has more than its share: nothing.
+        assert!(b.pick(&psd, 25.0, 25.0, &mut rng).is_none());
     }
 }
