@@ -36,7 +36,8 @@ enum Command {
         /// the overlap fix).
         #[arg(long, default_value = "ours")]
         method: String,
-        /// Maximum iterations (default: 300 for ours, the paper's 3000 for paper).
+        /// Maximum iterations (default: the sampler's own for ours, the paper's 3000 for
+        /// paper; the baselines have their own stopping rules and ignore it).
         #[arg(long)]
         iterations: Option<usize>,
         /// Number of sites (default: sized from the distribution for ours, 100 for paper).

@@ -107,7 +107,7 @@ pub enum TableError {
 }
 
 /// Runs one method on one domain. `iterations` overrides the sampler's budget (default:
-/// 300-with-early-stop for ours, the paper's 3000 for paper); baselines ignore it.
+/// `SampleOptions::default()` for ours, the paper's 3000 for paper); baselines ignore it.
 ///
 /// # Errors
 /// The method's error, with the shape and method named.
