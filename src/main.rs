@@ -46,7 +46,8 @@ enum Command {
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Independent attempts run in parallel, the best kept (ours only; default 4).
+        /// Independent attempts run in parallel, the best kept (ours only; default: up to 8,
+        /// fewer for larger problems).
         #[arg(long)]
         attempts: Option<usize>,
         /// Output folder (default: powerpack-out/NAME).
@@ -421,12 +422,19 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
         b
     };
     let t0 = Instant::now();
-    let result = sampler::sample(&domain, &psd, &options, |row| {
-        bar.set_position(row.iteration as u64);
-        bar.set_message(format!(
-            "porosity {:.4}  particles {}",
-            row.porosity, row.particles
-        ));
+    let result = sampler::sample_reporting(&domain, &psd, &options, |p| match p {
+        sampler::Progress::Iteration(row) => {
+            bar.set_position(row.iteration as u64);
+            bar.set_message(format!(
+                "porosity {:.4}  particles {}",
+                row.porosity, row.particles
+            ));
+        }
+        sampler::Progress::Stage(stage) => {
+            // The later stages have no count: keep the bar moving while they run.
+            bar.enable_steady_tick(std::time::Duration::from_millis(120));
+            bar.set_message(stage.to_string());
+        }
     })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();

@@ -101,7 +101,10 @@ pub struct SampleOptions {
     pub insert_rounds: usize,
     /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
     /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
-    /// penalty for size errors beyond 8 % per particle or 4 % per bin. Default: 4.
+    /// penalty for size errors beyond 8 % per particle or 4 % per bin. 0 (the default)
+    /// picks the count from the problem size: about 2 400 sites over all attempts, at
+    /// most 8, since small problems vary more from seed to seed and cost little, and a
+    /// large one (over 3 200 sites) runs once.
     pub attempts: usize,
     /// The largest `fill` tried by the attempts. Default: 0.90.
     pub fill_max: f64,
@@ -136,7 +139,7 @@ impl Default for SampleOptions {
             swaps: 2,
             insert_rounds: 2,
             oversize: 0.10,
-            attempts: 4,
+            attempts: 0,
             fill_max: 0.90,
             fill_gaps: true,
             grow: true,
@@ -244,12 +247,35 @@ pub(super) fn cell_mic(cell: &RestrictedCell) -> Option<Circle> {
 /// cell's size.
 const CELL_MIC_TOLERANCE: f64 = 1e-4;
 
+/// What a run reports as it goes.
+#[derive(Clone, Copy, Debug)]
+pub enum Progress<'a> {
+    /// An iteration of the diagram stage (of the first attempt) ended.
+    Iteration(&'a HistoryRow),
+    /// A later stage of the first attempt began.
+    Stage(&'static str),
+}
+
 /// Samples discs in `domain` following `psd`. `progress` is called after each iteration.
 pub fn sample(
     domain: &Domain,
     psd: &Psd,
     options: &SampleOptions,
     mut progress: impl FnMut(&HistoryRow),
+) -> Result<SampleResult, SampleError> {
+    sample_reporting(domain, psd, options, |p| {
+        if let Progress::Iteration(row) = p {
+            progress(row)
+        }
+    })
+}
+
+/// [`sample`], reporting the later stages too (they take most of the time of `ours`).
+pub fn sample_reporting(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    mut progress: impl FnMut(Progress),
 ) -> Result<SampleResult, SampleError> {
     if !(options.fill > 0.0 && options.fill < 1.0) {
         return Err(SampleError::Option(format!(
@@ -273,7 +299,7 @@ pub fn sample(
             psd,
             (initial, options.iterations.max(1), cap.max(initial)),
             &mut rng,
-            &mut progress,
+            |row: &HistoryRow| progress(Progress::Iteration(row)),
         )?;
         let iterations = history.len();
         settle(&mut particles, domain, false);
@@ -290,7 +316,11 @@ pub fn sample(
             dropped,
         );
     }
-    if options.attempts <= 1 {
+    let k = match options.attempts {
+        0 => (AUTO_ATTEMPT_SITES / n as f64).round().clamp(1.0, 8.0) as usize,
+        k => k,
+    };
+    if k == 1 {
         return attempt(domain, psd, options, n, options.seed, &mut progress);
     }
     if !(options.fill_max >= options.fill && options.fill_max < 1.0) {
@@ -301,7 +331,6 @@ pub fn sample(
     }
     // Attempt k: its own seed and site count. The first runs here and reports progress;
     // the others run on the thread pool. Each is deterministic, so the choice is too.
-    let k = options.attempts;
     let setup = |i: usize| {
         let fill = options.fill + (options.fill_max - options.fill) * i as f64 / (k - 1) as f64;
         let n = options
@@ -322,11 +351,12 @@ pub fn sample(
                 .into_par_iter()
                 .map(|i| {
                     let (n, seed) = setup(i);
-                    attempt(domain, psd, options, n, seed, &mut |_: &HistoryRow| {})
+                    attempt(domain, psd, options, n, seed, &mut |_: Progress| {})
                 })
                 .collect::<Vec<_>>()
         });
         let first = attempt(domain, psd, options, n, options.seed, &mut progress);
+        progress(Progress::Stage("waiting for the other attempts"));
         (first, others.join())
     });
     let rest = rest.map_err(|_| SampleError::Option("an attempt panicked".into()))?;
@@ -339,6 +369,9 @@ pub fn sample(
     }
     Ok(best)
 }
+
+/// Sites over all attempts when their count is chosen automatically.
+const AUTO_ATTEMPT_SITES: f64 = 2400.0;
 
 /// What the attempts are ranked by: porosity, plus a steep penalty for size errors beyond
 /// what the goals allow (8 % per particle, 4 % per bin, each a little inside its goal).
@@ -353,7 +386,7 @@ fn attempt(
     options: &SampleOptions,
     n: usize,
     seed: u64,
-    progress: &mut dyn FnMut(&HistoryRow),
+    progress: &mut dyn FnMut(Progress),
 ) -> Result<SampleResult, SampleError> {
     let area = domain.area();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
@@ -372,6 +405,16 @@ fn attempt(
             .collect();
         let tri = RegularTriangulation::new(&sites)?;
         let diagram = tri.restricted_to(domain);
+        // The cells' inscribed circles are independent: spread them over the cores.
+        let mics: Vec<Option<Circle>> = {
+            use rayon::prelude::*;
+            diagram
+                .cells
+                .par_iter()
+                .with_min_len(64)
+                .map(|c| c.as_ref().and_then(cell_mic))
+                .collect()
+        };
         let mut loss = 0.0;
         for i in 0..n {
             let Some(cell) = &diagram.cells[i] else {
@@ -381,7 +424,7 @@ fn attempt(
                 relocated += 1;
                 continue;
             };
-            discs[i] = cell_mic(cell);
+            discs[i] = mics[i];
             let want = share * targets[i] * targets[i];
             let deficit = want - cell.area;
             loss += (deficit / want).powi(2);
@@ -429,7 +472,7 @@ fn attempt(
             loss: loss / n as f64,
             particles: discs.iter().flatten().count(),
         };
-        progress(&row);
+        progress(Progress::Iteration(&row));
         history.push(row);
         let k = options.patience;
         if history.len() > k {
@@ -463,14 +506,17 @@ fn attempt(
         };
         let start =
             particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
+        progress(Progress::Stage("compressing"));
         super::jamming::compress_common(&mut particles, domain, start, &jam);
         let c = caps(&particles, psd, options.oversize);
         super::jamming::compress(&mut particles, domain, &c, &jam);
+        progress(Progress::Stage("handing out targets by room"));
         for _ in 0..options.swaps {
             swap_targets_by_room(&mut particles, domain);
             let c = caps(&particles, psd, options.oversize);
             super::jamming::compress(&mut particles, domain, &c, &jam);
         }
+        progress(Progress::Stage("inserting discs into gaps"));
         for _ in 0..options.insert_rounds {
             let before = particles.len();
             let added = insert_in_gaps(&mut particles, domain, psd, &mut rng);
@@ -492,6 +538,7 @@ fn attempt(
         }
     }
     settle(&mut particles, domain, options.grow);
+    progress(Progress::Stage("filling gaps, exact check"));
     if options.fill_gaps {
         // New discs open new gaps next to them: a second round finds those.
         for _ in 0..2 {
