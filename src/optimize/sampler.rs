@@ -652,9 +652,7 @@ fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
             counts[b] += 1;
         }
     }
-    let (lo, hi) = domain.bbox();
-    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
-    let margin = SETTLE_MARGIN * scale;
+    let margin = settle_margin(domain);
     let reach = 2.0
         * particles
             .iter()
@@ -722,16 +720,31 @@ fn reassign_by_rank(particles: &mut [Particle]) {
 /// would fit stay empty, so the bin fractions stay on the distribution.
 fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mut impl Rng) {
     let mut balance = BinBalance::new(psd, particles);
+    let margin = settle_margin(domain);
+    let mut grid = DiscGrid::new(domain, gap_reach(particles, psd), particles);
+    for (_, q) in largest_gaps(particles, domain, psd.min_radius()) {
+        let room = grid.room(particles, domain, &q, margin);
+        if room < psd.min_radius() {
+            continue;
+        }
+        if let Some(t) = balance.pick(psd, room, room, rng) {
+            grid.push(particles.len(), &q);
+            particles.push(Particle::new(q.x, q.y, t, t));
+        }
+    }
+}
+
+/// The gaps of a packing with room for at least `min_room`, largest first: the power
+/// centres of the discs' power diagram (weights r^2), the centres of the locally largest
+/// empty circles, with the room each leaves to the three discs around it.
+fn largest_gaps(particles: &[Particle], domain: &Domain, min_room: f64) -> Vec<(f64, Point2)> {
     let sites: Vec<WeightedPoint> = particles
         .iter()
         .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
         .collect();
     let Ok(tri) = RegularTriangulation::new(&sites) else {
-        return;
+        return Vec::new();
     };
-    let (lo, hi) = domain.bbox();
-    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
-    let margin = SETTLE_MARGIN * scale;
     let mut gaps: Vec<(f64, Point2)> = tri
         .triangles()
         .into_iter()
@@ -747,51 +760,24 @@ fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mu
                     ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - p.r
                 })
                 .fold(f64::MAX, f64::min);
-            (g >= psd.min_radius()).then_some((g, q))
+            (g >= min_room).then_some((g, q))
         })
         .collect();
     gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let reach = 2.0
-        * psd
-            .max_radius()
-            .max(particles.iter().map(|p| p.r).fold(0.0, f64::max));
-    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
-    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
-    let cell_of = |x: f64, y: f64| {
-        let cx = (((x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
-        let cy = (((y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
-        (cx, cy)
-    };
-    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
-    for (i, p) in particles.iter().enumerate() {
-        let (cx, cy) = cell_of(p.x, p.y);
-        grid[cy * cols + cx].push(i);
-    }
-    for (_, q) in gaps {
-        let (cx, cy) = cell_of(q.x, q.y);
-        let mut room = domain.distance_to_boundary_approx(&q) - margin;
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
-            for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
-                for &j in &grid[gy * cols + gx] {
-                    let p = &particles[j];
-                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
-                    room = room.min(d - p.r - margin);
-                }
-            }
-        }
-        if room < psd.min_radius() {
-            continue;
-        }
-        if let Some(t) = balance.pick(psd, room, room, rng) {
-            grid[cy * cols + cx].push(particles.len());
-            particles.push(Particle {
-                x: q.x,
-                y: q.y,
-                r: t,
-                target_r: t,
-            });
-        }
-    }
+    gaps
+}
+
+/// Cell size of a [`DiscGrid`] for placing discs up to the distribution's largest.
+fn gap_reach(particles: &[Particle], psd: &Psd) -> f64 {
+    2.0 * psd
+        .max_radius()
+        .max(particles.iter().map(|p| p.r).fold(0.0, f64::max))
+}
+
+/// The settle margin in the domain's coordinates (see [`SETTLE_MARGIN`]).
+fn settle_margin(domain: &Domain) -> f64 {
+    let (lo, hi) = domain.bbox();
+    SETTLE_MARGIN * lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs())
 }
 
 /// Hands the targets out again by rank of the room each disc has where it stands (the
@@ -800,9 +786,7 @@ fn fill_gaps(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd, rng: &mu
 /// there is space, and the growth pass that follows inflates them from there.
 fn swap_targets_by_room(particles: &mut [Particle], domain: &Domain) {
     let n = particles.len();
-    let (lo, hi) = domain.bbox();
-    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
-    let margin = SETTLE_MARGIN * scale;
+    let margin = settle_margin(domain);
     let reach = 2.0
         * particles
             .iter()
@@ -916,42 +900,11 @@ fn insert_in_gaps(
     psd: &Psd,
     rng: &mut impl Rng,
 ) -> usize {
-    let sites: Vec<WeightedPoint> = particles
-        .iter()
-        .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
-        .collect();
-    let Ok(tri) = RegularTriangulation::new(&sites) else {
-        return 0;
-    };
-    let (lo, hi) = domain.bbox();
-    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
-    let margin = SETTLE_MARGIN * scale;
     let min_room = 0.5 * psd.min_radius();
-    let mut gaps: Vec<(f64, Point2)> = tri
-        .triangles()
-        .into_iter()
-        .filter_map(|[a, b, c]| {
-            let q = crate::power::power_center_approx(&sites[a], &sites[b], &sites[c]);
-            if !q.x.is_finite() || domain.contains(&q) != Containment::Inside {
-                return None;
-            }
-            let g = [a, b, c]
-                .iter()
-                .map(|&k| {
-                    let p = &particles[k];
-                    ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - p.r
-                })
-                .fold(f64::MAX, f64::min);
-            (g >= min_room).then_some((g, q))
-        })
-        .collect();
-    gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let gaps = largest_gaps(particles, domain, min_room);
+    let margin = settle_margin(domain);
     let mut balance = BinBalance::new(psd, particles);
-    let reach = 2.0
-        * psd
-            .max_radius()
-            .max(particles.iter().map(|p| p.r).fold(0.0, f64::max));
-    let mut grid = DiscGrid::new(domain, reach, particles);
+    let mut grid = DiscGrid::new(domain, gap_reach(particles, psd), particles);
     let mut added = 0;
     for (_, q) in gaps {
         let room = grid.room(particles, domain, &q, margin);
@@ -1060,26 +1013,13 @@ fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
     if n == 0 {
         return;
     }
-    let (lo, hi) = domain.bbox();
-    let scale = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
-    let margin = SETTLE_MARGIN * scale;
+    let margin = settle_margin(domain);
     let reach = 2.0
         * particles
             .iter()
             .map(|p| p.target_r.max(p.r))
             .fold(0.0, f64::max);
-    let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
-    let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
-    let cell_of = |p: &Particle| {
-        let cx = (((p.x - lo.x) / reach).max(0.0) as usize).min(cols - 1);
-        let cy = (((p.y - lo.y) / reach).max(0.0) as usize).min(rows - 1);
-        (cx, cy)
-    };
-    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
-    for (i, p) in particles.iter().enumerate() {
-        let (cx, cy) = cell_of(p);
-        grid[cy * cols + cx].push(i);
-    }
+    let grid = DiscGrid::new(domain, reach, particles);
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| {
         let (pa, pb) = (&particles[a], &particles[b]);
@@ -1087,22 +1027,9 @@ fn settle(particles: &mut [Particle], domain: &Domain, grow: bool) {
     });
     for i in order {
         let p = particles[i];
-        let c = Point2::new(p.x, p.y);
         let cap = if grow { p.target_r.max(p.r) } else { p.r };
-        let mut room = cap.min(domain.distance_to_boundary_approx(&c) - margin);
-        let (cx, cy) = cell_of(&p);
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(rows - 1) {
-            for gx in cx.saturating_sub(1)..=(cx + 1).min(cols - 1) {
-                for &j in &grid[gy * cols + gx] {
-                    if j != i {
-                        let q = &particles[j];
-                        let d = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
-                        room = room.min(d - q.r - margin);
-                    }
-                }
-            }
-        }
-        particles[i].r = room.max(0.0);
+        let room = grid.room_except(particles, domain, i, margin);
+        particles[i].r = cap.min(room).max(0.0);
     }
 }
 
