@@ -14,6 +14,7 @@
 //!   an infinite vertex straight up, whose lower hull is the regular triangulation.
 
 pub mod lifted;
+pub mod naive_lifted;
 pub mod points3;
 
 /// Index of a face in the mesh arrays.

@@ -3,6 +3,7 @@
 
 use super::spatial_sort::brio_order;
 use crate::hull3d::lifted::{LiftedOracle, INFINITE};
+use crate::hull3d::naive_lifted::{NaiveLiftedOracle, NAIVE_WALK_CAP, NAIVE_WALK_CAP_MESSAGE};
 use crate::hull3d::{FaceId, Hull, Oracle, VertexId, NO_FACE};
 use crate::predicates::{
     domain, orient2d, perturbed, power_test, power_test_collinear, InputError, Point2, Sign,
@@ -77,6 +78,9 @@ pub struct RegularTriangulation {
     static_bound: Option<f64>,
     walk_seed: u64,
     stats: BuildStats,
+    /// Stability comparison only ([`RegularTriangulation::new_naive`]): plain float
+    /// predicates, no perturbation, and a step cap on walks.
+    naive: bool,
 }
 
 impl RegularTriangulation {
@@ -86,6 +90,20 @@ impl RegularTriangulation {
     /// [`InputError`] naming the first point outside the input domain (NaN, infinite,
     /// out of range).
     pub fn new(points: &[WeightedPoint]) -> Result<Self, InputError> {
+        Self::build(points, false)
+    }
+
+    /// The same build with naive float predicates in place of the exact, perturbed ones
+    /// ([`NaiveLiftedOracle`], naive orientations in walks and seeding). For the stress
+    /// suite's stability comparison only: the result may be invalid (check it with
+    /// [`RegularTriangulation::validate`], which stays exact), the build may panic on a
+    /// corrupted mesh, and a walk that loops panics after [`NAIVE_WALK_CAP`] steps.
+    #[doc(hidden)]
+    pub fn new_naive(points: &[WeightedPoint]) -> Result<Self, InputError> {
+        Self::build(points, true)
+    }
+
+    fn build(points: &[WeightedPoint], naive: bool) -> Result<Self, InputError> {
         domain::validate_weighted_points(points)?;
         let n = points.len();
         let mut by_vertex = Vec::with_capacity(n + 1);
@@ -100,13 +118,23 @@ impl RegularTriangulation {
             vertex_of: (1..=n as u32).collect(),
             chain: Vec::new(),
             hint: NO_FACE,
-            float_exact: points.iter().all(crate::predicates::on_exact_float_grid),
+            float_exact: !naive && points.iter().all(crate::predicates::on_exact_float_grid),
             static_bound: None,
             walk_seed: 0x9e37_79b9_7f4a_7c15,
             stats: BuildStats::default(),
+            naive,
         };
         t.rebuild((0..n as u32).collect());
         Ok(t)
+    }
+
+    /// Orientation for building: exact, or plain float in naive mode.
+    fn build_orient(&self, a: &Point2, b: &Point2, c: &Point2) -> Sign {
+        if self.naive {
+            crate::predicates::naive::orient2d(a, b, c)
+        } else {
+            orient2d(a, b, c)
+        }
     }
 
     /// Adds one point and returns its index.
@@ -163,7 +191,7 @@ impl RegularTriangulation {
             let pb = at(b);
             order[kb + 1..]
                 .iter()
-                .position(|&c| !orient2d(&pa, &pb, &at(c)).is_zero())
+                .position(|&c| !self.build_orient(&pa, &pb, &at(c)).is_zero())
                 .map(|kc| (kb, kb + 1 + kc))
         });
         let Some((kb, kc)) = seeds else {
@@ -180,7 +208,7 @@ impl RegularTriangulation {
         };
         let (b, c) = (order[kb], order[kc]);
         let (pb, pc) = (at(b), at(c));
-        let (b, c) = if orient2d(&pa, &pb, &pc) == Sign::Positive {
+        let (b, c) = if self.build_orient(&pa, &pb, &pc) == Sign::Positive {
             (b, c)
         } else {
             (c, b)
@@ -330,7 +358,15 @@ impl RegularTriangulation {
         let seed = match self.walk(&q, self.hint) {
             Walk::Outside(g) => g,
             Walk::Face(f) => {
-                if self.oracle().visible(self.hull.face(f), p) {
+                let visible = if self.naive {
+                    let naive = NaiveLiftedOracle {
+                        points: &self.by_vertex,
+                    };
+                    naive.visible(self.hull.face(f), p)
+                } else {
+                    self.oracle().visible(self.hull.face(f), p)
+                };
+                if visible {
                     f
                 } else {
                     self.status[i as usize] = SiteStatus::Hidden;
@@ -359,7 +395,14 @@ impl RegularTriangulation {
             self.float_exact,
             self.static_bound,
         );
-        let ins = self.hull.insert(&oracle, p, seed);
+        let ins = if self.naive {
+            let naive = NaiveLiftedOracle {
+                points: &self.by_vertex,
+            };
+            self.hull.insert(&naive, p, seed)
+        } else {
+            self.hull.insert(&oracle, p, seed)
+        };
         for v in ins.swallowed {
             debug_assert_ne!(v, INFINITE, "the infinite vertex cannot be hidden (bug)");
             let old = self.idx(v);
@@ -390,8 +433,9 @@ impl RegularTriangulation {
     /// Visibility walk towards `q` from `start`, with exact orientations.
     fn walk(&mut self, q: &Point2, start: FaceId) -> Walk {
         // Plain float orientations are exact when q and every site are on the small grid.
-        let fast = self.float_exact
-            && crate::predicates::on_exact_float_grid(&WeightedPoint::new(q.x, q.y, 0.0));
+        let fast = self.naive
+            || self.float_exact
+                && crate::predicates::on_exact_float_grid(&WeightedPoint::new(q.x, q.y, 0.0));
         let orient = |a: &Point2, b: &Point2, c: &Point2| {
             if fast {
                 crate::predicates::naive::orient2d(a, b, c)
@@ -411,8 +455,13 @@ impl RegularTriangulation {
             f = self.hull.neighbours(f)[k];
         }
         let mut came_from = NO_FACE;
+        let mut steps = 0u64;
         'walk: loop {
             self.stats.walk_steps += 1;
+            steps += 1;
+            if self.naive && steps > NAIVE_WALK_CAP {
+                panic!("{NAIVE_WALK_CAP_MESSAGE}");
+            }
             let v = self.hull.face(f);
             let adj = self.hull.neighbours(f);
             let r = (self.next_random() % 3) as usize;
@@ -833,6 +882,8 @@ impl RegularTriangulation {
         }
         // Hidden sites are redundant.
         let mut me = self.clone_for_walk();
+        // The check stays exact even for a naive build.
+        me.naive = false;
         for i in 0..n {
             if self.status[i] == SiteStatus::Vertex {
                 continue;
