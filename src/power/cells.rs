@@ -56,15 +56,47 @@ impl PowerCell {
 /// The power centre of a triangle: the point with equal power distance to its three
 /// weighted vertices (float construction, computed relative to `a`).
 pub fn power_center_approx(a: &WeightedPoint, b: &WeightedPoint, c: &WeightedPoint) -> Point2 {
-    let (bx, by) = (b.x - a.x, b.y - a.y);
-    let (cx, cy) = (c.x - a.x, c.y - a.y);
-    let rb = bx * bx + by * by - (b.w - a.w);
-    let rc = cx * cx + cy * cy - (c.w - a.w);
+    // The same triple in any order gives the same point (neighbouring cells then agree
+    // on their shared vertex), computed from the vertex opposite the longest edge: from
+    // a far vertex of a sliver (two sites one ulp apart) the formula cancels badly.
+    let mut v = [a, b, c];
+    v.sort_by(|p, q| {
+        p.x.total_cmp(&q.x)
+            .then(p.y.total_cmp(&q.y))
+            .then(p.w.total_cmp(&q.w))
+    });
+    let len2 = |p: &WeightedPoint, q: &WeightedPoint| (p.x - q.x).powi(2) + (p.y - q.y).powi(2);
+    let opposite = [len2(v[1], v[2]), len2(v[0], v[2]), len2(v[0], v[1])];
+    let k = (0..3).fold(0, |k, m| if opposite[m] > opposite[k] { m } else { k });
+    let (a, b, c) = (v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
+    // Offsets scaled by a power of two (exact) to about unit size, weights by its
+    // square: the cubic products below would overflow near 1e150 and underflow near
+    // 1e-150 otherwise.
+    let m = (b.x - a.x)
+        .abs()
+        .max((b.y - a.y).abs())
+        .max((c.x - a.x).abs())
+        .max((c.y - a.y).abs());
+    let e = if m > 0.0 && m.is_finite() {
+        m.log2().floor().clamp(-1000.0, 1000.0) as i32
+    } else {
+        0
+    };
+    let (s, inv) = (pow2(-e), pow2(e));
+    let (bx, by) = ((b.x - a.x) * s, (b.y - a.y) * s);
+    let (cx, cy) = ((c.x - a.x) * s, (c.y - a.y) * s);
+    let rb = bx * bx + by * by - (b.w - a.w) * s * s;
+    let rc = cx * cx + cy * cy - (c.w - a.w) * s * s;
     let det = 2.0 * (bx * cy - by * cx);
     Point2::new(
-        a.x + (rb * cy - rc * by) / det,
-        a.y + (bx * rc - cx * rb) / det,
+        a.x + (rb * cy - rc * by) / det * inv,
+        a.y + (bx * rc - cx * rb) / det * inv,
     )
+}
+
+/// `2^e` for `e` in `-1022..=1023`, exactly.
+fn pow2(e: i32) -> f64 {
+    f64::from_bits(((1023 + e) as u64) << 52)
 }
 
 impl RegularTriangulation {

@@ -100,11 +100,20 @@ impl Clipper<'_> {
         match *v {
             Vertex::Domain(q) => q,
             Vertex::Crossing { q0, q1, j } => {
-                let sj = &self.sites[j];
+                // Ordered by index, so that both cells of a bisector build the same point.
+                let (si, sj) = if self.i < j {
+                    (si, &self.sites[j])
+                } else {
+                    (&self.sites[j], si)
+                };
+                // pow_i(q) - pow_j(q), written with d = sj - si as 2 (q - si).d - d.d
+                // + (wj - wi): no cancellation between two large powers when the sites
+                // are close (two sites one ulp apart put their bisector anywhere on the
+                // edge otherwise).
+                let (dx, dy) = (sj.x - si.x, sj.y - si.y);
                 let f = |q: &Point2| {
-                    let pa = (q.x - si.x).powi(2) + (q.y - si.y).powi(2) - si.w;
-                    let pb = (q.x - sj.x).powi(2) + (q.y - sj.y).powi(2) - sj.w;
-                    pa - pb
+                    2.0 * ((q.x - si.x) * dx + (q.y - si.y) * dy) - (dx * dx + dy * dy)
+                        + (sj.w - si.w)
                 };
                 let (f0, f1) = (f(&q0), f(&q1));
                 let t = if f0 == f1 {
