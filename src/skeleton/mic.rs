@@ -528,7 +528,9 @@ impl Search<'_> {
         max_cells: usize,
     ) -> (Cell, f64) {
         let (w, ht) = (hi[0] - lo[0], hi[1] - lo[1]);
-        let side = w.min(ht);
+        // Square cells covering the box; at most 1024 along the long side, so that a
+        // sliver (aspect ratio up to 1e16 in f64) does not ask for 1e16 initial cells.
+        let side = w.min(ht).max(w.max(ht) / 1024.0);
         let h = side / 2.0;
         let mut heap = BinaryHeap::new();
         let nx = (w / side).ceil() as usize;
