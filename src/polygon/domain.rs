@@ -190,7 +190,11 @@ fn orient(ring: &mut [Point2], want: Sign) -> Result<(), DomainError> {
 
 /// Signed area of a ring (positive when counterclockwise), a float construction.
 pub(crate) fn ring_area_approx(ring: &[Point2]) -> f64 {
-    let o = ring[0];
+    // Parsers call this before validation: an empty ring (e.g. an SVG polygon whose
+    // points did not parse) has no area rather than no first vertex.
+    let Some(&o) = ring.first() else {
+        return 0.0;
+    };
     let twice: f64 = ring
         .windows(2)
         .skip(1)
