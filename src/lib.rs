@@ -8,6 +8,7 @@
 //! - [`polygon`]: polygon domains with holes: exact validation, containment, shape formats.
 //! - [`skeleton`]: weighted straight skeletons and maximum inscribed circles of cells.
 //! - [`optimize`]: particle-size distributions, packings with exact validation, metrics.
+//! - [`stress`]: adversarial stress suite, naive-predicate comparison, fuzz bodies.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -28,3 +29,4 @@ pub mod polygon;
 pub mod power;
 pub mod predicates;
 pub mod skeleton;
+pub mod stress;

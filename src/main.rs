@@ -109,6 +109,35 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
     },
+    /// Adversarial stress suite: generates degenerate and extreme inputs, runs the whole
+    /// pipeline (triangulation, restricted cells, MICs) on each, checks every result
+    /// exactly, and compares with a naive float-predicate build. Prints the stability
+    /// table; exits non-zero if any of our results is invalid or panics.
+    Stress {
+        /// Number of cases.
+        #[arg(long, default_value_t = 10_000)]
+        cases: u64,
+        /// Random seed (case k depends only on the seed and k).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Index of the first case (replay case K with `--start K --cases 1`).
+        #[arg(long, default_value_t = 0)]
+        start: u64,
+        /// Only these generators (repeat or comma-separate; default all): int-grid,
+        /// half-grid, circle, near-collinear, duplicates, hiding-weights, tiny, huge,
+        /// domain-boundary, needle-domain.
+        #[arg(long, value_delimiter = ',')]
+        generator: Vec<String>,
+        /// Skip the naive-predicate comparison.
+        #[arg(long)]
+        no_naive: bool,
+        /// Also write the markdown table to this file.
+        #[arg(long)]
+        markdown: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 /// A failure the user can act on: printed as one message, exit status 2.
@@ -147,6 +176,10 @@ enum CliError {
     Method(String),
     #[error("{0}")]
     Skeleton(#[from] powerpack::skeleton::SkeletonError),
+    #[error("unknown generator `{0}`: use one of {1}")]
+    Generator(String, String),
+    #[error("{0} stress cases gave an invalid result or panicked (listed above)")]
+    StressFailed(u64),
 }
 
 fn read_input(path: &Path) -> Result<String, CliError> {
@@ -473,6 +506,61 @@ fn skeleton(
     }
 }
 
+struct StressArgs<'a> {
+    cases: u64,
+    seed: u64,
+    start: u64,
+    generators: &'a [String],
+    naive: bool,
+    markdown: Option<&'a Path>,
+    quiet: bool,
+}
+
+fn stress(a: &StressArgs) -> Result<(), CliError> {
+    use powerpack::stress::{self, Generator, StressOptions};
+    use std::io::IsTerminal;
+    let generators = if a.generators.is_empty() {
+        Generator::ALL.to_vec()
+    } else {
+        a.generators
+            .iter()
+            .map(|n| {
+                Generator::from_name(n).ok_or_else(|| {
+                    let names: Vec<&str> = Generator::ALL.iter().map(|g| g.name()).collect();
+                    CliError::Generator(n.clone(), names.join(", "))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    let options = StressOptions {
+        cases: a.cases,
+        seed: a.seed,
+        start: a.start,
+        generators,
+        naive: a.naive,
+    };
+    let bar = if a.quiet || !std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(a.cases);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {bar:30} {pos}/{len} cases {eta}")
+                .expect("a valid template"),
+        );
+        b
+    };
+    let report = stress::run(&options, |done| bar.set_position(done));
+    bar.finish_and_clear();
+    print!("{}", report.summary());
+    if let Some(path) = a.markdown {
+        write_output(Some(path), &report.to_markdown())?;
+    }
+    match report.failure_count() {
+        0 => Ok(()),
+        n => Err(CliError::StressFailed(n)),
+    }
+}
+
 fn shapes() {
     println!(
         "{:<8} {:>8} {:>6} {:>14}",
@@ -534,6 +622,23 @@ fn main() -> ExitCode {
         Command::Skeleton { name, polygon, svg } => {
             skeleton(name.as_deref(), polygon.as_deref(), svg.as_deref())
         }
+        Command::Stress {
+            cases,
+            seed,
+            start,
+            generator,
+            no_naive,
+            markdown,
+            quiet,
+        } => stress(&StressArgs {
+            cases: *cases,
+            seed: *seed,
+            start: *start,
+            generators: generator,
+            naive: !*no_naive,
+            markdown: markdown.as_deref(),
+            quiet: *quiet,
+        }),
         Command::Shapes => {
             shapes();
             Ok(())
