@@ -81,3 +81,122 @@ fn ours_is_valid_on_a_grid_the_naive_build_handles_too() {
     assert_eq!(stress::run_ours(&case, &mut mics), Verdict::Valid);
     assert!(mics.certified > 0);
 }
+
+/// Regressions found by the suite, as literal inputs (independent of the generators).
+mod found {
+    use powerpack::polygon::Domain;
+    use powerpack::predicates::{Point2, WeightedPoint};
+    use powerpack::stress::{self, Case, Verdict};
+
+    fn wp(v: &[(f64, f64)]) -> Vec<WeightedPoint> {
+        v.iter()
+            .map(|&(x, y)| WeightedPoint::new(x, y, 0.0))
+            .collect()
+    }
+
+    fn boxed(lo: (f64, f64), hi: (f64, f64)) -> Domain {
+        Domain::new(
+            vec![
+                Point2::new(lo.0, lo.1),
+                Point2::new(hi.0, lo.1),
+                Point2::new(hi.0, hi.1),
+                Point2::new(lo.0, hi.1),
+            ],
+            vec![],
+        )
+        .unwrap()
+    }
+
+    fn valid(case: &Case) {
+        let mut mics = stress::check::MicTally::default();
+        assert_eq!(stress::run_ours(case, &mut mics), Verdict::Valid);
+    }
+
+    /// A diagonal row with one site one ulp below another: the power centre of the
+    /// sliver triangle was computed from its far vertex and came out one unit off, so
+    /// neighbouring cells disagreed and the areas missed 2.4% of the domain.
+    #[test]
+    fn sites_one_ulp_apart_on_a_row() {
+        let sites = wp(&[
+            (-858.0, -1480.0),
+            (-193.0, -815.0),
+            (-130.0, -752.0),
+            (217.0, -405.0),
+            (413.0, -209.0),
+            (-193.0, -815.0000000000001),
+            (-859.9999999999999, -1482.0),
+            (954.0, 332.0),
+            (-931.0, -1553.0),
+            (-673.0, -1295.0000000000002),
+            (-800.0, -1421.9999999999998),
+            (505.0, -117.0),
+            (817.0, 195.0),
+            (-270.0, 871.0000000000001),
+            (593.0, 871.0),
+            (75.0, 871.0),
+            (31.0, 870.9999999999999),
+            (-652.0, 871.0),
+            (-921.0, 871.0),
+            (339.0, 871.0),
+        ]);
+        valid(&Case {
+            sites,
+            domain: boxed((-931.0, -1553.0), (954.0, 871.0000000000001)),
+        });
+    }
+
+    /// Two sites one ulp apart on a domain edge: the bisector's crossing with the edge
+    /// was computed as a difference of two large powers and landed anywhere on it.
+    #[test]
+    fn sites_one_ulp_apart_on_an_edge() {
+        let g = 29.893133711485078f64;
+        let g1 = f64::from_bits(g.to_bits() + 1);
+        let sites = wp(&[(g, 6.4), (g1, 6.4), (10.0, 30.0), (50.0, 30.0), (40.0, 2.0)]);
+        valid(&Case {
+            sites,
+            domain: boxed((0.0, 6.4), (64.0, 64.0)),
+        });
+    }
+
+    /// Coordinates near 1e150: the power centres overflowed to NaN before they were
+    /// computed on rescaled offsets.
+    #[test]
+    fn a_grid_near_the_upper_limit() {
+        let s = 1e149;
+        let sites: Vec<_> = (0..5)
+            .flat_map(|i| {
+                (0..4).map(move |j| WeightedPoint::new(i as f64 * 3.0 * s, j as f64 * 2.0 * s, 0.0))
+            })
+            .collect();
+        valid(&Case {
+            sites,
+            domain: boxed((0.0, 0.0), (12.0 * s, 6.0 * s)),
+        });
+    }
+
+    /// A sliver a few ulps tall at 1e-149: the MIC's branch and bound asked for ~1e16 initial
+    /// cells (aspect ratio) and ran out of memory.
+    #[test]
+    fn mic_of_a_sliver_box() {
+        let y0: f64 = 1.1999999999999998e-149;
+        let y1 = 1.2000000000000003e-149;
+        let ym = f64::from_bits(y0.to_bits() + 1);
+        // A reflex vertex in the top edge, so the general (branch and bound) path runs.
+        let ring = vec![
+            Point2::new(-1.2e-149, y0),
+            Point2::new(1.2e-149, y0),
+            Point2::new(1.2e-149, y1),
+            Point2::new(0.0, ym),
+            Point2::new(-1.2e-149, y1),
+        ];
+        let c = powerpack::skeleton::polygon_mic(&ring, &[]);
+        if let Ok(c) = c {
+            assert!(powerpack::skeleton::disc_inside_polygon(
+                &ring,
+                &[],
+                &c.center_approx,
+                c.radius
+            ));
+        }
+    }
+}
