@@ -337,6 +337,19 @@ impl Report {
             "\nMICs certified {}, declined with a typed error {}.\n",
             t.mic_certified, t.mic_declined
         ));
+        if !self.naive_examples.is_empty() {
+            s.push_str("\nHow the naive build failed (first of each kind per generator):\n");
+            for (g, v) in &self.naive_examples {
+                let text = match v {
+                    Verdict::Invalid(m) => format!("invalid: {m}"),
+                    Verdict::Panic(m) => format!("panic: {m}"),
+                    Verdict::Loop => "walk hit its step cap".into(),
+                    other => format!("{other:?}"),
+                };
+                let short: String = text.chars().take(140).collect();
+                s.push_str(&format!("  {}: {short}\n", g.name()));
+            }
+        }
         if self.failures.is_empty() {
             s.push_str("No invalid output and no panic in our pipeline.\n");
         } else {
