@@ -13,8 +13,8 @@ use super::cells::power_center_approx;
 use super::triangulation::RegularTriangulation;
 use crate::polygon::Domain;
 use crate::predicates::{
-    orient2d, power_center_in_rings, power_compare, power_compare_at_crossing, power_test, Point2,
-    Sign, WeightedPoint,
+    orient2d, power_center_in_rings, power_compare, power_compare_at_crossing,
+    power_difference_rounded, power_test, Point2, Sign, WeightedPoint,
 };
 
 /// One site's share of the domain.
@@ -112,8 +112,18 @@ impl Clipper<'_> {
                 // edge otherwise).
                 let (dx, dy) = (sj.x - si.x, sj.y - si.y);
                 let f = |q: &Point2| {
-                    2.0 * ((q.x - si.x) * dx + (q.y - si.y) * dy) - (dx * dx + dy * dy)
-                        + (sj.w - si.w)
+                    let (ax, ay) = (q.x - si.x, q.y - si.y);
+                    let v = 2.0 * (ax * dx + ay * dy) - (dx * dx + dy * dy) + (sj.w - si.w);
+                    // Far sites (or q near the bisector) cancel: unless the float value
+                    // is certainly accurate to 1e-9, take the exact value, rounded.
+                    let size = 2.0 * (ax.abs() * dx.abs() + ay.abs() * dy.abs())
+                        + (dx * dx + dy * dy)
+                        + (sj.w - si.w).abs();
+                    if v.abs() > size * (16.0 * f64::EPSILON) * 1e9 {
+                        v
+                    } else {
+                        power_difference_rounded(q, si, sj)
+                    }
                 };
                 let (f0, f1) = (f(&q0), f(&q1));
                 let t = if f0 == f1 {

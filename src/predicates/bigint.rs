@@ -51,6 +51,34 @@ impl BigInt {
         out
     }
 
+    /// The value times `2^-shift`, rounded to a few ulps (for constructions only).
+    pub(crate) fn approx_f64_scaled(&self, shift: i32) -> f64 {
+        if self.len == 0 {
+            return 0.0;
+        }
+        let top = self.len - 1;
+        // The top two limbs carry far more than 53 bits: the rest cannot matter.
+        let (m, e) = if top == 0 {
+            (self.limbs[0] as f64, 0)
+        } else {
+            (
+                self.limbs[top] as f64 * 18_446_744_073_709_551_616.0 + self.limbs[top - 1] as f64,
+                64 * (top as i64 - 1),
+            )
+        };
+        // m < 2^128: bring it near 1, then apply the whole exponent in two halves so
+        // that no intermediate power of two leaves the f64 range.
+        let k = m.log2().floor() as i64;
+        let m = m * 2f64.powi(-k as i32);
+        let t = (e + k - shift as i64).clamp(-1200, 1200) as i32;
+        let v = m * 2f64.powi(t / 2) * 2f64.powi(t - t / 2);
+        if self.neg {
+            -v
+        } else {
+            v
+        }
+    }
+
     pub(crate) fn signum(&self) -> i32 {
         if self.len == 0 {
             0

@@ -258,6 +258,17 @@ fn scaled_sites<const N: usize>(
     (q, p)
 }
 
+/// `pow_a(q) - pow_b(q)`, evaluated exactly and then rounded (a construction).
+#[cold]
+#[inline(never)]
+pub(crate) fn power_difference_rounded(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> f64 {
+    let s = common_shift(&[q.x, q.y, a.x, a.y, b.x, b.y], &[a.w, b.w]);
+    let qi = [int(q.x, s), int(q.y, s)];
+    let site = |p: &WeightedPoint| [int(p.x, s), int(p.y, s), int(p.w, 2 * s)];
+    // Powers scale by 2^(2s).
+    power_difference(&qi, &site(a), &site(b)).approx_f64_scaled(2 * s)
+}
+
 /// Sign of `pow_a(q) - pow_b(q)`.
 #[cold]
 #[inline(never)]
@@ -374,4 +385,42 @@ pub(crate) fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign 
     let dy = int(a.y, s).sub(&int(b.y, s));
     let r = int(ra, s).add(&int(rb, s));
     sign(&dx.mul(&dx).add(&dy.mul(&dy)).sub(&r.mul(&r)))
+}
+
+#[cfg(test)]
+mod rounded_tests {
+    use super::*;
+
+    #[test]
+    fn power_difference_rounded_matches_exact_values() {
+        let q = Point2::new(0.5, -3.0);
+        let (a, b) = (
+            WeightedPoint::new(1.0, 2.0, 0.25),
+            WeightedPoint::new(-4.0, 0.5, 3.0),
+        );
+        // (0.25 + 25 - 0.25) - (20.25 + 12.25 - 3) = 25 - 29.5
+        assert_eq!(power_difference_rounded(&q, &a, &b), -4.5);
+        assert_eq!(power_difference_rounded(&q, &b, &a), 4.5);
+        assert_eq!(power_difference_rounded(&q, &a, &a), 0.0);
+        // Far sites: 2 q.(b - a) + |a|^2 - |b|^2 with |a| = |b| = 3e149, exactly 2 * 1.5 * 6e149.
+        let s = 3e149;
+        let (a, b) = (
+            WeightedPoint::new(-s, 0.0, 0.0),
+            WeightedPoint::new(s, 0.0, 0.0),
+        );
+        let got = power_difference_rounded(&Point2::new(1.5, 7.0), &a, &b);
+        let want = 2.0 * 1.5 * (2.0 * s);
+        assert!(
+            (got - want).abs() <= 4.0 * f64::EPSILON * want,
+            "{got} vs {want}"
+        );
+        // Tiny values: scaled by 2^-500, the difference scales by 2^-1000.
+        let t = 2f64.powi(-500);
+        let q = Point2::new(0.5 * t, -3.0 * t);
+        let (a, b) = (
+            WeightedPoint::new(t, 2.0 * t, 0.25 * t * t),
+            WeightedPoint::new(-4.0 * t, 0.5 * t, 3.0 * t * t),
+        );
+        assert_eq!(power_difference_rounded(&q, &a, &b), -4.5 * t * t);
+    }
 }

@@ -218,6 +218,12 @@ pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
     filter::power_compare(q, a, b).unwrap_or_else(|| exact::power_compare(q, a, b))
 }
 
+/// `pow_a(q) - pow_b(q)` evaluated exactly, then rounded: a construction for when the
+/// float evaluation cancels (sites far from `q`, or `q` near their bisector).
+pub(crate) fn power_difference_rounded(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> f64 {
+    exact::power_difference_rounded(q, a, b)
+}
+
 /// [`power_compare`] of `a` and `c` at the point where the segment `q0 q1` crosses the
 /// power bisector of `a` and `b`, decided on the input values (the crossing point is
 /// never rounded). The segment must cross that bisector: `power_compare` of `a` and `b`
