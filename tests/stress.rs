@@ -174,6 +174,34 @@ mod found {
         });
     }
 
+    /// Found by the `restricted` fuzz target: sites about 6e149 from the origin around
+    /// a unit-sized domain. The topology was exact, but the bisector crossings were
+    /// float constructions whose absolute error scales with the sites' magnitude (the
+    /// bisector's offset is a difference of terms near 1e300): the areas summed to
+    /// 1.625 instead of 1.5. Crossings now take the exact power differences, rounded,
+    /// whenever the float ones are not certainly accurate.
+    #[test]
+    fn far_sites_small_domain() {
+        let s = 6.137607389805266e149;
+        let sites = vec![
+            WeightedPoint::new(s, 0.0, 0.0),
+            WeightedPoint::new(0.0, s, 0.0),
+            WeightedPoint::new(-s, 0.0, 0.0),
+            WeightedPoint::new(-5.114672824837722e149, -8.183476519740355e149, 0.0),
+        ];
+        let domain = Domain::new(
+            vec![
+                Point2::new(0.5, 3.5),
+                Point2::new(-4.0, 0.5),
+                Point2::new(2.0, -2.5),
+                Point2::new(-3.5, 0.5),
+            ],
+            vec![],
+        )
+        .unwrap();
+        valid(&Case { sites, domain });
+    }
+
     /// A sliver a few ulps tall at 1e-149: the MIC's branch and bound asked for ~1e16 initial
     /// cells (aspect ratio) and ran out of memory.
     #[test]

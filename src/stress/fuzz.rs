@@ -168,15 +168,20 @@ fn domain_from(b: &mut Bytes<'_>, scale: f64) -> Option<Domain> {
     Domain::new(outer, holes).ok()
 }
 
+/// The domain and sites [`restricted`] reads from `data` (`None`: not a valid polygon).
+pub fn restricted_input(data: &[u8]) -> Option<(Domain, Vec<WeightedPoint>)> {
+    let mut b = Bytes::new(data);
+    let scale = if b.u8() % 2 == 0 { 1.0 } else { 0.5 };
+    let domain = domain_from(&mut b, scale)?;
+    Some((domain, grid_sites(&data[b.at.min(data.len())..])))
+}
+
 /// Restricted diagram of grid sites in a small polygon: the triangulation validates,
 /// the restricted diagram passes its checks, and the MICs of a few cells are certified.
 pub fn restricted(data: &[u8]) {
-    let mut b = Bytes::new(data);
-    let scale = if b.u8() % 2 == 0 { 1.0 } else { 0.5 };
-    let Some(domain) = domain_from(&mut b, scale) else {
+    let Some((domain, sites)) = restricted_input(data) else {
         return;
     };
-    let sites = grid_sites(&data[b.at.min(data.len())..]);
     let t = RegularTriangulation::new(&sites).expect("grid sites are in the input domain");
     check::check_triangulation(&t, sites.len()).unwrap_or_else(|e| panic!("{e}"));
     let d = t.restricted_to(&domain);
