@@ -118,3 +118,40 @@ fn cli_writes_every_file_or_none() {
     );
     assert!(!bad.exists());
 }
+
+/// The default run on the bunny: the quality the README reports, as a floor.
+#[test]
+fn default_bunny_is_dense_and_faithful() {
+    let domain = Domain::embedded("bunny").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    let r = sample(&domain, &psd, &SampleOptions::default(), |_| {}).unwrap();
+    r.packing.validate(&domain).unwrap();
+    let m = &r.metrics;
+    assert!(m.porosity < 0.15, "porosity {}", m.porosity);
+    assert!(m.rmspe < 0.05, "size RMSPE {}", m.rmspe);
+    assert!(m.bin_rmspe < 0.05, "bin RMSPE {}", m.bin_rmspe);
+}
+
+/// `sample` spreads its attempts over rayon's pool: calling it from inside the pool, on
+/// every pool thread at once, must not deadlock.
+#[test]
+fn sampling_from_inside_the_thread_pool_finishes() {
+    use rayon::prelude::*;
+    let domain = Domain::embedded("dragon").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    // Every thread of the global pool (which `sample` itself uses) runs a sample.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build_global();
+    let threads = rayon::current_num_threads() as u64;
+    let porosities: Vec<f64> = (0..threads)
+        .into_par_iter()
+        .map(|s| {
+            let mut o = quick().with_seed(s);
+            o.attempts = 3;
+            o.swaps = 1;
+            sample(&domain, &psd, &o, |_| {}).unwrap().metrics.porosity
+        })
+        .collect();
+    assert_eq!(porosities.len() as u64, threads);
+}
