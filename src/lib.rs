@@ -10,6 +10,7 @@
 //! - [`optimize`]: particle-size distributions, packings with exact validation, metrics.
 //! - [`baselines`]: the peers we compare with (Poisson disk, SPH, advancing front) and
 //!   the `table` / `pareto` runners.
+//! - [`stress`]: adversarial stress suite, naive-predicate comparison, fuzz bodies.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -31,3 +32,4 @@ pub mod polygon;
 pub mod power;
 pub mod predicates;
 pub mod skeleton;
+pub mod stress;

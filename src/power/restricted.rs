@@ -13,8 +13,8 @@ use super::cells::power_center_approx;
 use super::triangulation::RegularTriangulation;
 use crate::polygon::Domain;
 use crate::predicates::{
-    orient2d, power_center_in_rings, power_compare, power_compare_at_crossing, power_test, Point2,
-    Sign, WeightedPoint,
+    orient2d, power_center_in_rings, power_compare, power_compare_at_crossing,
+    power_difference_rounded, power_test, Point2, Sign, WeightedPoint,
 };
 
 /// One site's share of the domain.
@@ -103,11 +103,30 @@ impl Clipper<'_> {
         match *v {
             Vertex::Domain(q) => q,
             Vertex::Crossing { q0, q1, j } => {
-                let sj = &self.sites[j];
+                // Ordered by index, so that both cells of a bisector build the same point.
+                let (si, sj) = if self.i < j {
+                    (si, &self.sites[j])
+                } else {
+                    (&self.sites[j], si)
+                };
+                // pow_i(q) - pow_j(q), written with d = sj - si as 2 (q - si).d - d.d
+                // + (wj - wi): no cancellation between two large powers when the sites
+                // are close (two sites one ulp apart put their bisector anywhere on the
+                // edge otherwise).
+                let (dx, dy) = (sj.x - si.x, sj.y - si.y);
                 let f = |q: &Point2| {
-                    let pa = (q.x - si.x).powi(2) + (q.y - si.y).powi(2) - si.w;
-                    let pb = (q.x - sj.x).powi(2) + (q.y - sj.y).powi(2) - sj.w;
-                    pa - pb
+                    let (ax, ay) = (q.x - si.x, q.y - si.y);
+                    let v = 2.0 * (ax * dx + ay * dy) - (dx * dx + dy * dy) + (sj.w - si.w);
+                    // Far sites (or q near the bisector) cancel: unless the float value
+                    // is certainly accurate to 1e-9, take the exact value, rounded.
+                    let size = 2.0 * (ax.abs() * dx.abs() + ay.abs() * dy.abs())
+                        + (dx * dx + dy * dy)
+                        + (sj.w - si.w).abs();
+                    if v.abs() > size * (16.0 * f64::EPSILON) * 1e9 {
+                        v
+                    } else {
+                        power_difference_rounded(q, si, sj)
+                    }
                 };
                 let (f0, f1) = (f(&q0), f(&q1));
                 let t = if f0 == f1 {
