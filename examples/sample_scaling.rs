@@ -1,8 +1,9 @@
 //! Run time against the number of particles: the bunny scaled up so that the paper PSD
 //! gives about 300, 3 000 and 30 000 particles. For each size: the time per diagram
 //! iteration (20 iterations, no compression), and a whole default run with one attempt
-//! (diagram stage, compression, gap filling, exact check).
-//! `cargo run --release --example sample_scaling`
+//! (diagram stage, compression, gap filling, exact check), skipped at 30 000 particles
+//! unless `--whole` is given (it takes many minutes).
+//! `cargo run --release --example sample_scaling [-- --whole]`
 
 use powerpack::optimize::psd::Psd;
 use powerpack::optimize::sampler::{sample, SampleOptions};
@@ -13,6 +14,7 @@ use std::time::Instant;
 fn main() {
     let bunny = Domain::embedded("bunny").unwrap();
     let psd = Psd::parse("paper").unwrap();
+    let whole_always = std::env::args().any(|a| a == "--whole");
     println!("| particles | s per diagram iteration | µs per particle | whole run s | µs per particle | porosity |");
     println!("|---:|---:|---:|---:|---:|---:|");
     for target in [300.0f64, 3_000.0, 30_000.0] {
@@ -32,6 +34,13 @@ fn main() {
         let r = sample(&domain, &psd, &diagram_only, |_| {}).unwrap();
         let per = t0.elapsed().as_secs_f64() / r.iterations as f64;
         let n = r.packing.particles.len();
+        if target > 10_000.0 && !whole_always {
+            println!(
+                "| {n} | {per:.4} | {:.1} | — | — | — |",
+                per / n as f64 * 1e6
+            );
+            continue;
+        }
         let mut whole = SampleOptions::default();
         whole.attempts = 1;
         let t1 = Instant::now();
