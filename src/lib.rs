@@ -8,6 +8,7 @@
 //! - [`polygon`]: polygon domains with holes: exact validation, containment, shape formats.
 //! - [`skeleton`]: weighted straight skeletons and maximum inscribed circles of cells.
 //! - [`optimize`]: particle-size distributions, packings with exact validation, metrics.
+//! - [`io`]: file formats, pictures, simulator exports; [`dem`]: a LIGGGHTS stability check.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -21,6 +22,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod dem;
 pub mod hull3d;
 pub mod io;
 pub mod optimize;

@@ -49,6 +49,61 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Also export the packing (liggghts, yade, vtk, csv, json; repeat or
+        /// comma-separate) into OUT/export after the normal outputs.
+        #[arg(long, value_name = "FORMAT")]
+        export: Vec<String>,
+        /// Length scale of the exports (file units times S).
+        #[arg(long, default_value_t = 1.0, value_name = "S")]
+        export_scale: f64,
+    },
+    /// Write a packing for a simulator: liggghts (read_data file and input script),
+    /// yade (`x y z r` text), vtk (`.vtp` PolyData), csv or json.
+    Export {
+        /// A run folder: reads RUN_DIR/particles.csv.
+        run_dir: Option<PathBuf>,
+        /// A particles CSV instead of a run folder.
+        #[arg(long)]
+        particles: Option<PathBuf>,
+        /// liggghts, yade, vtk, csv or json.
+        #[arg(long)]
+        format: String,
+        /// Output folder (default: the input's folder + `/export`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Every length (positions, radii) is multiplied by S; the LIGGGHTS script is in
+        /// SI units, so 0.001 reads the embedded shapes' units as millimetres.
+        #[arg(long, default_value_t = 1.0, value_name = "S")]
+        scale: f64,
+    },
+    /// Settle a packing under gravity in LIGGGHTS (2D, Hertz, density 2500) and judge
+    /// it by its energy balance: STABLE, STORED_ENERGY or EXPLODES. Writes dem.json and
+    /// dem_energy.svg into RUN_DIR.
+    DemCheck {
+        /// A run folder: reads RUN_DIR/particles.csv, writes the results there.
+        run_dir: PathBuf,
+        /// Check this particles CSV instead (results named dem_STEM.json).
+        #[arg(long)]
+        particles: Option<PathBuf>,
+        /// Check RUN_DIR/particles_unfixed.csv (a baseline before its overlap fix).
+        #[arg(long, conflicts_with = "particles")]
+        unfixed: bool,
+        /// Time steps of 5e-5 s.
+        #[arg(long, default_value_t = 20_000)]
+        steps: usize,
+        /// File units times S are metres.
+        #[arg(long, default_value_t = 0.001, value_name = "S")]
+        scale: f64,
+        /// The LIGGGHTS executable.
+        #[arg(long, default_value = "liggghts")]
+        liggghts: String,
+        /// Young's modulus of the discs and walls, Pa.
+        #[arg(long, value_name = "PA")]
+        youngs: Option<f64>,
+        /// Multiply every radius by F first (e.g. 1.15): a deliberately overlapping
+        /// packing, to see what an unstable one looks like (results tagged `_inflated`).
+        #[arg(long, value_name = "F")]
+        inflate: Option<f64>,
     },
     /// Regular triangulation of weighted points (`x y w` per line), written in the
     /// canonical text format (sorted, counterclockwise faces, smallest index first).
@@ -147,6 +202,19 @@ enum CliError {
     Method(String),
     #[error("{0}")]
     Skeleton(#[from] powerpack::skeleton::SkeletonError),
+    #[error("{0}")]
+    Export(#[from] powerpack::io::export::ExportError),
+    #[error("{path}: {source}")]
+    Particles {
+        path: String,
+        source: powerpack::io::particles::ParticlesError,
+    },
+    #[error("give a run folder or --particles FILE (not both)")]
+    ParticlesChoice,
+    #[error("{0}")]
+    Dem(#[from] powerpack::dem::DemError),
+    #[error("--inflate must be a finite number > 0, found {0}")]
+    Inflate(f64),
 }
 
 fn read_input(path: &Path) -> Result<String, CliError> {
@@ -307,6 +375,8 @@ struct SampleArgs<'a> {
     seed: u64,
     out: Option<&'a Path>,
     quiet: bool,
+    export: &'a [String],
+    export_scale: f64,
 }
 
 fn sample(a: &SampleArgs) -> Result<(), CliError> {
@@ -326,6 +396,8 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     } else {
         Psd::parse(a.psd)?
     };
+    // Export formats are checked before the (long) run.
+    let formats = parse_formats(a.export)?;
     let method = match a.method {
         "ours" => Method::Ours,
         "paper" => Method::Paper,
@@ -402,6 +474,9 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     for (file, text) in &files {
         write_output(Some(&dir.join(file)), text)?;
     }
+    for f in formats {
+        export_files(&result.packing, f, a.export_scale, &dir.join("export"))?;
+    }
     let mut lines: Vec<String> = Vec::new();
     lines.push(format!(
         "powerpack sample: {label}, PSD {psd}, method {}",
@@ -425,6 +500,163 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
             break;
         }
     }
+    Ok(())
+}
+
+fn parse_formats(specs: &[String]) -> Result<Vec<powerpack::io::export::Format>, CliError> {
+    let mut formats = Vec::new();
+    for part in specs.iter().flat_map(|s| s.split(',')) {
+        let f = part.parse()?;
+        if !formats.contains(&f) {
+            formats.push(f);
+        }
+    }
+    Ok(formats)
+}
+
+/// Writes one export into `dir`; every file is computed before any is written.
+fn export_files(
+    packing: &powerpack::optimize::Packing,
+    format: powerpack::io::export::Format,
+    scale: f64,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    let files = powerpack::io::export::export(packing, format, scale)?;
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = dir.join(name);
+        write_output(Some(&path), &text)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// The particles file of a command: RUN_DIR/particles.csv or --particles FILE.
+fn particles_path(run_dir: Option<&Path>, particles: Option<&Path>) -> Result<PathBuf, CliError> {
+    match (run_dir, particles) {
+        (Some(d), None) => Ok(d.join("particles.csv")),
+        (None, Some(p)) => Ok(p.to_path_buf()),
+        _ => Err(CliError::ParticlesChoice),
+    }
+}
+
+fn read_particles(path: &Path) -> Result<powerpack::optimize::Packing, CliError> {
+    powerpack::io::particles::parse_csv(&read_input(path)?).map_err(|source| CliError::Particles {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+fn export(
+    run_dir: Option<&Path>,
+    particles: Option<&Path>,
+    format: &str,
+    out: Option<&Path>,
+    scale: f64,
+) -> Result<(), CliError> {
+    let format = format.parse()?;
+    let path = particles_path(run_dir, particles)?;
+    let packing = read_particles(&path)?;
+    let dir = match out {
+        Some(d) => d.to_path_buf(),
+        None => path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .join("export"),
+    };
+    for p in export_files(&packing, format, scale, &dir)? {
+        println!("{}", p.display());
+    }
+    Ok(())
+}
+
+struct DemArgs<'a> {
+    run_dir: &'a Path,
+    particles: Option<&'a Path>,
+    unfixed: bool,
+    steps: usize,
+    scale: f64,
+    liggghts: &'a str,
+    youngs: Option<f64>,
+    inflate: Option<f64>,
+}
+
+fn dem_check(a: &DemArgs) -> Result<(), CliError> {
+    use powerpack::dem;
+    let run_dir = a.run_dir;
+    let path = match (a.particles, a.unfixed) {
+        (Some(p), _) => p.to_path_buf(),
+        (None, true) => run_dir.join("particles_unfixed.csv"),
+        (None, false) => run_dir.join("particles.csv"),
+    };
+    let mut packing = read_particles(&path)?;
+    if let Some(f) = a.inflate {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(CliError::Inflate(f));
+        }
+        for p in &mut packing.particles {
+            p.r *= f;
+        }
+    }
+    let mut options = dem::DemOptions {
+        length_scale: a.scale,
+        executable: a.liggghts.to_string(),
+        ..dem::DemOptions::default()
+    };
+    options.setup.steps = a.steps;
+    if let Some(y) = a.youngs {
+        options.setup.youngs_modulus = y;
+    }
+    let report = dem::run(&packing, &options)?;
+    // particles.csv -> dem.json; particles_unfixed.csv -> dem_unfixed.json; X -> dem_X.
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let mut tag = match stem.strip_prefix("particles") {
+        Some("") => String::new(),
+        Some(rest) => rest.to_string(),
+        None => format!("_{stem}"),
+    };
+    if a.inflate.is_some() {
+        tag.push_str("_inflated");
+    }
+    let label = match a.inflate {
+        Some(f) => format!("{} radii x {f}", path.display()),
+        None => path.display().to_string(),
+    };
+    std::fs::create_dir_all(run_dir).map_err(|source| CliError::Write {
+        path: run_dir.display().to_string(),
+        source,
+    })?;
+    let json = serde_json::json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "particles_file": path.display().to_string(),
+        "inflate": a.inflate,
+        "options": &options,
+        "report": &report,
+    });
+    write_output(
+        Some(&run_dir.join(format!("dem{tag}.json"))),
+        &(serde_json::to_string_pretty(&json).expect("json") + "\n"),
+    )?;
+    write_output(
+        Some(&run_dir.join(format!("dem{tag}_energy.svg"))),
+        &dem::plot::energy_svg(&[(label.as_str(), &report)]),
+    )?;
+    println!("powerpack dem-check: {label}");
+    for l in report.lines() {
+        println!("  {l}");
+    }
+    println!(
+        "  output           {}",
+        run_dir.join(format!("dem{tag}.json")).display()
+    );
     Ok(())
 }
 
@@ -496,6 +728,8 @@ fn main() -> ExitCode {
             seed,
             out,
             quiet,
+            export,
+            export_scale,
         } => sample(&SampleArgs {
             name: name.as_deref(),
             polygon: polygon.as_deref(),
@@ -506,6 +740,40 @@ fn main() -> ExitCode {
             seed: *seed,
             out: out.as_deref(),
             quiet: *quiet,
+            export,
+            export_scale: *export_scale,
+        }),
+        Command::Export {
+            run_dir,
+            particles,
+            format,
+            out,
+            scale,
+        } => export(
+            run_dir.as_deref(),
+            particles.as_deref(),
+            format,
+            out.as_deref(),
+            *scale,
+        ),
+        Command::DemCheck {
+            run_dir,
+            particles,
+            unfixed,
+            steps,
+            scale,
+            liggghts,
+            youngs,
+            inflate,
+        } => dem_check(&DemArgs {
+            run_dir,
+            particles: particles.as_deref(),
+            unfixed: *unfixed,
+            steps: *steps,
+            scale: *scale,
+            liggghts,
+            youngs: *youngs,
+            inflate: *inflate,
         }),
         Command::Triangulate {
             input,

@@ -2,8 +2,10 @@
 //!
 //! - [`points`]: the `x y w` per line format, with errors that name the line;
 //! - [`triangulation_text`]: the canonical text of a triangulation, as CGAL's harness
-//!   writes it.
+//!   writes it;
+//! - [`export`]: LIGGGHTS, Yade, VTK, CSV and JSON exports of a packing.
 
+pub mod export;
 pub mod particles;
 pub mod plots;
 pub mod points;
