@@ -104,6 +104,9 @@ enum Command {
         /// packing, to see what an unstable one looks like (results tagged `_inflated`).
         #[arg(long, value_name = "F")]
         inflate: Option<f64>,
+        /// Also draw these earlier results (dem*.json) in the energy picture.
+        #[arg(long, value_name = "JSON")]
+        compare: Vec<PathBuf>,
     },
     /// Regular triangulation of weighted points (`x y w` per line), written in the
     /// canonical text format (sorted, counterclockwise faces, smallest index first).
@@ -213,6 +216,8 @@ enum CliError {
     ParticlesChoice,
     #[error("{0}")]
     Dem(#[from] powerpack::dem::DemError),
+    #[error("{path}: not a dem-check result: {message}")]
+    DemJson { path: String, message: String },
     #[error("--inflate must be a finite number > 0, found {0}")]
     Inflate(f64),
 }
@@ -503,6 +508,16 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Prints lines to standard output; a closed pipe (e.g. `| head`) is not an error.
+fn print_lines(lines: &[String]) {
+    let mut out = std::io::stdout().lock();
+    for l in lines {
+        if writeln!(out, "{l}").is_err() {
+            break;
+        }
+    }
+}
+
 fn parse_formats(specs: &[String]) -> Result<Vec<powerpack::io::export::Format>, CliError> {
     let mut formats = Vec::new();
     for part in specs.iter().flat_map(|s| s.split(',')) {
@@ -569,9 +584,13 @@ fn export(
             .unwrap_or(Path::new("."))
             .join("export"),
     };
-    for p in export_files(&packing, format, scale, &dir)? {
-        println!("{}", p.display());
-    }
+    let written = export_files(&packing, format, scale, &dir)?;
+    print_lines(
+        &written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>(),
+    );
     Ok(())
 }
 
@@ -584,6 +603,26 @@ struct DemArgs<'a> {
     liggghts: &'a str,
     youngs: Option<f64>,
     inflate: Option<f64>,
+    compare: &'a [PathBuf],
+}
+
+/// An earlier dem-check result: its label and report.
+fn read_dem_json(path: &Path) -> Result<(String, powerpack::dem::DemReport), CliError> {
+    #[derive(serde::Deserialize)]
+    struct Saved {
+        particles_file: String,
+        inflate: Option<f64>,
+        report: powerpack::dem::DemReport,
+    }
+    let saved: Saved = serde_json::from_str(&read_input(path)?).map_err(|e| CliError::DemJson {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let label = match saved.inflate {
+        Some(f) => format!("{} radii x {f}", saved.particles_file),
+        None => saved.particles_file,
+    };
+    Ok((label, saved.report))
 }
 
 fn dem_check(a: &DemArgs) -> Result<(), CliError> {
@@ -595,6 +634,12 @@ fn dem_check(a: &DemArgs) -> Result<(), CliError> {
         (None, false) => run_dir.join("particles.csv"),
     };
     let mut packing = read_particles(&path)?;
+    // Read what is compared with before the (long) run.
+    let earlier = a
+        .compare
+        .iter()
+        .map(|p| read_dem_json(p))
+        .collect::<Result<Vec<_>, _>>()?;
     if let Some(f) = a.inflate {
         if !(f.is_finite() && f > 0.0) {
             return Err(CliError::Inflate(f));
@@ -647,16 +692,19 @@ fn dem_check(a: &DemArgs) -> Result<(), CliError> {
     )?;
     write_output(
         Some(&run_dir.join(format!("dem{tag}_energy.svg"))),
-        &dem::plot::energy_svg(&[(label.as_str(), &report)]),
+        &dem::plot::energy_svg(
+            &std::iter::once((label.as_str(), &report))
+                .chain(earlier.iter().map(|(l, r)| (l.as_str(), r)))
+                .collect::<Vec<_>>(),
+        ),
     )?;
-    println!("powerpack dem-check: {label}");
-    for l in report.lines() {
-        println!("  {l}");
-    }
-    println!(
+    let mut lines = vec![format!("powerpack dem-check: {label}")];
+    lines.extend(report.lines().into_iter().map(|l| format!("  {l}")));
+    lines.push(format!(
         "  output           {}",
         run_dir.join(format!("dem{tag}.json")).display()
-    );
+    ));
+    print_lines(&lines);
     Ok(())
 }
 
@@ -765,6 +813,7 @@ fn main() -> ExitCode {
             liggghts,
             youngs,
             inflate,
+            compare,
         } => dem_check(&DemArgs {
             run_dir,
             particles: particles.as_deref(),
@@ -774,6 +823,7 @@ fn main() -> ExitCode {
             liggghts,
             youngs: *youngs,
             inflate: *inflate,
+            compare,
         }),
         Command::Triangulate {
             input,

@@ -61,7 +61,7 @@ pub enum DemError {
 }
 
 /// The outcome.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 pub enum Verdict {
     Stable,
@@ -104,7 +104,7 @@ impl Default for DemOptions {
 }
 
 /// Energies at one dumped step (J per metre of thickness).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnergyRow {
     pub t: f64,
     pub ke: f64,
@@ -117,7 +117,7 @@ pub struct EnergyRow {
 }
 
 /// The figures and the verdict of one check.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct DemReport {
     pub verdict: Verdict,
     pub particles: usize,
@@ -159,7 +159,7 @@ pub struct DemReport {
 }
 
 /// The verdict's thresholds, recorded with each report.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct Thresholds {
     pub stable_tolerance: f64,
     pub explosion: f64,

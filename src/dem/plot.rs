@@ -172,6 +172,22 @@ pub fn energy_svg(runs: &[(&str, &DemReport)]) -> String {
                 .collect()
         })
         .collect();
+    // Free fall of every disc, M g^2 t^2 / 2, over E_ref = M g r_mean (first run's r_mean).
+    let free_fall: Vec<(f64, f64)> = runs
+        .first()
+        .map(|(_, r)| {
+            let r_mean = r.e_ref / (r.mass * super::G);
+            r.series
+                .iter()
+                .map(|s| {
+                    (
+                        s.t,
+                        (super::G * s.t * s.t / (2.0 * r_mean)).max(floor).log10(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     let khi = kinetic
         .iter()
         .flatten()
@@ -194,6 +210,20 @@ pub fn energy_svg(runs: &[(&str, &DemReport)]) -> String {
         &|v| format!("1e{v}"),
         &kinetic,
         &[],
+    );
+    let sx = |x: f64| left + (x - xs.0) / (xs.1 - xs.0) * w;
+    let sy = |y: f64| btop + h - (y.clamp(ks.0, ks.1) - ks.0) / (ks.1 - ks.0) * h;
+    let mut d = String::new();
+    for (x, y) in &free_fall {
+        let _ = write!(d, "{:.1},{:.1} ", sx(*x), sy(*y));
+    }
+    let _ = writeln!(
+        out,
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"#888\" stroke-width=\"1.2\" stroke-dasharray=\"5 4\"/>\
+         <text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#666\">dashed: free fall of every disc</text>",
+        d.trim_end(),
+        left + w - 8.0,
+        btop + h - 8.0
     );
     let _ = writeln!(
         out,
