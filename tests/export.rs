@@ -238,8 +238,7 @@ fn cli_exports_and_rejects_bad_input_without_writing() {
         vec![
             "--format",
             "yade",
-            "--scale",
-            "-1",
+            "--scale=-1",
             "--particles",
             "particles.csv",
         ],
