@@ -121,7 +121,8 @@ fn escape(s: &str) -> String {
 /// Energy over time of labelled runs, one colour each, verdicts in the legend.
 pub fn energy_svg(runs: &[(&str, &DemReport)]) -> String {
     let (left, w, h, top, gap) = (90.0, 620.0, 220.0, 40.0, 70.0);
-    let width = left + w + 30.0;
+    // Room on the right for long legend lines.
+    let width = left + w + 150.0;
     let legend_h = 18.0 * runs.len() as f64;
     let height = top + 2.0 * h + gap + 50.0 + legend_h;
     let mut out = String::new();
