@@ -11,6 +11,8 @@ shapes=("$@")
 [ ${#shapes[@]} -gt 0 ] || shapes=(bunny cow teapot)
 bin=${POWERPACK:-target/release/powerpack}
 [ -x "$bin" ] || cargo build --release --quiet
+# A binary with `sample --method sph|poisson`, if not this one (before the merge).
+baselines=${BASELINES_BIN:-$bin}
 
 row() { # shape, packing label, dem json, sample seconds
   jq -r --arg s "$1" --arg p "$2" '.report |
@@ -30,7 +32,7 @@ for s in "${shapes[@]}"; do
     row "$s" "ours, radii x $f" "$d/dem_inflated_$f.json"
   done
   for m in sph poisson; do
-    if "$bin" sample "$s" --method "$m" --out "$out/$s-$m" --quiet >/dev/null 2>&1 &&
+    if "$baselines" sample "$s" --method "$m" --out "$out/$s-$m" --quiet >/dev/null 2>&1 &&
       [ -f "$out/$s-$m/particles_unfixed.csv" ]; then
       "$bin" dem-check "$out/$s-$m" --unfixed >/dev/null
       row "$s" "$m, before overlap fix" "$out/$s-$m/dem_unfixed.json"
