@@ -258,3 +258,41 @@ fn cli_exports_and_rejects_bad_input_without_writing() {
         assert!(!bad_out.exists(), "{args:?} wrote output");
     }
 }
+
+#[test]
+fn sample_exports_after_its_normal_outputs() {
+    let bin = env!("CARGO_BIN_EXE_powerpack");
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        Command::new(bin)
+            .args(["sample", "cow", "--iterations", "3", "--quiet", "--out"])
+            .arg(dir.path())
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run(&["--export", "vtk,yade", "--export", "liggghts"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let export = dir.path().join("export");
+    for f in [
+        "particles.vtp",
+        "particles.yade.txt",
+        "particles.data",
+        "in.liggghts",
+    ] {
+        assert!(export.join(f).is_file(), "{f}");
+    }
+    // The export holds the packing of particles.csv.
+    let p = parse_csv(&std::fs::read_to_string(dir.path().join("particles.csv")).unwrap()).unwrap();
+    let vtp = std::fs::read_to_string(export.join("particles.vtp")).unwrap();
+    assert_eq!(data_array(&vtp, "radius"), p.radii());
+    // A bad format fails before the run, writing nothing.
+    let other = tempfile::tempdir().unwrap();
+    let o = Command::new(bin)
+        .args(["sample", "cow", "--quiet", "--export", "stl", "--out"])
+        .arg(other.path().join("run"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!other.path().join("run").exists());
+}
