@@ -107,6 +107,9 @@ enum Command {
         /// Also draw these earlier results (dem*.json) in the energy picture.
         #[arg(long, value_name = "JSON")]
         compare: Vec<PathBuf>,
+        /// Keep LIGGGHTS's files (in.liggghts, particles.data, log, dump) in DIR.
+        #[arg(long, value_name = "DIR")]
+        keep: Option<PathBuf>,
     },
     /// Regular triangulation of weighted points (`x y w` per line), written in the
     /// canonical text format (sorted, counterclockwise faces, smallest index first).
@@ -604,6 +607,7 @@ struct DemArgs<'a> {
     youngs: Option<f64>,
     inflate: Option<f64>,
     compare: &'a [PathBuf],
+    keep: Option<&'a Path>,
 }
 
 /// An earlier dem-check result: its label and report.
@@ -651,6 +655,7 @@ fn dem_check(a: &DemArgs) -> Result<(), CliError> {
     let mut options = dem::DemOptions {
         length_scale: a.scale,
         executable: a.liggghts.to_string(),
+        keep: a.keep.map(Path::to_path_buf),
         ..dem::DemOptions::default()
     };
     options.setup.steps = a.steps;
@@ -814,6 +819,7 @@ fn main() -> ExitCode {
             youngs,
             inflate,
             compare,
+            keep,
         } => dem_check(&DemArgs {
             run_dir,
             particles: particles.as_deref(),
@@ -824,6 +830,7 @@ fn main() -> ExitCode {
             youngs: *youngs,
             inflate: *inflate,
             compare,
+            keep: keep.as_deref(),
         }),
         Command::Triangulate {
             input,

@@ -88,6 +88,8 @@ pub struct DemOptions {
     pub setup: LiggghtsSetup,
     /// The LIGGGHTS executable (a name looked up on PATH, or a path).
     pub executable: String,
+    /// Copy LIGGGHTS's files (script, data, log, dump) here after the run.
+    pub keep: Option<PathBuf>,
 }
 
 impl Default for DemOptions {
@@ -99,6 +101,7 @@ impl Default for DemOptions {
                 ..LiggghtsSetup::default()
             },
             executable: "liggghts".to_string(),
+            keep: None,
         }
     }
 }
@@ -228,6 +231,20 @@ pub fn run(packing: &Packing, options: &DemOptions) -> Result<DemReport, DemErro
             _ => DemError::Io(e),
         })?;
     let seconds = t0.elapsed().as_secs_f64();
+    if let Some(keep) = &options.keep {
+        std::fs::create_dir_all(keep)?;
+        for f in [
+            "in.liggghts",
+            setup.data_file.as_str(),
+            "log.liggghts",
+            setup.dump_file.as_str(),
+        ] {
+            let from = dir.path().join(f);
+            if from.is_file() {
+                std::fs::copy(&from, keep.join(f))?;
+            }
+        }
+    }
     let log = std::fs::read_to_string(dir.path().join("log.liggghts")).unwrap_or_default();
     // LIGGGHTS may exit 0 after an `ERROR:` line; either is a failure.
     let error_line = log
