@@ -386,7 +386,9 @@ pub fn vtp(particles: &[Particle], header: &str) -> String {
         s.push_str("</DataArray>\n");
     }
     s.push_str("</PointData>\n<Points>\n");
-    s.push_str("<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+    s.push_str(
+        "<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+    );
     for p in particles {
         let _ = writeln!(s, "{:?} {:?} 0.0", p.x, p.y);
     }
