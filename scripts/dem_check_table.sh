@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Measures the DEM table of docs/dem.md: for each shape, our packing, the same packing
 # with radii inflated by 2% and 15%, and (when the baselines exist) the SPH and Poisson
-# packings before their overlap fix. Prints a Markdown table; needs liggghts and jq.
+# packings before their overlap fix. Prints a Markdown table and writes
+# OUT_DIR/dem_energy.svg (docs/dem_energy.svg); needs liggghts and jq.
 # Usage: scripts/dem_check_table.sh [OUT_DIR] [SHAPE...]   (default: bunny cow teapot)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,3 +42,17 @@ for s in "${shapes[@]}"; do
     fi
   done
 done
+
+# The energy picture of docs/dem_energy.svg (like the paper's Fig. 10): the first shape,
+# ours against the SPH baseline before and after its fix (when present) and ours x 1.02.
+s=${shapes[0]}
+d="$out/$s"
+cmp=()
+[ -f "$out/$s-sph/dem_unfixed.json" ] && cmp+=(--compare "$out/$s-sph/dem_unfixed.json" --compare "$out/$s-sph/dem.json")
+cmp+=(--compare "$d/dem_inflated_1.02.json")
+"$bin" dem-check "$d" "${cmp[@]}" >/dev/null
+sed -e "s|$out/$s-sph/particles_unfixed.csv|$s, SPH baseline before its overlap fix|g" \
+  -e "s|$out/$s-sph/particles.csv|$s, SPH baseline after its overlap fix|g" \
+  -e "s|$d/particles.csv radii x \([0-9.]*\)|$s, ours with radii x \1 (overlapping)|g" \
+  -e "s|$d/particles.csv|$s, ours|g" "$d/dem_energy.svg" >"$out/dem_energy.svg"
+echo >&2 "energy picture: $out/dem_energy.svg"
