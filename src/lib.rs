@@ -11,6 +11,7 @@
 //! - [`baselines`]: the peers we compare with (Poisson disk, SPH, advancing front) and
 //!   the `table` / `pareto` runners.
 //! - [`stress`]: adversarial stress suite, naive-predicate comparison, fuzz bodies.
+//! - [`io`]: file formats, pictures, simulator exports; [`dem`]: a LIGGGHTS stability check.
 //!
 //! ```
 //! use powerpack::predicates::{power_test, Sign, WeightedPoint};
@@ -25,6 +26,7 @@
 #![forbid(unsafe_code)]
 
 pub mod baselines;
+pub mod dem;
 pub mod hull3d;
 pub mod io;
 pub mod optimize;
