@@ -570,9 +570,7 @@ fn attempt(
             fill_gaps(&mut particles, domain, psd, &mut rng);
         }
     }
-    let before = particles.len();
-    particles.retain(|p| p.r > 0.0);
-    dropped += before - particles.len();
+    dropped += lift_or_drop_undersized(&mut particles, domain, psd);
     repair_bins(&mut particles, domain, psd);
     if options.reassign_every > 0 {
         reassign_by_rank(&mut particles);
@@ -636,6 +634,28 @@ fn stratified_targets(psd: &Psd, n: usize, rng: &mut impl Rng) -> Vec<f64> {
         .collect();
     rand::seq::SliceRandom::shuffle(t.as_mut_slice(), rng);
     t
+}
+
+/// Discs that ended below the distribution's smallest radius belong to no bin: each grows
+/// to that radius when its room allows, and is dropped otherwise (empty ones too).
+/// Returns how many were dropped.
+fn lift_or_drop_undersized(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd) -> usize {
+    let least = psd.min_radius();
+    let margin = settle_margin(domain);
+    let reach = 2.0
+        * particles
+            .iter()
+            .map(|p| p.r)
+            .fold(psd.max_radius(), f64::max);
+    let grid = DiscGrid::new(domain, reach, particles);
+    for i in 0..particles.len() {
+        if particles[i].r < least && grid.room_except(particles, domain, i, margin) >= least {
+            particles[i].r = least;
+        }
+    }
+    let before = particles.len();
+    particles.retain(|p| p.r >= least && p.r > 0.0);
+    before - particles.len()
 }
 
 /// Moves discs between neighbouring bins when one holds fewer radii than its share and
@@ -1097,6 +1117,35 @@ mod tests {
         assert!(ps.iter().all(|p| p.r == 30.0 || p.r == 29.0 || p.r == 29.5));
         // The touching pair has no room to grow.
         assert_eq!((ps[10].r, ps[11].r), (29.5, 29.5));
+        Packing::new(ps).validate(&domain).unwrap();
+    }
+
+    #[test]
+    fn undersized_discs_grow_to_the_smallest_radius_or_go() {
+        let psd = Psd::parse("paper").unwrap();
+        let domain = Domain::new(
+            vec![
+                Point2::new(0.0, 0.0),
+                Point2::new(1000.0, 0.0),
+                Point2::new(1000.0, 1000.0),
+                Point2::new(0.0, 1000.0),
+            ],
+            vec![],
+        )
+        .unwrap();
+        let mut ps = vec![
+            // Room to grow to 20.
+            Particle::new(100.0, 100.0, 19.0, 21.0),
+            // Squeezed between two discs 60 apart: no room for 20.
+            Particle::new(500.0, 500.0, 19.0, 21.0),
+            Particle::new(470.0, 500.0, 10.9, 21.0),
+            Particle::new(530.0, 500.0, 10.9, 21.0),
+            Particle::new(800.0, 800.0, 25.0, 25.0),
+        ];
+        let dropped = lift_or_drop_undersized(&mut ps, &domain, &psd);
+        assert_eq!(ps[0].r, 20.0);
+        assert_eq!(dropped, 3, "{ps:?}");
+        assert!(ps.iter().all(|p| psd.bin_index(p.r).is_some()));
         Packing::new(ps).validate(&domain).unwrap();
     }
 
