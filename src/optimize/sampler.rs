@@ -642,12 +642,7 @@ fn stratified_targets(psd: &Psd, n: usize, rng: &mut impl Rng) -> Vec<f64> {
 fn lift_or_drop_undersized(particles: &mut Vec<Particle>, domain: &Domain, psd: &Psd) -> usize {
     let least = psd.min_radius();
     let margin = settle_margin(domain);
-    let reach = 2.0
-        * particles
-            .iter()
-            .map(|p| p.r)
-            .fold(psd.max_radius(), f64::max);
-    let grid = DiscGrid::new(domain, reach, particles);
+    let grid = DiscGrid::new(domain, gap_reach(particles, psd), particles);
     for i in 0..particles.len() {
         if particles[i].r < least && grid.room_except(particles, domain, i, margin) >= least {
             particles[i].r = least;
@@ -673,12 +668,7 @@ fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
         }
     }
     let margin = settle_margin(domain);
-    let reach = 2.0
-        * particles
-            .iter()
-            .map(|p| p.r)
-            .fold(psd.max_radius(), f64::max);
-    let grid = DiscGrid::new(domain, reach, particles);
+    let grid = DiscGrid::new(domain, gap_reach(particles, psd), particles);
     for b in 1..bins.len() {
         let edge = bins[b].0;
         let mut below: Vec<usize> = (0..particles.len())
@@ -787,7 +777,8 @@ fn largest_gaps(particles: &[Particle], domain: &Domain, min_room: f64) -> Vec<(
     gaps
 }
 
-/// Cell size of a [`DiscGrid`] for placing discs up to the distribution's largest.
+/// Cell size of a [`DiscGrid`] for discs up to the distribution's largest (or the largest
+/// disc present, if that is larger).
 fn gap_reach(particles: &[Particle], psd: &Psd) -> f64 {
     2.0 * psd
         .max_radius()
