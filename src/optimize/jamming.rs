@@ -223,12 +223,15 @@ impl CellList {
 }
 
 /// Verlet lists: the disc pairs and disc-edge pairs closer than the contact distance plus
-/// a skin, rebuilt once some disc has moved half the skin since the last build.
+/// a skin. They stay valid across levels while every disc's move plus its radius growth
+/// since the build stays under half the skin, so two discs cannot close the skin between
+/// them.
 struct Neighbours {
     pairs: Vec<(u32, u32)>,
     /// `(disc, edge)` for edges within reach of the disc.
     edges: Vec<(u32, u32)>,
     anchor: Vec<Point2>,
+    anchor_r: Vec<f64>,
     skin: f64,
 }
 
@@ -312,30 +315,42 @@ impl Neighbours {
             pairs,
             edges,
             anchor: pos.to_vec(),
+            anchor_r: r.to_vec(),
             skin,
         }
     }
 
-    fn stale(&self, pos: &[Point2]) -> bool {
-        let limit = (0.5 * self.skin).powi(2);
-        pos.iter()
-            .zip(&self.anchor)
-            .any(|(p, a)| (p.x - a.x).powi(2) + (p.y - a.y).powi(2) > limit)
+    /// Each disc's squared allowance of movement at radii `r` before the lists go stale
+    /// (negative once its growth alone has used up half the skin).
+    fn allowances(&self, r: &[f64], out: &mut [f64]) {
+        let half = 0.5 * self.skin;
+        for ((o, &ri), &r0) in out.iter_mut().zip(r).zip(&self.anchor_r) {
+            let room = half - (ri - r0).max(0.0);
+            *o = if room < 0.0 { -1.0 } else { room * room };
+        }
+    }
+
+    fn moved(&self, i: usize, p: Point2) -> f64 {
+        let a = self.anchor[i];
+        (p.x - a.x).powi(2) + (p.y - a.y).powi(2)
     }
 }
 
-/// Forces of the energy `sum overlap^2` (pairs and boundary) at radii `r`, and each
-/// disc's largest overlap relative to the smaller radius; returns the largest of all.
+/// Forces of the energy `sum overlap^2` (pairs and boundary) at radii `r`, and, when
+/// `excess` is given, each disc's largest overlap relative to the smaller radius; returns
+/// the largest of all.
 fn forces(
     pos: &[Point2],
     r: &[f64],
     boundary: &Boundary,
     lists: &Neighbours,
     f: &mut [Point2],
-    excess: &mut [f64],
+    mut excess: Option<&mut [f64]>,
 ) -> f64 {
     f.iter_mut().for_each(|v| *v = Point2::new(0.0, 0.0));
-    excess.iter_mut().for_each(|e| *e = 0.0);
+    if let Some(e) = excess.as_deref_mut() {
+        e.iter_mut().for_each(|e| *e = 0.0);
+    }
     let mut worst: f64 = 0.0;
     for &(i, j) in &lists.pairs {
         let (i, j) = (i as usize, j as usize);
@@ -349,9 +364,13 @@ fn forces(
         let d = d2.sqrt();
         let overlap = sum - d;
         let rel = overlap / r[i].min(r[j]);
-        worst = worst.max(rel);
-        excess[i] = excess[i].max(rel);
-        excess[j] = excess[j].max(rel);
+        if rel > worst {
+            worst = rel;
+        }
+        if let Some(e) = excess.as_deref_mut() {
+            e[i] = e[i].max(rel);
+            e[j] = e[j].max(rel);
+        }
         // Coincident centres: any direction separates them.
         let (ux, uy) = if d > 0.0 {
             (dx / d, dy / d)
@@ -391,8 +410,12 @@ fn forces(
                 n
             };
             let rel = overlap / r[i];
-            worst = worst.max(rel);
-            excess[i] = excess[i].max(rel);
+            if rel > worst {
+                worst = rel;
+            }
+            if let Some(e) = excess.as_deref_mut() {
+                e[i] = e[i].max(rel);
+            }
             f[i].x += 2.0 * overlap * grad.x;
             f[i].y += 2.0 * overlap * grad.y;
         }
@@ -401,12 +424,15 @@ fn forces(
 }
 
 /// FIRE minimization of the overlap energy at radii `r`. Returns whether every overlap
-/// fell below `tolerance` and the steps taken; `excess` holds each disc's overlaps.
+/// fell below `tolerance` and the steps taken; when it did not, `excess` holds each
+/// disc's overlaps. `lists` carries the Verlet lists from one call to the next.
+#[allow(clippy::too_many_arguments)]
 fn relax(
     pos: &mut [Point2],
     r: &[f64],
     boundary: &Boundary,
     cells: &mut CellList,
+    lists: &mut Option<Neighbours>,
     tolerance: f64,
     max_steps: usize,
     excess: &mut [f64],
@@ -420,20 +446,35 @@ fn relax(
     let (mut dt, mut alpha, mut since_reset) = (DT_START, ALPHA_START, 0usize);
     let scale = r.iter().sum::<f64>() / n as f64;
     let skin = 0.3 * scale;
-    let mut lists = Neighbours::build(pos, r, boundary, cells, skin);
     let mut last_worst = f64::MAX;
-    for step in 0..max_steps {
-        if lists.stale(pos) {
-            lists = Neighbours::build(pos, r, boundary, cells, skin);
+    let jammed = |pos: &[Point2], lists: &Neighbours, f: &mut [Point2], excess: &mut [f64]| {
+        forces(pos, r, boundary, lists, f, Some(excess));
+        mark_pressing(pos, r, lists, tolerance, excess);
+    };
+    // Squared moves each disc may make before the lists must be rebuilt.
+    let mut allowance = vec![0.0; n];
+    let mut stale = match lists {
+        Some(l) => {
+            l.allowances(r, &mut allowance);
+            (0..n).any(|i| l.moved(i, pos[i]) > allowance[i])
         }
-        let worst = forces(pos, r, boundary, &lists, &mut f, excess);
+        None => true,
+    };
+    for step in 0..max_steps {
+        if stale {
+            let l = lists.insert(Neighbours::build(pos, r, boundary, cells, skin));
+            l.allowances(r, &mut allowance);
+            stale = false;
+        }
+        let lists = lists.as_ref().expect("built above");
+        let worst = forces(pos, r, boundary, lists, &mut f, None);
         if worst < tolerance {
             return (true, step);
         }
         // No progress for a while: jammed at these radii.
         if step % STALL_WINDOW == 0 {
             if worst > 0.99 * last_worst {
-                mark_pressing(pos, r, &lists, tolerance, excess);
+                jammed(pos, lists, &mut f, excess);
                 return (false, step);
             }
             last_worst = worst;
@@ -446,7 +487,7 @@ fn relax(
         }
         // At a local minimum with overlaps left the discs are jammed at these radii.
         if ff.sqrt() < 1e-9 * scale * (n as f64).sqrt() {
-            mark_pressing(pos, r, &lists, tolerance, excess);
+            jammed(pos, lists, &mut f, excess);
             return (false, step);
         }
         if power > 0.0 {
@@ -471,16 +512,18 @@ fn relax(
             v[i].y += dt * f[i].y;
             pos[i].x += dt * v[i].x;
             pos[i].y += dt * v[i].y;
+            stale |= lists.moved(i, pos[i]) > allowance[i];
         }
     }
-    let mut f = vec![Point2::new(0.0, 0.0); n];
-    forces(pos, r, boundary, &lists, &mut f, excess);
-    mark_pressing(pos, r, &lists, tolerance, excess);
+    if stale {
+        *lists = Some(Neighbours::build(pos, r, boundary, cells, skin));
+    }
+    jammed(pos, lists.as_ref().expect("built above"), &mut f, excess);
     (false, max_steps)
 }
 
 /// Steps between progress checks of a relaxation.
-const STALL_WINDOW: usize = 200;
+const STALL_WINDOW: usize = 100;
 
 /// Marks (with `excess = tolerance`) the discs touching a disc whose overlap is above the
 /// tolerance: a disc squeezed against the boundary by its neighbours can be the only one
@@ -528,10 +571,13 @@ pub fn compress_common(
     let reach = 2.0 * options.max_scale.max(1.0) * t_max;
     let boundary = Boundary::new(domain, reach);
     let (lo, hi) = domain.bbox();
-    let mut cells = CellList::new(Grid::new(lo, hi, reach), n);
+    // Cells wider than any contact distance plus the skin (at most 0.3 of the largest
+    // radius), so the pairs of a list are in neighbouring cells.
+    let mut cells = CellList::new(Grid::new(lo, hi, 1.2 * reach), n);
     let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let mut best = pos.clone();
     let mut excess = vec![0.0; n];
+    let mut lists = None;
     let mut scale = start.clamp(0.1, options.max_scale);
     let mut growth = options.growth;
     let mut r = vec![0.0; n];
@@ -546,6 +592,7 @@ pub fn compress_common(
             &r,
             &boundary,
             &mut cells,
+            &mut lists,
             options.tolerance,
             budget,
             &mut excess,
@@ -613,13 +660,16 @@ pub fn compress(
     let reach = 2.0 * t_max;
     let boundary = Boundary::new(domain, reach);
     let (lo, hi) = domain.bbox();
-    let mut cells = CellList::new(Grid::new(lo, hi, reach), n);
+    // Cells wider than any contact distance plus the skin (at most 0.3 of the largest
+    // radius), so the pairs of a list are in neighbouring cells.
+    let mut cells = CellList::new(Grid::new(lo, hi, 1.2 * reach), n);
     let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let mut best = pos.clone();
     let mut scale: Vec<f64> = particles.iter().map(|p| p.r / p.target_r).collect();
     let mut trial = scale.clone();
     let mut blocked = vec![false; n];
     let mut excess = vec![0.0; n];
+    let mut lists = None;
     let mut r = vec![0.0; n];
     let mut growth = options.growth;
     while report.steps < options.total_steps {
@@ -650,6 +700,7 @@ pub fn compress(
             &r,
             &boundary,
             &mut cells,
+            &mut lists,
             options.tolerance,
             budget,
             &mut excess,
