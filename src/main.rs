@@ -36,8 +36,14 @@ enum Command {
         /// the overlap fix).
         #[arg(long, default_value = "ours")]
         method: String,
-        /// Maximum iterations (default: the sampler's own for ours, the paper's 3000 for
-        /// paper; the baselines have their own stopping rules and ignore it).
+        /// What ours starts its jamming stage from: front (an advancing-front packing,
+        /// the default and the densest) or diagram (the capacity-constrained power
+        /// diagram, --iterations of it).
+        #[arg(long, default_value = "front")]
+        start: String,
+        /// Maximum iterations of the power-diagram stage (default: 60 for ours with
+        /// --start diagram, the paper's 3000 for paper; ignored by --start front and by
+        /// the baselines, which have their own stopping rules).
         #[arg(long)]
         iterations: Option<usize>,
         /// Number of sites (default: sized from the distribution for ours, 100 for paper).
@@ -157,8 +163,9 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Run time against error: ours and paper at several iteration budgets on every
-    /// shape; writes pareto.md, pareto.csv and pareto.svg into the output folder.
+    /// Run time against error: ours (with its power-diagram start) and paper at several
+    /// iteration budgets on every shape; writes pareto.md, pareto.csv and pareto.svg into
+    /// the output folder.
     Pareto {
         /// Shapes, comma-separated: embedded names or polygon files (default: all
         /// embedded shapes).
@@ -283,6 +290,8 @@ enum CliError {
     Sample(#[from] powerpack::optimize::sampler::SampleError),
     #[error("unknown method `{0}`: use ours, paper, poisson, sph or front")]
     Method(String),
+    #[error("unknown start `{0}`: use front or diagram")]
+    Start(String),
     #[error("{0}")]
     Baseline(#[from] powerpack::baselines::BaselineError),
     #[error("{0}")]
@@ -467,6 +476,7 @@ struct SampleArgs<'a> {
     polygon: Option<&'a Path>,
     psd: &'a str,
     method: &'a str,
+    start: &'a str,
     iterations: Option<usize>,
     initial: Option<usize>,
     seed: u64,
@@ -480,7 +490,7 @@ struct SampleArgs<'a> {
 fn sample(a: &SampleArgs) -> Result<(), CliError> {
     use powerpack::io::{particles, plots};
     use powerpack::optimize::psd::Psd;
-    use powerpack::optimize::sampler::{self, Method, SampleOptions};
+    use powerpack::optimize::sampler::{self, Method, SampleOptions, Start};
     use std::io::IsTerminal;
 
     let name = if a.polygon.is_none() {
@@ -504,8 +514,14 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
             None => return Err(CliError::Method(other.to_string())),
         },
     };
+    let start = match a.start {
+        "front" => Start::Front,
+        "diagram" => Start::Diagram,
+        other => return Err(CliError::Start(other.to_string())),
+    };
     let mut options = SampleOptions::default()
         .with_method(method)
+        .with_start(start)
         .with_initial(a.initial)
         .with_seed(a.seed);
     if let Some(k) = a.attempts {
@@ -599,10 +615,16 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     lines.push(format!("  bin RMSPE        {:.4}", m.bin_rmspe));
     lines.push(format!("  KS distance      {:.4}", m.ks));
     lines.push(format!("  overlaps         {} (exact check)", m.overlaps));
-    lines.push(format!(
-        "  iterations       {} in {seconds:.2} s",
-        result.iterations
-    ));
+    if method == Method::Ours && start == Start::Front {
+        lines.push(format!(
+            "  start            advancing front, then jamming; {seconds:.2} s"
+        ));
+    } else {
+        lines.push(format!(
+            "  iterations       {} in {seconds:.2} s",
+            result.iterations
+        ));
+    }
     lines.push(format!("  output           {}", dir.display()));
     // A closed standard output (e.g. piped into `head`) is not an error of the run.
     let mut out = std::io::stdout().lock();
@@ -1041,6 +1063,7 @@ fn table(
                 "max_relative_overlap_before_fix": r.max_relative_overlap_before_fix,
                 "iterations": r.iterations,
                 "seconds": r.seconds,
+                "depth_porosity": r.depth,
             })
         })
         .collect();
@@ -1234,6 +1257,7 @@ fn main() -> ExitCode {
             polygon,
             psd,
             method,
+            start,
             iterations,
             initial,
             seed,
@@ -1247,6 +1271,7 @@ fn main() -> ExitCode {
             polygon: polygon.as_deref(),
             psd,
             method,
+            start,
             iterations: *iterations,
             initial: *initial,
             seed: *seed,

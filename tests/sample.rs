@@ -1,18 +1,23 @@
 //! The sampler end to end: valid packings by the exact check, determinism, typed errors,
 //! and the CLI's files.
 
+use powerpack::baselines::{self, Baseline, BaselineOptions};
 use powerpack::optimize::psd::Psd;
-use powerpack::optimize::sampler::{sample, Method, SampleError, SampleOptions};
+use powerpack::optimize::sampler::{sample, Method, SampleError, SampleOptions, Start};
 use powerpack::polygon::Domain;
 use std::process::Command;
 
 fn quick() -> SampleOptions {
-    SampleOptions::default().with_iterations(15)
+    SampleOptions::default()
+        .with_start(Start::Diagram)
+        .with_iterations(15)
 }
 
 #[test]
 fn packings_are_valid_and_deterministic() {
-    for shape in ["bunny", "teapot"] {
+    let starts = [quick(), SampleOptions::default()];
+    for (shape, quick) in ["bunny", "teapot"].into_iter().zip(starts) {
+        let quick = || quick.clone();
         let domain = Domain::embedded(shape).unwrap();
         let psd = Psd::parse("paper").unwrap();
         let a = sample(&domain, &psd, &quick(), |_| {}).unwrap();
@@ -127,9 +132,44 @@ fn default_bunny_is_dense_and_faithful() {
     let r = sample(&domain, &psd, &SampleOptions::default(), |_| {}).unwrap();
     r.packing.validate(&domain).unwrap();
     let m = &r.metrics;
+    assert!(m.porosity < 0.14, "porosity {}", m.porosity);
+    assert!(m.rmspe < 0.05, "size RMSPE {}", m.rmspe);
+    assert!(m.bin_rmspe < 0.05, "bin RMSPE {}", m.bin_rmspe);
+}
+
+/// The power-diagram start, with its default iterations, as a floor too.
+#[test]
+fn diagram_start_bunny_is_dense_and_faithful() {
+    let domain = Domain::embedded("bunny").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    let o = SampleOptions::default().with_start(Start::Diagram);
+    let r = sample(&domain, &psd, &o, |_| {}).unwrap();
+    r.packing.validate(&domain).unwrap();
+    let m = &r.metrics;
     assert!(m.porosity < 0.15, "porosity {}", m.porosity);
     assert!(m.rmspe < 0.05, "size RMSPE {}", m.rmspe);
     assert!(m.bin_rmspe < 0.05, "bin RMSPE {}", m.bin_rmspe);
+}
+
+/// The front start refines the advancing-front baseline: denser, and on the bins.
+#[test]
+fn front_start_beats_the_front_it_starts_from() {
+    let domain = Domain::embedded("teapot").unwrap();
+    let psd = Psd::parse("paper").unwrap();
+    // One attempt with seed 1 starts from exactly the front that seed 1 gives.
+    let mut o = SampleOptions::default().with_seed(1);
+    o.attempts = 1;
+    let ours = sample(&domain, &psd, &o, |_| {}).unwrap();
+    let b = BaselineOptions::default().with_seed(1);
+    let front = baselines::run(Baseline::Front, &domain, &psd, &b).unwrap();
+    let (o, f) = (&ours.metrics, &front.metrics);
+    assert!(
+        o.porosity < f.porosity - 0.03,
+        "ours {} front {}",
+        o.porosity,
+        f.porosity
+    );
+    assert!(o.bin_rmspe < 0.05, "bin RMSPE {}", o.bin_rmspe);
 }
 
 /// `sample` spreads its attempts over rayon's pool: calling it from inside the pool, on

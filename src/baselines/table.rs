@@ -4,8 +4,8 @@
 
 use super::{Baseline, BaselineError, BaselineOptions};
 use crate::io::plots;
-use crate::optimize::sampler::{self, Method, SampleError, SampleOptions};
-use crate::optimize::{Metrics, Packing, Psd};
+use crate::optimize::sampler::{self, Method, SampleError, SampleOptions, Start};
+use crate::optimize::{porosity_by_depth_estimate, DepthPorosity, Metrics, Packing, Psd};
 use crate::polygon::Domain;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -86,7 +86,17 @@ pub struct RunRecord {
     pub overlaps_before_fix: usize,
     pub max_relative_overlap_before_fix: f64,
     pub seconds: f64,
+    /// Porosity of the band within one smallest diameter of the boundary and of the bulk
+    /// beyond it (not part of `seconds`).
+    pub depth: DepthPorosity,
     pub packing: Packing,
+}
+
+/// Grid points behind each [`RunRecord::depth`] estimate.
+const DEPTH_SAMPLES: usize = 200_000;
+
+fn depth_of(packing: &Packing, domain: &Domain, psd: &Psd) -> DepthPorosity {
+    porosity_by_depth_estimate(packing, domain, 2.0 * psd.min_radius(), DEPTH_SAMPLES)
 }
 
 /// A failed job, with where it happened.
@@ -124,7 +134,9 @@ pub fn run_one(
         TableMethod::Sampler(m) => {
             let mut o = SampleOptions::default().with_method(m).with_seed(seed);
             if let Some(n) = iterations {
-                o = o.with_iterations(n);
+                // A budget counts power-diagram iterations, which only the diagram start
+                // of `ours` has.
+                o = o.with_iterations(n).with_start(Start::Diagram);
             } else if m == Method::Paper {
                 o = o.with_iterations(3000);
             }
@@ -143,6 +155,7 @@ pub fn run_one(
                 overlaps_before_fix: 0,
                 max_relative_overlap_before_fix: 0.0,
                 seconds: t0.elapsed().as_secs_f64(),
+                depth: depth_of(&r.packing, domain, psd),
                 packing: r.packing,
             })
         }
@@ -162,6 +175,7 @@ pub fn run_one(
                 overlaps_before_fix: r.overlaps_before_fix,
                 max_relative_overlap_before_fix: r.max_relative_overlap_before_fix,
                 seconds: t0.elapsed().as_secs_f64(),
+                depth: depth_of(&r.packing, domain, psd),
                 packing: r.packing,
             })
         }
@@ -273,23 +287,28 @@ pub fn table_markdown(
          \"paper T1\" is the porosity the paper's Table 1 publishes for that method \
          (Poisson, SPH, and its own method beside `paper`). Overlaps are counted \
          before the fix (SPH only overlaps); every packing below passed the exact \
-         check with 0 overlaps. {context}\n",
-        worker_count()
+         check with 0 overlaps. \"band / bulk porosity\" splits the porosity at one \
+         smallest diameter ({depth}) from the boundary, estimated on {DEPTH_SAMPLES} grid \
+         points. {context}\n",
+        worker_count(),
+        depth = 2.0 * psd.min_radius(),
     );
     let _ = writeln!(
         s,
-        "| shape | method | porosity | paper T1 | RMSPE | bin RMSPE | particles | \
-         overlaps before fix | max rel. overlap | time (s) |"
+        "| shape | method | porosity | band / bulk porosity | paper T1 | RMSPE | bin RMSPE | \
+         particles | overlaps before fix | max rel. overlap | time (s) |"
     );
-    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in records {
         let m = &r.metrics;
         let _ = writeln!(
             s,
-            "| {} | {} | {:.3} | {} | {:.3} | {:.3} | {} | {} | {:.3} | {:.2} |",
+            "| {} | {} | {:.3} | {:.3} / {:.3} | {} | {:.3} | {:.3} | {} | {} | {:.3} | {:.2} |",
             r.shape,
             r.method.name(),
             m.porosity,
+            r.depth.band,
+            r.depth.bulk,
             fmt_opt(published(r.method, &r.shape)),
             m.rmspe,
             m.bin_rmspe,
@@ -302,10 +321,11 @@ pub fn table_markdown(
     let _ = writeln!(s, "\n## Means over the shapes\n");
     let _ = writeln!(
         s,
-        "| method | porosity | paper T1 (these shapes) | paper T1 (its 11 shapes) | RMSPE | \
-         bin RMSPE | particles | overlaps before fix | time (s) |"
+        "| method | porosity | band / bulk porosity | paper T1 (these shapes) | \
+         paper T1 (its 11 shapes) | RMSPE | bin RMSPE | particles | overlaps before fix | \
+         time (s) |"
     );
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for method in TableMethod::ALL {
         let rs: Vec<&RunRecord> = records.iter().filter(|r| r.method == method).collect();
         if rs.is_empty() {
@@ -327,9 +347,11 @@ pub fn table_markdown(
         };
         let _ = writeln!(
             s,
-            "| {} | {:.3} | {} | {} | {:.3} | {:.3} | {:.0} | {:.1} | {:.2} |",
+            "| {} | {:.3} | {:.3} / {:.3} | {} | {} | {:.3} | {:.3} | {:.0} | {:.1} | {:.2} |",
             method.name(),
             mean(&|r| r.metrics.porosity),
+            mean(&|r| r.depth.band),
+            mean(&|r| r.depth.bulk),
             fmt_opt(pub_mean),
             fmt_opt(pub_all),
             mean(&|r| r.metrics.rmspe),
@@ -468,7 +490,10 @@ pub fn pareto_markdown(
     let _ = writeln!(
         s,
         "PSD `{psd}`; seed 1; means over {} shapes ({}); wall time {wall_seconds:.1} s on \
-         {} threads (jobs run in parallel, so times are per job, not per batch). {context}\n",
+         {} threads (jobs run in parallel, so times are per job, not per batch). A budget \
+         counts power-diagram iterations, so `ours` runs here with its diagram start \
+         (`sample --start diagram`); its default front start has no iterations and is a \
+         row of `powerpack table`. {context}\n",
         shapes.len(),
         shapes.into_iter().collect::<Vec<_>>().join(", "),
         worker_count()

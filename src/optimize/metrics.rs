@@ -146,6 +146,95 @@ pub fn ks_distance(radii: &[f64], psd: &Psd) -> f64 {
     d
 }
 
+/// Porosity split by depth below the domain boundary: the band of points closer than
+/// `depth` to the boundary (where discs meet the wall and cannot tile) and the bulk
+/// beyond it. An estimate from a regular grid of sample points.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct DepthPorosity {
+    pub depth: f64,
+    /// Fraction of the domain's area in the band.
+    pub band_fraction: f64,
+    /// Porosity of the band.
+    pub band: f64,
+    /// Porosity of the bulk (NaN when no sample lies that deep).
+    pub bulk: f64,
+}
+
+/// Estimates [`DepthPorosity`] from about `samples` grid points over the domain's
+/// bounding box: each point inside the domain counts as covered when it lies in some
+/// disc. Float constructions throughout; linear in the domain's edges per point.
+pub fn porosity_by_depth_estimate(
+    packing: &Packing,
+    domain: &Domain,
+    depth: f64,
+    samples: usize,
+) -> DepthPorosity {
+    let ps = &packing.particles;
+    let (lo, hi) = domain.bbox();
+    let (w, h) = (hi.x - lo.x, hi.y - lo.y);
+    let step = (w * h / samples.max(1) as f64).sqrt();
+    let r_max = ps.iter().map(|p| p.r).fold(0.0, f64::max);
+    // Discs hashed by cell; a cell is at least the largest diameter wide, so a point's
+    // covering disc has its centre in the point's cell or a neighbouring one.
+    let cell = (2.0 * r_max).max(step);
+    let (cols, rows) = (
+        (w / cell).ceil().max(1.0) as usize,
+        (h / cell).ceil().max(1.0) as usize,
+    );
+    let cell_of = |x: f64, y: f64| {
+        let cx = (((x - lo.x) / cell) as usize).min(cols - 1);
+        let cy = (((y - lo.y) / cell) as usize).min(rows - 1);
+        (cx, cy)
+    };
+    let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); cols * rows];
+    for (i, p) in ps.iter().enumerate() {
+        let (cx, cy) = cell_of(p.x, p.y);
+        buckets[cy * cols + cx].push(i);
+    }
+    let covered = |x: f64, y: f64| {
+        let (cx, cy) = cell_of(x, y);
+        (cy.saturating_sub(1)..=(cy + 1).min(rows - 1)).any(|gy| {
+            (cx.saturating_sub(1)..=(cx + 1).min(cols - 1)).any(|gx| {
+                buckets[gy * cols + gx].iter().any(|&i| {
+                    let p = &ps[i];
+                    (x - p.x).powi(2) + (y - p.y).powi(2) < p.r * p.r
+                })
+            })
+        })
+    };
+    // [points, covered] in the band and in the bulk.
+    let mut count = [[0usize; 2]; 2];
+    let (nx, ny) = ((w / step).ceil() as usize, (h / step).ceil() as usize);
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let q = crate::predicates::Point2::new(
+                lo.x + (ix as f64 + 0.5) * step,
+                lo.y + (iy as f64 + 0.5) * step,
+            );
+            if domain.contains(&q) != crate::polygon::Containment::Inside {
+                continue;
+            }
+            let k = usize::from(domain.distance_to_boundary_approx(&q) >= depth);
+            count[k][0] += 1;
+            count[k][1] += usize::from(covered(q.x, q.y));
+        }
+    }
+    let porosity = |[n, c]: [usize; 2]| {
+        if n == 0 {
+            f64::NAN
+        } else {
+            1.0 - c as f64 / n as f64
+        }
+    };
+    let total = (count[0][0] + count[1][0]).max(1) as f64;
+    DepthPorosity {
+        depth,
+        band_fraction: count[0][0] as f64 / total,
+        band: porosity(count[0]),
+        bulk: porosity(count[1]),
+    }
+}
+
 /// One row of an optimizer's history (for `history_csv` / `history_svg` in
 /// `crate::io::plots`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -17,7 +17,9 @@ mod paper;
 pub mod psd;
 pub mod sampler;
 
-pub use metrics::{ks_distance, measure, HistoryRow, Metrics};
+pub use metrics::{
+    ks_distance, measure, porosity_by_depth_estimate, DepthPorosity, HistoryRow, Metrics,
+};
 pub use packing::{
     BoundaryIndex, DiscViolation, Packing, PackingError, Particle, ShrinkReport, MAX_SHRINK_ULPS,
 };

@@ -1,40 +1,46 @@
-//! The sampler: a power diagram of weighted sites, optimized so that the inscribed circles
-//! of the cells — the particles — are as large as their target radii and fill the domain.
+//! The sampler. Method `ours` (the default) builds a valid start, jams it, and finishes
+//! it; method `paper` is the paper's power-diagram optimization (`paper.rs`, with its
+//! reading of the paper's ambiguities).
 //!
-//! Method `ours` (the default), per iteration:
-//! 1. the regular triangulation of the sites and its power cells restricted to the domain;
-//! 2. each cell's certified maximum inscribed circle (MIC);
-//! 3. a capacity step on the weights: cell `i` should cover `c t_i^2` of the area, with
-//!    `c = area / sum t^2`; the weight moves by the area deficit over the derivative of
-//!    the cell area in its weight, `sum_j l_ij / (2 d_ij)` (a diagonal Newton step on the
-//!    concave dual of the capacity-constrained power diagram);
-//! 4. each site moves towards its cell's MIC centre (rounder cells, larger discs);
-//! 5. the common part of `w - t^2` is removed (power diagrams ignore it, and letting it
-//!    drift is what stalls the paper's appending step);
-//! 6. a site whose cell is empty is moved to a random point of the domain;
-//! 7. every few iterations the target radii are handed out again by rank of the room
-//!    each cell offers (the same multiset of radii).
+//! The start of `ours` ([`Start`]):
+//! - `front` (the default): an advancing-front packing (`baselines::front`), whose discs
+//!   get stratified targets by rank of their radii. Its bulk is the densest start we have
+//!   (`powerpack table` splits porosity into a boundary band and the bulk);
+//! - `diagram`: a power diagram of weighted sites, optimized so that the inscribed
+//!   circles of the cells are as large as their targets. Per iteration:
+//!   1. the regular triangulation of the sites and its power cells restricted to the
+//!      domain;
+//!   2. each cell's certified maximum inscribed circle (MIC);
+//!   3. a capacity step on the weights: cell `i` should cover `c t_i^2` of the area, with
+//!      `c = area / sum t^2`; the weight moves by the area deficit over the derivative of
+//!      the cell area in its weight, `sum_j l_ij / (2 d_ij)` (a diagonal Newton step on
+//!      the concave dual of the capacity-constrained power diagram);
+//!   4. each site moves towards its cell's MIC centre (rounder cells, larger discs);
+//!   5. the common part of `w - t^2` is removed (power diagrams ignore it, and letting it
+//!      drift is what stalls the paper's appending step);
+//!   6. a site whose cell is empty is moved to a random point of the domain;
+//!   7. every few iterations the target radii are handed out again by rank of the room
+//!      each cell offers (the same multiset of radii).
+//!
+//!   Its discs are the MICs, with radius `min(MIC radius, target)`: inside their cells,
+//!   hence inside the domain and apart.
 //!
 //! Then a compression (`jamming.rs`) inflates the discs towards their targets while a
 //! FIRE relaxation removes the overlaps between discs and with the boundary: first with
 //! one common scale, then each disc at its own pace, so one crowded spot does not hold
 //! the others back. The targets are handed out again by the room each disc has and the
 //! compression repeats (`swaps`). A settle pass gives each disc exactly the room it has,
-//! gaps get extra discs drawn from the distribution, and the targets are matched to the
-//! radii by rank. Several attempts with different seeds and site counts run in parallel
-//! and the best is kept.
+//! gaps (power centres of the discs' own power diagram) get extra discs drawn from the
+//! distribution, and the targets are matched to the radii by rank. Several attempts with
+//! different seeds (and, for the diagram start, site counts) run in parallel and the best
+//! is kept.
 //!
 //! Target radii are stratified inverse-transform draws, so the bin fractions of the
 //! targets follow the distribution to within one particle.
 //!
-//! The diagram stage's discs are the MICs, with radius `min(MIC radius, target)`: inside
-//! their cells, hence inside the domain and apart, which is the valid start the
-//! compression needs. Later positions and radii are float constructions; the settle pass
-//! keeps a margin and the final packing is checked with exact arithmetic before it is
-//! returned.
-//!
-//! The paper's method (`--method paper`) lives in `paper.rs`, with its reading of the
-//! paper's ambiguities.
+//! Both starts are valid packings, the compression's precondition. Later positions and
+//! radii are float constructions; the settle pass keeps a margin and the final packing
+//! is checked with exact arithmetic before it is returned.
 
 use super::metrics::{measure, HistoryRow, Metrics};
 use super::packing::{Packing, Particle};
@@ -49,10 +55,22 @@ use rand::{Rng, SeedableRng};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// Capacity-constrained power diagram with MIC centring (this crate's method).
+    /// This crate's method: a start ([`Start`]), then compression to jamming.
     Ours,
     /// Wang, Fujisawa and Mikawa's porosity optimization (Algorithm 1), see `paper.rs`.
     Paper,
+}
+
+/// Where method `ours` gets the packing its jamming stage starts from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Start {
+    /// An advancing-front packing (`baselines::front`, the same construction as
+    /// `--method front`), its radii matched by rank to stratified targets. Its bulk is
+    /// denser than the diagram's (see `powerpack table`'s band/bulk column).
+    Front,
+    /// The capacity-constrained power diagram with MIC centring (`iterations` of it).
+    Diagram,
 }
 
 /// Every knob of the sampler.
@@ -61,7 +79,10 @@ pub enum Method {
 pub struct SampleOptions {
     /// The optimizer. Default: [`Method::Ours`].
     pub method: Method,
-    /// Maximum number of iterations. Default: 300.
+    /// What `ours` starts its jamming stage from. Default: [`Start::Front`].
+    pub start: Start,
+    /// Maximum number of iterations of the diagram stage (`ours` with [`Start::Diagram`],
+    /// or `paper`). Default: 60.
     pub iterations: usize,
     /// Number of sites; default: enough targets for their discs to cover `fill` of the area.
     pub initial: Option<usize>,
@@ -93,15 +114,15 @@ pub struct SampleOptions {
     /// the rounds stop after two without a gain in disc area. Default: 20.
     pub swaps: usize,
     /// How far above its target a disc may grow where it has room, as a fraction of the
-    /// target, never past the top of the target's bin. Default: 0.05.
+    /// target, never past the top of the target's bin. Default: 0.10.
     pub oversize: f64,
     /// Rounds of putting new discs into the largest gaps after the compression, each with
     /// a target from the bin furthest below its share of the count, followed by another
     /// compression; newcomers that do not reach 90 % of their target are taken out again.
     /// Default: 2.
     pub insert_rounds: usize,
-    /// Independent attempts (seeds derived from `seed`, site counts spread from `fill` to
-    /// `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
+    /// Independent attempts (seeds derived from `seed`; for the diagram start, site counts
+    /// spread from `fill` to `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
     /// penalty for size errors beyond 8 % per particle or 4 % per bin. 0 (the default)
     /// picks the count from the problem size: about 1 200 sites over all attempts, at
     /// most 8, since small problems vary more from seed to seed and cost little, and a
@@ -126,6 +147,7 @@ impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             method: Method::Ours,
+            start: Start::Front,
             iterations: 60,
             initial: None,
             seed: 1,
@@ -151,6 +173,10 @@ impl Default for SampleOptions {
 impl SampleOptions {
     pub fn with_method(mut self, m: Method) -> Self {
         self.method = m;
+        self
+    }
+    pub fn with_start(mut self, s: Start) -> Self {
+        self.start = s;
         self
     }
     pub fn with_iterations(mut self, n: usize) -> Self {
@@ -399,10 +425,85 @@ fn attempt(
     seed: u64,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<SampleResult, SampleError> {
-    let area = domain.area();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let mut targets = stratified_targets(psd, n, &mut rng);
-    let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, &mut rng)).collect();
+    let Stage {
+        mut particles,
+        history,
+        iterations,
+        relocated,
+        mut dropped,
+    } = match options.start {
+        Start::Diagram => diagram_stage(domain, psd, options, n, &mut rng, progress)?,
+        Start::Front => front_stage(domain, psd, seed, &mut rng, progress)?,
+    };
+    jamming_stage(domain, psd, options, &mut particles, &mut rng, progress);
+    dropped += lift_or_drop_undersized(&mut particles, domain, psd);
+    repair_bins(&mut particles, domain, psd);
+    if options.reassign_every > 0 {
+        reassign_by_rank(&mut particles);
+    }
+    finish(
+        particles, domain, psd, history, iterations, relocated, dropped,
+    )
+}
+
+/// The start of the jamming stage: discs apart and inside the domain, with targets.
+struct Stage {
+    particles: Vec<Particle>,
+    history: Vec<HistoryRow>,
+    iterations: usize,
+    relocated: usize,
+    dropped: usize,
+}
+
+/// [`Start::Front`]: the advancing front's discs, with stratified targets handed out by
+/// rank of their radii and each radius cut to its target.
+fn front_stage(
+    domain: &Domain,
+    psd: &Psd,
+    seed: u64,
+    rng: &mut impl Rng,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Stage, SampleError> {
+    use crate::baselines::BaselineError;
+    progress(Progress::Stage("advancing front"));
+    let raw = crate::baselines::front::run(domain, psd, &Default::default(), seed).map_err(
+        |e| match e {
+            BaselineError::NothingFits => SampleError::NothingFits,
+            e => SampleError::Option(e.to_string()),
+        },
+    )?;
+    let mut particles = raw.fixed;
+    let mut order: Vec<usize> = (0..particles.len()).collect();
+    order.sort_by(|&a, &b| particles[a].r.total_cmp(&particles[b].r).then(a.cmp(&b)));
+    let mut targets = stratified_targets(psd, particles.len(), rng);
+    targets.sort_by(f64::total_cmp);
+    for (&i, &t) in order.iter().zip(&targets) {
+        particles[i].target_r = t;
+        particles[i].r = particles[i].r.min(t);
+    }
+    Ok(Stage {
+        particles,
+        history: raw.history,
+        iterations: 0,
+        relocated: 0,
+        dropped: 0,
+    })
+}
+
+/// [`Start::Diagram`]: `iterations` of the capacity-constrained power diagram; its discs
+/// are the cells' MICs, cut to their targets.
+fn diagram_stage(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    n: usize,
+    rng: &mut impl Rng,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Stage, SampleError> {
+    let area = domain.area();
+    let mut targets = stratified_targets(psd, n, rng);
+    let mut pos: Vec<Point2> = (0..n).map(|_| interior_point(domain, rng)).collect();
     let mut w: Vec<f64> = targets.iter().map(|t| t * t).collect();
     let share = area / targets.iter().map(|t| t * t).sum::<f64>();
     let mut history = Vec::new();
@@ -430,7 +531,7 @@ fn attempt(
         for i in 0..n {
             let Some(cell) = &diagram.cells[i] else {
                 discs[i] = None;
-                pos[i] = interior_point(domain, &mut rng);
+                pos[i] = interior_point(domain, rng);
                 w[i] = targets[i] * targets[i];
                 relocated += 1;
                 continue;
@@ -510,6 +611,24 @@ fn attempt(
             _ => dropped += 1,
         }
     }
+    Ok(Stage {
+        particles,
+        history,
+        iterations,
+        relocated,
+        dropped,
+    })
+}
+
+/// Compression, hand-out rounds, gap insertion, settle and gap filling (module docs).
+fn jamming_stage(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    particles: &mut Vec<Particle>,
+    rng: &mut impl Rng,
+    progress: &mut dyn FnMut(Progress),
+) {
     if options.jam_steps > 0 {
         let jam = super::jamming::JamOptions {
             total_steps: options.jam_steps,
@@ -518,19 +637,19 @@ fn attempt(
         let start =
             particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
         progress(Progress::Stage("compressing"));
-        super::jamming::compress_common(&mut particles, domain, start, &jam);
-        let c = caps(&particles, psd, options.oversize);
-        super::jamming::compress(&mut particles, domain, &c, &jam);
+        super::jamming::compress_common(particles, domain, start, &jam);
+        let c = caps(particles, psd, options.oversize);
+        super::jamming::compress(particles, domain, &c, &jam);
         progress(Progress::Stage("handing out targets by room"));
         // Each round can undo some of the last one's gains: keep the best state, and stop
         // after two rounds without a gain.
         let covered = |ps: &[Particle]| ps.iter().map(|p| p.r * p.r).sum::<f64>();
-        let (mut best, mut best_covered, mut idle) = (particles.clone(), covered(&particles), 0);
+        let (mut best, mut best_covered, mut idle) = (particles.clone(), covered(particles), 0);
         for _ in 0..options.swaps {
-            swap_targets_by_room(&mut particles, domain);
-            let c = caps(&particles, psd, options.oversize);
-            super::jamming::compress(&mut particles, domain, &c, &jam);
-            let now = covered(&particles);
+            swap_targets_by_room(particles, domain);
+            let c = caps(particles, psd, options.oversize);
+            super::jamming::compress(particles, domain, &c, &jam);
+            let now = covered(particles);
             if now > best_covered {
                 (best, best_covered, idle) = (particles.clone(), now, 0);
             } else {
@@ -540,16 +659,16 @@ fn attempt(
                 }
             }
         }
-        particles = best;
+        *particles = best;
         progress(Progress::Stage("inserting discs into gaps"));
         for _ in 0..options.insert_rounds {
             let before = particles.len();
-            let added = insert_in_gaps(&mut particles, domain, psd, &mut rng);
+            let added = insert_in_gaps(particles, domain, psd, rng);
             if added == 0 {
                 break;
             }
-            let c = caps(&particles, psd, options.oversize);
-            super::jamming::compress(&mut particles, domain, &c, &jam);
+            let c = caps(particles, psd, options.oversize);
+            super::jamming::compress(particles, domain, &c, &jam);
             // Keep the newcomers that grew close to their targets; the others would
             // only carry size error.
             let mut k = 0;
@@ -562,22 +681,14 @@ fn attempt(
             }
         }
     }
-    settle(&mut particles, domain, options.grow);
+    settle(particles, domain, options.grow);
     progress(Progress::Stage("filling gaps, exact check"));
     if options.fill_gaps {
         // New discs open new gaps next to them: a second round finds those.
         for _ in 0..2 {
-            fill_gaps(&mut particles, domain, psd, &mut rng);
+            fill_gaps(particles, domain, psd, rng);
         }
     }
-    dropped += lift_or_drop_undersized(&mut particles, domain, psd);
-    repair_bins(&mut particles, domain, psd);
-    if options.reassign_every > 0 {
-        reassign_by_rank(&mut particles);
-    }
-    finish(
-        particles, domain, psd, history, iterations, relocated, dropped,
-    )
 }
 
 /// The exact check and the metrics of a finished run.
