@@ -81,6 +81,11 @@ pub struct SampleOptions {
     pub method: Method,
     /// What `ours` starts its jamming stage from. Default: [`Start::Front`].
     pub start: Start,
+    /// For [`Start::Front`]: the radii the front draws ahead and tries largest first
+    /// (`FrontOptions::pool`). Default: 48 (mean porosity over the table's shapes and
+    /// seeds 1-3: 0.145 at 16, 0.142 at 32, 0.141 at 48, 0.140 at 64 with larger size
+    /// errors, 0.165 at 128).
+    pub front_pool: usize,
     /// Maximum number of iterations of the diagram stage (`ours` with [`Start::Diagram`],
     /// or `paper`). Default: 60.
     pub iterations: usize,
@@ -148,6 +153,7 @@ impl Default for SampleOptions {
         SampleOptions {
             method: Method::Ours,
             start: Start::Front,
+            front_pool: 48,
             iterations: 60,
             initial: None,
             seed: 1,
@@ -434,7 +440,7 @@ fn attempt(
         mut dropped,
     } = match options.start {
         Start::Diagram => diagram_stage(domain, psd, options, n, &mut rng, progress)?,
-        Start::Front => front_stage(domain, psd, seed, &mut rng, progress)?,
+        Start::Front => front_stage(domain, psd, options, seed, &mut rng, progress)?,
     };
     jamming_stage(domain, psd, options, &mut particles, &mut rng, progress);
     dropped += lift_or_drop_undersized(&mut particles, domain, psd);
@@ -461,18 +467,23 @@ struct Stage {
 fn front_stage(
     domain: &Domain,
     psd: &Psd,
+    options: &SampleOptions,
     seed: u64,
     rng: &mut impl Rng,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Stage, SampleError> {
     use crate::baselines::BaselineError;
     progress(Progress::Stage("advancing front"));
-    let raw = crate::baselines::front::run(domain, psd, &Default::default(), seed).map_err(
-        |e| match e {
-            BaselineError::NothingFits => SampleError::NothingFits,
-            e => SampleError::Option(e.to_string()),
-        },
-    )?;
+    // A larger pool than the baseline's: a denser front, whose size error the targets
+    // and the compression then take out.
+    let fo = crate::baselines::front::FrontOptions {
+        pool: options.front_pool,
+        ..Default::default()
+    };
+    let raw = crate::baselines::front::run(domain, psd, &fo, seed).map_err(|e| match e {
+        BaselineError::NothingFits => SampleError::NothingFits,
+        e => SampleError::Option(e.to_string()),
+    })?;
     let mut particles = raw.fixed;
     let mut order: Vec<usize> = (0..particles.len()).collect();
     order.sort_by(|&a, &b| particles[a].r.total_cmp(&particles[b].r).then(a.cmp(&b)));
