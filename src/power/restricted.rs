@@ -11,11 +11,11 @@
 
 use super::cells::power_center_approx;
 use super::triangulation::RegularTriangulation;
+use crate::hull3d::naive_lifted::NAIVE_WALK_CAP_MESSAGE;
 use crate::polygon::Domain;
-use crate::predicates::{
-    orient2d, power_center_in_rings, power_compare, power_compare_at_crossing,
-    power_difference_rounded, power_test, Point2, Sign, WeightedPoint,
-};
+use crate::predicates::kernel::{Exact, Kernel, Naive};
+use crate::predicates::{power_difference_rounded, Point2, Sign, WeightedPoint};
+use std::marker::PhantomData;
 
 /// One site's share of the domain.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,23 +66,32 @@ enum Support {
     Bisector(usize),
 }
 
-struct Clipper<'a> {
+struct Clipper<'a, K> {
     sites: &'a [WeightedPoint],
     i: usize,
+    kernel: PhantomData<K>,
 }
 
-impl Clipper<'_> {
+impl<'a, K: Kernel> Clipper<'a, K> {
+    fn new(sites: &'a [WeightedPoint], i: usize) -> Self {
+        Clipper {
+            sites,
+            i,
+            kernel: PhantomData,
+        }
+    }
+
     /// Side of `v` with respect to the bisector of `i` and `k`: `Negative` inside (nearer
     /// to `i`), `Zero` on it, `Positive` outside.
     fn side(&self, v: &Vertex, k: usize) -> Sign {
         let (si, sk) = (&self.sites[self.i], &self.sites[k]);
         match *v {
-            Vertex::Domain(q) => power_compare(&q, si, sk),
+            Vertex::Domain(q) => K::power_compare(&q, si, sk),
             Vertex::Crossing { q0, q1, j } => {
                 if j == k {
                     Sign::Zero
                 } else {
-                    power_compare_at_crossing(&q0, &q1, si, &self.sites[j], sk)
+                    K::power_compare_at_crossing(&q0, &q1, si, &self.sites[j], sk)
                 }
             }
             Vertex::Center { j, k: l } => {
@@ -92,8 +101,8 @@ impl Clipper<'_> {
                 // At the power centre c of i, j, l: pow_i(c) - pow_k(c) > 0 exactly when k
                 // conflicts with the triangle, i.e. power_test > 0 for counterclockwise i j l.
                 let (sj, sl) = (&self.sites[j], &self.sites[l]);
-                let o = orient2d(&si.position(), &sj.position(), &sl.position());
-                power_test(si, sj, sl, sk).times(o)
+                let o = K::orient2d(&si.position(), &sj.position(), &sl.position());
+                K::power_test(si, sj, sl, sk).times(o)
             }
         }
     }
@@ -122,7 +131,8 @@ impl Clipper<'_> {
                     let size = 2.0 * (ax.abs() * dx.abs() + ay.abs() * dy.abs())
                         + (dx * dx + dy * dy)
                         + (sj.w - si.w).abs();
-                    if v.abs() > size * (16.0 * f64::EPSILON) * 1e9 {
+                    // (The naive variant keeps the float value: no exact fallback.)
+                    if !K::EXACT || v.abs() > size * (16.0 * f64::EPSILON) * 1e9 {
                         v
                     } else {
                         power_difference_rounded(q, si, sj)
@@ -176,6 +186,19 @@ impl Clipper<'_> {
 impl RegularTriangulation {
     /// Every site's power cell intersected with `domain`.
     pub fn restricted_to(&self, domain: &Domain) -> RestrictedDiagram {
+        self.restricted_with::<Exact>(domain)
+    }
+
+    /// The same clipping with every sign decision in plain floats
+    /// ([`crate::predicates::naive`]) and no exact fallback in constructions. For the
+    /// stress suite's stability comparison only: the result may be wrong, and a descent
+    /// that cycles panics with [`NAIVE_WALK_CAP_MESSAGE`].
+    #[doc(hidden)]
+    pub fn restricted_to_naive(&self, domain: &Domain) -> RestrictedDiagram {
+        self.restricted_with::<Naive>(domain)
+    }
+
+    fn restricted_with<K: Kernel>(&self, domain: &Domain) -> RestrictedDiagram {
         let sites = self.sites();
         let n = sites.len();
         // Neighbours counterclockwise, and whether the cell is bounded (not a hull vertex).
@@ -195,7 +218,7 @@ impl RegularTriangulation {
             })
             .collect();
         let clip_ring = |i: usize, ring: &[(Vertex, Support)]| {
-            let clipper = Clipper { sites: &sites, i };
+            let clipper = Clipper::<K>::new(&sites, i);
             let mut cur = ring.to_vec();
             for &k in &neighbours[i] {
                 cur = clipper.clip(&cur, k);
@@ -212,7 +235,7 @@ impl RegularTriangulation {
         let mut start = self.vertices().first().copied();
         for (_, _, q0, q1) in domain.edges() {
             let Some(s0) = start else { break };
-            let c = self.nearest_site(&q0, s0);
+            let c = self.nearest_site::<K>(&q0, s0);
             start = Some(c);
             let edge = [
                 (Vertex::Domain(q0), Support::DomainEdge(q0, q1)),
@@ -242,7 +265,7 @@ impl RegularTriangulation {
                 .map(|r| clip_ring(i, r))
                 .filter(|p| !p.is_empty())
                 .collect();
-            cells[i] = summarize(&Clipper { sites: &sites, i }, i, &pieces);
+            cells[i] = summarize(&Clipper::<K>::new(&sites, i), i, &pieces);
         }
         let clipped_cells = cells.iter().flatten().count();
         let ring_refs: Vec<&[Point2]> = domain.rings().collect();
@@ -254,13 +277,13 @@ impl RegularTriangulation {
             // An unbounded cell cannot lie inside a bounded domain.
             let nb = &neighbours[i];
             let inside = bounded[i]
-                && power_center_in_rings(&ring_refs, &sites[i], &sites[nb[0]], &sites[nb[1]]);
+                && K::power_center_in_rings(&ring_refs, &sites[i], &sites[nb[0]], &sites[nb[1]]);
             decided[i] = true;
             stack.clear();
             stack.push(i);
             while let Some(g) = stack.pop() {
                 if inside {
-                    cells[g] = unclipped_cell(g, &neighbours[g], &sites);
+                    cells[g] = unclipped_cell::<K>(g, &neighbours[g], &sites);
                 }
                 for &h in &neighbours[g] {
                     if !decided[h] {
@@ -279,12 +302,18 @@ impl RegularTriangulation {
     /// The site whose power cell holds `q`: a descent over the triangulation from
     /// `start`, moving to any neighbour nearer in power distance. A linear function
     /// over the lifted lower hull has no other local minimum, so this finds it.
-    fn nearest_site(&self, q: &Point2, start: usize) -> usize {
+    /// Float signs can make the descent cycle: the naive variant caps it.
+    fn nearest_site<K: Kernel>(&self, q: &Point2, start: usize) -> usize {
         let mut cur = start;
+        let mut steps = 0u64;
         'descent: loop {
+            steps += 1;
+            if !K::EXACT && steps > 1 << 20 {
+                panic!("{NAIVE_WALK_CAP_MESSAGE}");
+            }
             let me = self.site_point(cur);
             for j in self.vertex_neighbours(cur) {
-                if power_compare(q, &self.site_point(j), &me) == Sign::Negative {
+                if K::power_compare(q, &self.site_point(j), &me) == Sign::Negative {
                     cur = j;
                     continue 'descent;
                 }
@@ -297,7 +326,11 @@ impl RegularTriangulation {
 /// A bounded cell wholly inside the domain: its power cell, unclipped. `nb` lists the
 /// neighbours counterclockwise; vertex `m` is the power centre of `i, nb[m], nb[m+1]`
 /// and the edge leaving it borders `nb[m+1]`.
-fn unclipped_cell(i: usize, nb: &[usize], sites: &[WeightedPoint]) -> Option<RestrictedCell> {
+fn unclipped_cell<K: Kernel>(
+    i: usize,
+    nb: &[usize],
+    sites: &[WeightedPoint],
+) -> Option<RestrictedCell> {
     let k = nb.len();
     let ring: Vec<(Vertex, Support)> = (0..k)
         .map(|m| {
@@ -305,11 +338,11 @@ fn unclipped_cell(i: usize, nb: &[usize], sites: &[WeightedPoint]) -> Option<Res
             (Vertex::Center { j, k: l }, Support::Bisector(l))
         })
         .collect();
-    summarize(&Clipper { sites, i }, i, &[ring])
+    summarize(&Clipper::<K>::new(sites, i), i, &[ring])
 }
 
-fn summarize(
-    clipper: &Clipper<'_>,
+fn summarize<K: Kernel>(
+    clipper: &Clipper<'_, K>,
     site: usize,
     pieces: &[Vec<(Vertex, Support)>],
 ) -> Option<RestrictedCell> {

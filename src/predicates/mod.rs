@@ -28,6 +28,7 @@ mod bigint;
 pub mod domain;
 mod exact;
 pub mod filter;
+pub(crate) mod kernel;
 pub mod naive;
 #[cfg(feature = "gmp")]
 pub mod oracle;
