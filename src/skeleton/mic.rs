@@ -19,6 +19,7 @@ use super::exact::{
 };
 use super::lp::{self, Bounds, Line};
 use crate::predicates::domain::validate_point2;
+use crate::predicates::kernel::{Exact, Kernel, Naive};
 use crate::predicates::{orient2d, InputError, Point2, Sign};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -125,13 +126,13 @@ fn upper_half(a: &Point2, b: &Point2) -> bool {
 
 /// `Ok` when the ring (distinct consecutive vertices) is convex and counterclockwise,
 /// collinear vertices allowed; every decision is an exact sign.
-fn check_convex(ring: &[Point2]) -> Result<(), MicError> {
+fn check_convex<K: Kernel>(ring: &[Point2]) -> Result<(), MicError> {
     let n = ring.len();
     let mut wraps = 0;
     let mut any_turn = false;
     for i in 0..n {
         let (a, b, c) = (&ring[(i + n - 1) % n], &ring[i], &ring[(i + 1) % n]);
-        match orient2d(a, b, c) {
+        match K::orient2d(a, b, c) {
             Sign::Negative => return Err(MicError::NotConvex { index: i }),
             Sign::Zero => {
                 // Collinear: fine when going on, a spike when turning back.
@@ -181,9 +182,21 @@ fn bbox(points: &[Point2]) -> ([f64; 2], [f64; 2]) {
 /// vertices, a reflex vertex, a ring that winds more than once, zero area, or a ring so
 /// thin that no positive radius can be certified.
 pub fn convex_mic(ring: &[Point2]) -> Result<Circle, MicError> {
+    convex_mic_with_kernel::<Exact>(ring)
+}
+
+/// [`convex_mic`] with float orientations and no exact certification: the disc is the
+/// float evaluation at the LP's centre. For the stress suite's stability comparison
+/// only: the disc may poke out of the ring.
+#[doc(hidden)]
+pub fn convex_mic_naive(ring: &[Point2]) -> Result<Circle, MicError> {
+    convex_mic_with_kernel::<Naive>(ring)
+}
+
+fn convex_mic_with_kernel<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
     let ring = clean_ring(ring, 0)?;
-    check_convex(&ring)?;
-    convex_mic_checked(&ring)
+    check_convex::<K>(&ring)?;
+    convex_mic_checked::<K>(&ring)
 }
 
 /// `2^k` such that dividing every coordinate by it is exact and brings the largest
@@ -206,10 +219,10 @@ fn normalising_scale(ring: &[Point2]) -> Option<f64> {
 }
 
 /// [`convex_mic`] on a ring already cleaned and checked.
-fn convex_mic_checked(ring: &[Point2]) -> Result<Circle, MicError> {
+fn convex_mic_checked<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
     if let Some(s) = normalising_scale(ring) {
         let scaled: Vec<Point2> = ring.iter().map(|p| Point2::new(p.x / s, p.y / s)).collect();
-        let c = convex_mic_core(&scaled)?;
+        let c = convex_mic_core::<K>(&scaled)?;
         let back = Circle {
             center_approx: Point2::new(c.center_approx.x * s, c.center_approx.y * s),
             radius: c.radius * s,
@@ -217,9 +230,10 @@ fn convex_mic_checked(ring: &[Point2]) -> Result<Circle, MicError> {
             shrink: c.shrink * s,
         };
         // Exact when nothing underflowed; otherwise certify again in the original frame.
-        if back.radius / s == c.radius
-            && back.center_approx.x / s == c.center_approx.x
-            && back.center_approx.y / s == c.center_approx.y
+        if !K::EXACT
+            || back.radius / s == c.radius
+                && back.center_approx.x / s == c.center_approx.x
+                && back.center_approx.y / s == c.center_approx.y
         {
             return Ok(back);
         }
@@ -235,10 +249,10 @@ fn convex_mic_checked(ring: &[Point2]) -> Result<Circle, MicError> {
         })?;
         return Ok(Circle { radius: r, ..back });
     }
-    convex_mic_core(ring)
+    convex_mic_core::<K>(ring)
 }
 
-fn convex_mic_core(ring: &[Point2]) -> Result<Circle, MicError> {
+fn convex_mic_core<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
     let n = ring.len();
     let (lo, hi) = bbox(ring);
     // Work relative to the box centre: small magnitudes, better conditioned lines.
@@ -264,7 +278,33 @@ fn convex_mic_core(ring: &[Point2]) -> Result<Circle, MicError> {
     let mut scratch = Vec::with_capacity(n + 1);
     let (x, r_lp) = lp::chebyshev(&lines, &order, &bounds, &mut scratch);
     let center = Point2::new(x[0] + o[0], x[1] + o[1]);
-    certify_convex(ring, center, r_lp)
+    if K::EXACT {
+        certify_convex(ring, center, r_lp)
+    } else {
+        float_convex(ring, center, r_lp)
+    }
+}
+
+/// The naive variant's result: the float distance from `center` to the nearest edge
+/// line, unchecked (a NaN passes through).
+fn float_convex(ring: &[Point2], center: Point2, r_lp: f64) -> Result<Circle, MicError> {
+    let n = ring.len();
+    let mut r = f64::INFINITY;
+    for i in 0..n {
+        let (p, q) = (&ring[i], &ring[(i + 1) % n]);
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let d = (dx * (center.y - p.y) - dy * (center.x - p.x)) / dx.hypot(dy);
+        r = if d < r || d.is_nan() { d } else { r };
+    }
+    if r <= 0.0 {
+        return Err(MicError::TooThin);
+    }
+    Ok(Circle {
+        center_approx: center,
+        radius: r,
+        gap: (r_lp - r).max(0.0),
+        shrink: 0.0,
+    })
 }
 
 /// The certified radius at `center`, the shrink and the gap, or an error.
@@ -378,7 +418,7 @@ fn segments<'a>(
 }
 
 /// Orientation of a simple ring, exact: the turn at its lowest-leftmost vertex.
-fn ring_orientation(ring: &[Point2]) -> Sign {
+fn ring_orientation<K: Kernel>(ring: &[Point2]) -> Sign {
     let n = ring.len();
     let mut k = 0;
     for i in 1..n {
@@ -387,7 +427,7 @@ fn ring_orientation(ring: &[Point2]) -> Sign {
             k = i;
         }
     }
-    orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
+    K::orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
 }
 
 /// The MIC of a simple polygon with holes, with default [`MicOptions`].
@@ -408,8 +448,28 @@ pub fn polygon_mic_with(
     holes: &[Vec<Point2>],
     options: &MicOptions,
 ) -> Result<Circle, MicError> {
+    polygon_mic_with_kernel::<Exact>(outer, holes, options)
+}
+
+/// [`polygon_mic_with`] with float orientations and no exact certification: the disc
+/// is the branch and bound's float value at its best centre. For the stress suite's
+/// stability comparison only: the disc may poke out of the polygon.
+#[doc(hidden)]
+pub fn polygon_mic_naive_with(
+    outer: &[Point2],
+    holes: &[Vec<Point2>],
+    options: &MicOptions,
+) -> Result<Circle, MicError> {
+    polygon_mic_with_kernel::<Naive>(outer, holes, options)
+}
+
+fn polygon_mic_with_kernel<K: Kernel>(
+    outer: &[Point2],
+    holes: &[Vec<Point2>],
+    options: &MicOptions,
+) -> Result<Circle, MicError> {
     let mut outer = clean_ring(outer, 0)?;
-    match ring_orientation(&outer) {
+    match ring_orientation::<K>(&outer) {
         Sign::Zero => return Err(MicError::ZeroArea { ring: 0 }),
         Sign::Negative => outer.reverse(),
         Sign::Positive => {}
@@ -417,15 +477,15 @@ pub fn polygon_mic_with(
     let mut rings = Vec::with_capacity(holes.len());
     for (h, hole) in holes.iter().enumerate() {
         let mut ring = clean_ring(hole, h + 1)?;
-        match ring_orientation(&ring) {
+        match ring_orientation::<K>(&ring) {
             Sign::Zero => return Err(MicError::ZeroArea { ring: h + 1 }),
             Sign::Positive => ring.reverse(),
             Sign::Negative => {}
         }
         rings.push(ring);
     }
-    if rings.is_empty() && check_convex(&outer).is_ok() {
-        return convex_mic_checked(&outer);
+    if rings.is_empty() && check_convex::<K>(&outer).is_ok() {
+        return convex_mic_checked::<K>(&outer);
     }
     let segs: Vec<(Point2, Point2)> = segments(&outer, &rings).map(|(p, q)| (*p, *q)).collect();
     let search = Search {
@@ -438,7 +498,19 @@ pub fn polygon_mic_with(
     let tol = options.rel_tolerance * size;
     let (mut best, upper) = search.branch_and_bound(lo, hi, tol, options.max_cells);
     best = search.polish(best);
-    search.certify(best, upper)
+    if K::EXACT {
+        search.certify(best, upper)
+    } else if best.d <= 0.0 {
+        Err(MicError::TooThin)
+    } else {
+        // The float value, unchecked (a NaN passes through).
+        Ok(Circle {
+            center_approx: best.c,
+            radius: best.d,
+            gap: (upper - best.d).max(0.0),
+            shrink: 0.0,
+        })
+    }
 }
 
 /// One cell of the branch and bound: centre, half side, value at the centre.

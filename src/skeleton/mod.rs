@@ -17,4 +17,6 @@ pub use mic::{
     convex_mic, disc_inside_convex, disc_inside_polygon, point_in_polygon, polygon_mic,
     polygon_mic_with, Circle, MicError, MicOptions,
 };
+#[doc(hidden)]
+pub use mic::{convex_mic_naive, polygon_mic_naive_with};
 pub use straight::{SkeletonArc, SkeletonError, SkeletonFace, SkeletonNode, StraightSkeleton};
