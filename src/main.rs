@@ -220,7 +220,8 @@ enum Command {
     },
     /// Adversarial stress suite: generates degenerate and extreme inputs, runs the whole
     /// pipeline (triangulation, restricted cells, MICs) on each, checks every result
-    /// exactly, and compares with a naive float-predicate build. Prints the stability
+    /// exactly, and compares with naive float-predicate variants of the same stages
+    /// (triangulation, restriction, MIC). Prints the stability
     /// table; exits non-zero if any of our results is invalid or panics.
     Stress {
         /// Number of cases.

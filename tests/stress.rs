@@ -3,7 +3,8 @@
 //! `powerpack stress --cases 1000000` (see docs/stress.md); `STRESS_CASES` and
 //! `STRESS_SEED` resize and reseed this one.
 
-use powerpack::stress::{self, Generator, StressOptions, Verdict};
+use powerpack::power::RegularTriangulation;
+use powerpack::stress::{self, Generator, NaiveStage, StressOptions, Verdict};
 
 fn env_u64(name: &str, default: u64) -> u64 {
     std::env::var(name)
@@ -28,23 +29,69 @@ fn every_generator_gives_only_valid_results() {
 
 #[test]
 fn the_naive_variant_fails_where_expected_and_is_caught() {
-    // Near-collinear rows break plain float predicates often; the exact validate()
-    // must notice every time, and the runner must survive their panics.
+    // Near-collinear rows and rounded circles break plain float predicates often, tiny
+    // coordinates the restriction's too; the exact checks must notice every time, and
+    // the runner must survive their panics.
     let options = StressOptions {
         cases: 300,
         seed: 5,
-        generators: vec![Generator::NearCollinear, Generator::Circle],
+        generators: vec![Generator::NearCollinear, Generator::Circle, Generator::Tiny],
         ..StressOptions::default()
     };
     let report = stress::run(&options, |_| {});
     assert_eq!(report.failure_count(), 0, "{}", report.summary());
-    let naive = report.total().naive_failures();
+    let total = report.total();
     assert!(
-        naive > 0,
+        total.naive_failures() > 0,
         "the naive build never failed:\n{}",
         report.summary()
     );
-    assert!(report.to_markdown().contains("| near-collinear |"));
+    for stage in NaiveStage::ALL {
+        let t = total.naive_stage(stage);
+        assert_eq!(t.runs, 300, "{}", stage.name());
+        assert!(
+            t.failures() > 0,
+            "naive {} never failed:\n{}",
+            stage.name(),
+            report.summary()
+        );
+    }
+    let md = report.to_markdown();
+    assert!(md.contains("| near-collinear |"));
+    assert!(md.contains("naive: restriction on our triangulation"));
+}
+
+/// Pinned cases of the default options (seed 1) on which each naive stage fails while
+/// ours passes, so that the comparison cannot silently become a no-op.
+#[test]
+fn each_naive_stage_fails_on_a_known_bad_case() {
+    let options = StressOptions::default();
+    let failed = |v: Option<&Verdict>| v.expect("the stage ran").is_failure();
+    let mut mics = stress::check::MicTally::default();
+    // (case, generator, [triangulation, + restriction, restriction on ours, MIC])
+    for (k, g, expected) in [
+        // Near 1e-150: every naive stage breaks.
+        (16, Generator::Tiny, [true; 4]),
+        // A valid naive triangulation, but the naive restriction is wrong on it and on
+        // ours.
+        (6, Generator::Tiny, [false, true, true, true]),
+        // Integer polygon, exact triangulation and restriction even in floats; the
+        // uncertified float MIC pokes out of its cell or domain.
+        (8, Generator::DomainBoundary, [false, false, false, true]),
+    ] {
+        let (h, case) = stress::case(&options, k);
+        assert_eq!(h, g, "case {k}");
+        assert_eq!(
+            stress::run_ours(&case, &mut mics),
+            Verdict::Valid,
+            "case {k}"
+        );
+        let t = RegularTriangulation::new(&case.sites).unwrap();
+        let d = t.restricted_to(&case.domain);
+        let v = stress::run_naive(&case, Some((&t, &d)));
+        let got = NaiveStage::ALL.map(|s| failed(v.stage(s)));
+        assert_eq!(got, expected, "case {k}: {v:?}");
+    }
 }
 
 #[test]

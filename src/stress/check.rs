@@ -7,8 +7,8 @@ use crate::polygon::Domain;
 use crate::power::{RegularTriangulation, RestrictedCell, RestrictedDiagram};
 use crate::predicates::{power_compare, Point2, Sign, WeightedPoint};
 use crate::skeleton::{
-    convex_mic, disc_inside_convex, disc_inside_polygon, polygon_mic_with, Circle, MicError,
-    MicOptions,
+    convex_mic, convex_mic_naive, disc_inside_convex, disc_inside_polygon, polygon_mic_naive_with,
+    polygon_mic_with, Circle, MicError, MicOptions,
 };
 
 /// Relative tolerance of the area partition (a construction).
@@ -26,6 +26,28 @@ pub struct MicTally {
     pub certified: usize,
     /// Typed refusals (e.g. a cell too thin for `f64`): not failures.
     pub declined: usize,
+    /// Discs that failed the inside check, by how far out: [`OVERSHOOT_BUCKETS`].
+    pub overshoot: [usize; 4],
+}
+
+/// How a disc that fails the inside check is binned: it passes once its radius is
+/// lowered by 1 ulp, by 16 ulps, by 2^20 ulps, or not even then (or its radius or
+/// centre is not finite).
+pub const OVERSHOOT_BUCKETS: [&str; 4] = ["1 ulp", "≤ 16 ulps", "≤ 2^20 ulps", "more"];
+
+/// The [`OVERSHOOT_BUCKETS`] index of a disc that fails `inside`. The inside check is
+/// monotone in the radius, so three checks suffice.
+fn overshoot_bucket(c: &Circle, inside: impl Fn(&Circle) -> bool) -> usize {
+    if !(positive(c.radius) && c.radius.is_finite()) {
+        return 3;
+    }
+    for (bucket, ulps) in [(0, 1u64), (1, 16), (2, 1 << 20)] {
+        let r = f64::from_bits(c.radius.to_bits().saturating_sub(ulps));
+        if inside(&Circle { radius: r, ..*c }) {
+            return bucket;
+        }
+    }
+    3
 }
 
 /// The triangulation's exact `validate()`, plus the site accounting.
@@ -152,7 +174,15 @@ fn judge(
 ) -> Result<(), String> {
     match result {
         Ok(c) => {
-            if !positive(c.radius) || !inside(&c) {
+            // (A non-finite centre can only come from the naive variant.)
+            let finite = c.center_approx.x.is_finite() && c.center_approx.y.is_finite();
+            if !positive(c.radius) || !finite || !inside(&c) {
+                let bucket = if finite {
+                    overshoot_bucket(&c, &inside)
+                } else {
+                    3
+                };
+                tally.overshoot[bucket] += 1;
                 return Err(format!(
                     "{what}: MIC ({:e}, {:e}) r {:e} fails the exact inside check",
                     c.center_approx.x, c.center_approx.y, c.radius
@@ -169,9 +199,40 @@ fn judge(
     }
 }
 
+/// The MIC functions the checks call: ours ([`MicFns::OURS`]) or the naive variant
+/// ([`MicFns::NAIVE`]: float orientations, no certification), judged alike.
+#[derive(Clone, Copy)]
+pub struct MicFns {
+    pub convex: fn(&[Point2]) -> Result<Circle, MicError>,
+    pub polygon: PolygonMicFn,
+}
+
+/// The signature of [`polygon_mic_with`].
+pub type PolygonMicFn = fn(&[Point2], &[Vec<Point2>], &MicOptions) -> Result<Circle, MicError>;
+
+impl MicFns {
+    pub const OURS: MicFns = MicFns {
+        convex: convex_mic,
+        polygon: polygon_mic_with,
+    };
+    pub const NAIVE: MicFns = MicFns {
+        convex: convex_mic_naive,
+        polygon: polygon_mic_naive_with,
+    };
+}
+
 /// The MIC of a validated domain: must succeed (or decline as too thin) and be inside.
 pub fn check_domain_mic(domain: &Domain, tally: &mut MicTally) -> Result<(), String> {
-    let r = polygon_mic_with(domain.outer(), domain.holes(), &stress_mic_options());
+    check_domain_mic_with(MicFns::OURS, domain, tally)
+}
+
+/// [`check_domain_mic`] with the given MIC functions.
+pub fn check_domain_mic_with(
+    mic: MicFns,
+    domain: &Domain,
+    tally: &mut MicTally,
+) -> Result<(), String> {
+    let r = (mic.polygon)(domain.outer(), domain.holes(), &stress_mic_options());
     if let Err(e) = &r {
         if !matches!(e, MicError::TooThin) {
             return Err(format!("domain MIC: {e} (the domain is valid)"));
@@ -193,8 +254,18 @@ pub fn check_cell_mics(
     limit: usize,
     tally: &mut MicTally,
 ) -> Result<(), String> {
+    check_cell_mics_with(MicFns::OURS, d, limit, tally)
+}
+
+/// [`check_cell_mics`] with the given MIC functions.
+pub fn check_cell_mics_with(
+    mic: MicFns,
+    d: &RestrictedDiagram,
+    limit: usize,
+    tally: &mut MicTally,
+) -> Result<(), String> {
     for c in d.cells.iter().flatten().take(limit) {
-        check_cell_mic(c, tally)?;
+        check_cell_mic(mic, c, tally)?;
     }
     Ok(())
 }
@@ -208,12 +279,12 @@ fn signed_area2(r: &[crate::predicates::Point2]) -> f64 {
         .sum()
 }
 
-fn check_cell_mic(c: &RestrictedCell, tally: &mut MicTally) -> Result<(), String> {
+fn check_cell_mic(mic: MicFns, c: &RestrictedCell, tally: &mut MicTally) -> Result<(), String> {
     let what = format!("cell {}", c.site);
     if c.boundary_length == 0.0 && c.rings_approx.len() == 1 {
         let ring = &c.rings_approx[0];
         return judge(
-            convex_mic(ring),
+            (mic.convex)(ring),
             |m| disc_inside_convex(ring, &m.center_approx, m.radius),
             tally,
             &what,
@@ -235,7 +306,7 @@ fn check_cell_mic(c: &RestrictedCell, tally: &mut MicTally) -> Result<(), String
         .cloned()
         .collect();
     judge(
-        polygon_mic_with(outer, &holes, &stress_mic_options()),
+        (mic.polygon)(outer, &holes, &stress_mic_options()),
         |m| disc_inside_polygon(outer, &holes, &m.center_approx, m.radius),
         tally,
         &what,

@@ -6,10 +6,14 @@
 //! of the triangulation, the restricted diagram's partition and exact ownership checks,
 //! the exact inside check of every MIC. Panics are caught and counted, not fatal.
 //!
-//! The same cases also go through a naive variant: the same hull code with plain float
-//! predicates ([`RegularTriangulation::new_naive`]), judged by the same exact
-//! `validate()`. Its failures against ours, per generator, make the stability table
-//! ([`Report::to_markdown`]).
+//! The same cases also go through a naive variant of each stage ([`NaiveStage`]): the
+//! same code with plain float predicates — the hull ([`RegularTriangulation::new_naive`]),
+//! the clipper ([`RegularTriangulation::restricted_to_naive`]), the MIC without its exact
+//! certification ([`crate::skeleton::convex_mic_naive`],
+//! [`crate::skeleton::polygon_mic_naive_with`]) — judged by the same exact checks. The
+//! restriction runs on the naive triangulation (the naive pipeline) and on ours (its own
+//! share), the MIC on our cells. Their failures against ours, per generator, make the
+//! stability table ([`Report::to_markdown`]).
 //!
 //! Case `k` of a run with seed `s` uses generator `k mod G` (over the selected
 //! generators) and a random stream derived from `(s, k)` alone, so any case can be
@@ -22,8 +26,8 @@ pub mod generators;
 pub use generators::{Case, Generator};
 
 use crate::hull3d::naive_lifted::NAIVE_WALK_CAP_MESSAGE;
-use crate::power::RegularTriangulation;
-use check::MicTally;
+use crate::power::{RegularTriangulation, RestrictedDiagram};
+use check::{MicFns, MicTally};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -65,10 +69,117 @@ pub enum Verdict {
     Invalid(String),
     /// A panic, with its message.
     Panic(String),
-    /// A naive walk hit its step cap.
+    /// A naive walk or descent hit its step cap.
     Loop,
     /// The input was rejected with a typed error (a generator bug if it ever happens).
     Rejected(String),
+}
+
+impl Verdict {
+    /// Invalid, a panic or a loop (a typed rejection is not a failure of the variant).
+    pub fn is_failure(&self) -> bool {
+        matches!(
+            self,
+            Verdict::Invalid(_) | Verdict::Panic(_) | Verdict::Loop
+        )
+    }
+}
+
+/// The stages of the naive variant, as the table's columns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NaiveStage {
+    /// The naive triangulation, judged by the exact `validate()`.
+    Triangulation,
+    /// The naive restriction on the naive triangulation: the naive pipeline up to the
+    /// restricted diagram (a failed triangulation fails it too).
+    Restriction,
+    /// The naive restriction on our exact triangulation: the restriction's own share.
+    RestrictionOnExact,
+    /// The naive MICs of the domain and of our cells, judged by the exact inside check.
+    Mic,
+}
+
+impl NaiveStage {
+    pub const ALL: [NaiveStage; 4] = [
+        NaiveStage::Triangulation,
+        NaiveStage::Restriction,
+        NaiveStage::RestrictionOnExact,
+        NaiveStage::Mic,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            NaiveStage::Triangulation => "triangulation",
+            NaiveStage::Restriction => "triangulation + restriction",
+            NaiveStage::RestrictionOnExact => "restriction on our triangulation",
+            NaiveStage::Mic => "MIC on our cells",
+        }
+    }
+}
+
+/// How the naive variant fared on one case, stage by stage. The stages built on our
+/// results are `None` when ours failed (there is nothing exact to build on).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NaiveVerdicts {
+    pub triangulation: Verdict,
+    pub restriction: Verdict,
+    pub restriction_on_exact: Option<Verdict>,
+    pub mic: Option<Verdict>,
+    /// When a naive disc failed the inside check: how far out
+    /// ([`check::OVERSHOOT_BUCKETS`]).
+    pub mic_overshoot: Option<usize>,
+}
+
+impl NaiveVerdicts {
+    pub fn stage(&self, s: NaiveStage) -> Option<&Verdict> {
+        match s {
+            NaiveStage::Triangulation => Some(&self.triangulation),
+            NaiveStage::Restriction => Some(&self.restriction),
+            NaiveStage::RestrictionOnExact => self.restriction_on_exact.as_ref(),
+            NaiveStage::Mic => self.mic.as_ref(),
+        }
+    }
+
+    /// Some stage failed.
+    pub fn any_failure(&self) -> bool {
+        NaiveStage::ALL
+            .iter()
+            .any(|&s| self.stage(s).is_some_and(Verdict::is_failure))
+    }
+}
+
+/// Counters of one naive stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StageTally {
+    /// Cases the stage ran on.
+    pub runs: u64,
+    pub invalid: u64,
+    pub panics: u64,
+    pub loops: u64,
+}
+
+impl StageTally {
+    pub fn failures(&self) -> u64 {
+        self.invalid + self.panics + self.loops
+    }
+
+    fn record(&mut self, v: Option<&Verdict>) {
+        let Some(v) = v else { return };
+        self.runs += 1;
+        match v {
+            Verdict::Valid | Verdict::Rejected(_) => {}
+            Verdict::Invalid(_) => self.invalid += 1,
+            Verdict::Panic(_) => self.panics += 1,
+            Verdict::Loop => self.loops += 1,
+        }
+    }
+
+    fn add(&mut self, o: &StageTally) {
+        self.runs += o.runs;
+        self.invalid += o.invalid;
+        self.panics += o.panics;
+        self.loops += o.loops;
+    }
 }
 
 /// Counters of one generator.
@@ -79,9 +190,12 @@ pub struct Tally {
     pub panics: u64,
     pub rejected: u64,
     pub naive_cases: u64,
-    pub naive_invalid: u64,
-    pub naive_panics: u64,
-    pub naive_loops: u64,
+    /// Per [`NaiveStage`], in the order of [`NaiveStage::ALL`].
+    pub naive: [StageTally; 4],
+    /// Cases where some naive stage failed.
+    pub naive_any: u64,
+    /// Naive MIC failures by how far out the disc was ([`check::OVERSHOOT_BUCKETS`]).
+    pub naive_mic_overshoot: [u64; 4],
     pub mic_certified: u64,
     pub mic_declined: u64,
     pub sites: u64,
@@ -93,9 +207,28 @@ impl Tally {
         self.invalid + self.panics + self.rejected
     }
 
-    /// The naive variant's failures of any kind.
+    /// Cases where the naive variant failed at some stage.
     pub fn naive_failures(&self) -> u64 {
-        self.naive_invalid + self.naive_panics + self.naive_loops
+        self.naive_any
+    }
+
+    /// The counters of one naive stage.
+    pub fn naive_stage(&self, s: NaiveStage) -> &StageTally {
+        &self.naive[NaiveStage::ALL
+            .iter()
+            .position(|&t| t == s)
+            .expect("a stage")]
+    }
+
+    fn record_naive(&mut self, v: &NaiveVerdicts) {
+        self.naive_cases += 1;
+        for (k, &s) in NaiveStage::ALL.iter().enumerate() {
+            self.naive[k].record(v.stage(s));
+        }
+        self.naive_any += v.any_failure() as u64;
+        if let Some(b) = v.mic_overshoot {
+            self.naive_mic_overshoot[b] += 1;
+        }
     }
 
     fn add(&mut self, o: &Tally) {
@@ -104,9 +237,13 @@ impl Tally {
         self.panics += o.panics;
         self.rejected += o.rejected;
         self.naive_cases += o.naive_cases;
-        self.naive_invalid += o.naive_invalid;
-        self.naive_panics += o.naive_panics;
-        self.naive_loops += o.naive_loops;
+        for k in 0..self.naive.len() {
+            self.naive[k].add(&o.naive[k]);
+        }
+        self.naive_any += o.naive_any;
+        for b in 0..4 {
+            self.naive_mic_overshoot[b] += o.naive_mic_overshoot[b];
+        }
         self.mic_certified += o.mic_certified;
         self.mic_declined += o.mic_declined;
         self.sites += o.sites;
@@ -129,8 +266,8 @@ pub struct Report {
     pub tallies: Vec<(Generator, Tally)>,
     /// Our failures (the first 100).
     pub failures: Vec<Failure>,
-    /// One example message per kind of naive failure (for the docs).
-    pub naive_examples: Vec<(Generator, Verdict)>,
+    /// The first naive failure of each kind per stage, with its generator.
+    pub naive_examples: Vec<(Generator, NaiveStage, Verdict)>,
     pub seconds: f64,
 }
 
@@ -157,9 +294,39 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "(non-string panic payload)".into())
 }
 
+/// Runs `f`, a panic caught: its result, or the verdict of its failure.
+fn guarded<T>(f: impl FnOnce() -> Result<T, Verdict>) -> Result<T, Verdict> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(p) => {
+            let m = panic_message(p.as_ref());
+            Err(if m.contains(NAIVE_WALK_CAP_MESSAGE) {
+                Verdict::Loop
+            } else {
+                Verdict::Panic(m)
+            })
+        }
+    }
+}
+
+fn verdict<T>(r: &Result<T, Verdict>) -> Verdict {
+    match r {
+        Ok(_) => Verdict::Valid,
+        Err(v) => v.clone(),
+    }
+}
+
 /// Our whole pipeline on one case.
 pub fn run_ours(case: &Case, mics: &mut MicTally) -> Verdict {
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), Verdict> {
+    verdict(&run_ours_keeping(case, mics))
+}
+
+/// [`run_ours`], keeping the triangulation and diagram when every check passed.
+fn run_ours_keeping(
+    case: &Case,
+    mics: &mut MicTally,
+) -> Result<(RegularTriangulation, RestrictedDiagram), Verdict> {
+    let result = catch_unwind(AssertUnwindSafe(|| {
         let t =
             RegularTriangulation::new(&case.sites).map_err(|e| Verdict::Rejected(e.to_string()))?;
         check::check_triangulation(&t, case.sites.len()).map_err(Verdict::Invalid)?;
@@ -167,33 +334,57 @@ pub fn run_ours(case: &Case, mics: &mut MicTally) -> Verdict {
         check::check_restricted(&t, &case.domain, &d).map_err(Verdict::Invalid)?;
         check::check_domain_mic(&case.domain, mics).map_err(Verdict::Invalid)?;
         check::check_cell_mics(&d, CELL_MICS_PER_CASE, mics).map_err(Verdict::Invalid)?;
-        Ok(())
+        Ok((t, d))
     }));
-    match result {
-        Ok(Ok(())) => Verdict::Valid,
-        Ok(Err(v)) => v,
-        Err(p) => Verdict::Panic(panic_message(p.as_ref())),
-    }
+    // Ours has no step caps: every panic is a panic.
+    result.unwrap_or_else(|p| Err(Verdict::Panic(panic_message(p.as_ref()))))
 }
 
-/// The naive-predicate triangulation of one case, judged by the exact `validate()`.
-pub fn run_naive(case: &Case) -> Verdict {
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), Verdict> {
+/// The naive variant of one case, stage by stage ([`NaiveStage`]), each judged by the
+/// same exact checks as ours. `ours` is our validated triangulation and diagram, the
+/// input of the stages that isolate the restriction and the MIC.
+pub fn run_naive(
+    case: &Case,
+    ours: Option<(&RegularTriangulation, &RestrictedDiagram)>,
+) -> NaiveVerdicts {
+    let domain = &case.domain;
+    let naive_t = guarded(|| {
         let t = RegularTriangulation::new_naive(&case.sites)
             .map_err(|e| Verdict::Rejected(e.to_string()))?;
-        check::check_triangulation(&t, case.sites.len()).map_err(Verdict::Invalid)
-    }));
-    match result {
-        Ok(Ok(())) => Verdict::Valid,
-        Ok(Err(v)) => v,
-        Err(p) => {
-            let m = panic_message(p.as_ref());
-            if m.contains(NAIVE_WALK_CAP_MESSAGE) {
-                Verdict::Loop
-            } else {
-                Verdict::Panic(m)
-            }
-        }
+        check::check_triangulation(&t, case.sites.len()).map_err(Verdict::Invalid)?;
+        Ok(t)
+    });
+    let triangulation = verdict(&naive_t);
+    // A validated naive triangulation is a regular triangulation: the restriction is
+    // judged against it (ties may have made it differ from ours).
+    let restriction = match &naive_t {
+        Ok(t) => verdict(&guarded(|| {
+            let d = t.restricted_to_naive(domain);
+            check::check_restricted(t, domain, &d).map_err(Verdict::Invalid)
+        })),
+        Err(v) => v.clone(),
+    };
+    let restriction_on_exact = ours.map(|(t, _)| {
+        verdict(&guarded(|| {
+            let d = t.restricted_to_naive(domain);
+            check::check_restricted(t, domain, &d).map_err(Verdict::Invalid)
+        }))
+    });
+    let mut m = MicTally::default();
+    let mic = ours.map(|(_, d)| {
+        verdict(&guarded(|| {
+            check::check_domain_mic_with(MicFns::NAIVE, domain, &mut m)
+                .map_err(Verdict::Invalid)?;
+            check::check_cell_mics_with(MicFns::NAIVE, d, CELL_MICS_PER_CASE, &mut m)
+                .map_err(Verdict::Invalid)
+        }))
+    });
+    NaiveVerdicts {
+        triangulation,
+        restriction,
+        restriction_on_exact,
+        mic,
+        mic_overshoot: m.overshoot.iter().position(|&k| k > 0),
     }
 }
 
@@ -210,7 +401,7 @@ pub fn run(options: &StressOptions, mut progress: impl FnMut(u64)) -> Report {
         .map(|&g| (g, Tally::default()))
         .collect();
     let mut failures = Vec::new();
-    let mut naive_examples: Vec<(Generator, Verdict)> = Vec::new();
+    let mut naive_examples: Vec<(Generator, NaiveStage, Verdict)> = Vec::new();
     for k in options.start..options.start + options.cases {
         let slot = (k % options.generators.len() as u64) as usize;
         let (g, c) = case(options, k);
@@ -218,7 +409,8 @@ pub fn run(options: &StressOptions, mut progress: impl FnMut(u64)) -> Report {
         tally.cases += 1;
         tally.sites += c.sites.len() as u64;
         let mut mics = MicTally::default();
-        let ours = run_ours(&c, &mut mics);
+        let kept = run_ours_keeping(&c, &mut mics);
+        let ours = verdict(&kept);
         tally.mic_certified += mics.certified as u64;
         tally.mic_declined += mics.declined as u64;
         match &ours {
@@ -235,21 +427,23 @@ pub fn run(options: &StressOptions, mut progress: impl FnMut(u64)) -> Report {
             });
         }
         if options.naive {
-            tally.naive_cases += 1;
-            let v = run_naive(&c);
-            match &v {
-                Verdict::Valid | Verdict::Rejected(_) => {}
-                Verdict::Invalid(_) => tally.naive_invalid += 1,
-                Verdict::Panic(_) => tally.naive_panics += 1,
-                Verdict::Loop => tally.naive_loops += 1,
-            }
-            let kind = std::mem::discriminant(&v);
-            if v != Verdict::Valid
-                && !naive_examples
+            let v = run_naive(&c, kept.as_ref().ok().map(|(t, d)| (t, d)));
+            tally.record_naive(&v);
+            // The first example of each kind of failure per stage.
+            for s in NaiveStage::ALL {
+                let Some(e) = v.stage(s).filter(|e| e.is_failure()) else {
+                    continue;
+                };
+                if s == NaiveStage::Restriction && v.triangulation.is_failure() {
+                    continue; // inherited: listed under the triangulation
+                }
+                let kind = std::mem::discriminant(e);
+                if !naive_examples
                     .iter()
-                    .any(|(h, e)| *h == g && std::mem::discriminant(e) == kind)
-            {
-                naive_examples.push((g, v));
+                    .any(|(_, t, x)| *t == s && std::mem::discriminant(x) == kind)
+                {
+                    naive_examples.push((g, s, e.clone()));
+                }
             }
         }
         let done = k - options.start + 1;
@@ -282,40 +476,45 @@ impl Report {
         self.total().failures()
     }
 
-    /// The stability table: naive failures against ours, per generator.
+    /// The stability table: naive failures against ours, per generator. A naive cell
+    /// counts the cases that stage failed (invalid, panic or step cap), the panics and
+    /// step caps among them in parentheses; the last column is the share of cases with
+    /// any naive failure.
     pub fn to_markdown(&self) -> String {
-        let mut s = String::new();
-        s.push_str(
-            "| generator | cases | mean sites | ours: invalid | ours: panics | \
-             naive: invalid | naive: panics | naive: loops | naive: failure rate |\n",
-        );
-        s.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+        let mut s =
+            String::from("| generator | cases | mean sites | ours: invalid | ours: panics |");
+        for stage in NaiveStage::ALL {
+            s.push_str(&format!(" naive: {} |", stage.name()));
+        }
+        s.push_str(" naive: any failure |\n|---|---:|---:|---:|---:|");
+        s.push_str(&"---:|".repeat(NaiveStage::ALL.len() + 1));
+        s.push('\n');
         let row = |name: &str, t: &Tally| {
-            let rate = if t.naive_cases > 0 {
-                format!(
-                    "{:.2}%",
-                    100.0 * t.naive_failures() as f64 / t.naive_cases as f64
-                )
-            } else {
-                "—".into()
-            };
-            let naive = |v: u64| {
-                if t.naive_cases > 0 {
-                    v.to_string()
-                } else {
-                    "—".into()
-                }
-            };
-            format!(
-                "| {name} | {} | {:.1} | {} | {} | {} | {} | {} | {rate} |\n",
+            let mut r = format!(
+                "| {name} | {} | {:.1} | {} | {} |",
                 t.cases,
                 t.sites as f64 / t.cases.max(1) as f64,
                 t.invalid + t.rejected,
                 t.panics,
-                naive(t.naive_invalid),
-                naive(t.naive_panics),
-                naive(t.naive_loops),
-            )
+            );
+            for stage in NaiveStage::ALL {
+                let st = t.naive_stage(stage);
+                let crashes = st.panics + st.loops;
+                r.push_str(&match (st.runs, crashes) {
+                    (0, _) => " — |".into(),
+                    (_, 0) => format!(" {} |", st.failures()),
+                    _ => format!(" {} ({crashes}) |", st.failures()),
+                });
+            }
+            if t.naive_cases > 0 {
+                r.push_str(&format!(
+                    " {:.2}% |\n",
+                    100.0 * t.naive_any as f64 / t.naive_cases as f64
+                ));
+            } else {
+                r.push_str(" — |\n");
+            }
+            r
         };
         for (g, t) in &self.tallies {
             s.push_str(&row(g.name(), t));
@@ -337,17 +536,38 @@ impl Report {
             "\nMICs certified {}, declined with a typed error {}.\n",
             t.mic_certified, t.mic_declined
         ));
+        if t.naive_cases > 0 {
+            s.push_str("\nNaive stages (invalid / panics / step caps):\n");
+            for stage in NaiveStage::ALL {
+                let st = t.naive_stage(stage);
+                s.push_str(&format!(
+                    "  {}: {} / {} / {} of {} runs\n",
+                    stage.name(),
+                    st.invalid,
+                    st.panics,
+                    st.loops,
+                    st.runs
+                ));
+            }
+            let o = &t.naive_mic_overshoot;
+            s.push_str("  MIC discs outside, by the radius cut that puts them inside:");
+            for (b, name) in check::OVERSHOOT_BUCKETS.iter().enumerate() {
+                s.push_str(&format!(" {name}: {},", o[b]));
+            }
+            s.pop();
+            s.push('\n');
+        }
         if !self.naive_examples.is_empty() {
-            s.push_str("\nHow the naive build failed (first of each kind per generator):\n");
-            for (g, v) in &self.naive_examples {
+            s.push_str("\nHow the naive variant failed (first of each kind per stage):\n");
+            for (g, stage, v) in &self.naive_examples {
                 let text = match v {
                     Verdict::Invalid(m) => format!("invalid: {m}"),
                     Verdict::Panic(m) => format!("panic: {m}"),
-                    Verdict::Loop => "walk hit its step cap".into(),
+                    Verdict::Loop => "hit its step cap".into(),
                     other => format!("{other:?}"),
                 };
                 let short: String = text.chars().take(140).collect();
-                s.push_str(&format!("  {}: {short}\n", g.name()));
+                s.push_str(&format!("  {}, {}: {short}\n", stage.name(), g.name()));
             }
         }
         if self.failures.is_empty() {
