@@ -274,4 +274,31 @@ mod found {
             ));
         }
     }
+
+    /// Open (seed 20261213, case 530426 of the 1e6 run; 865146 is alike): a vertical row
+    /// at 5e-150 with sites one ulp apart. The crossing construction's power differences
+    /// are near 1e-316, subnormal, so its float value carries an absolute underflow error
+    /// its relative accuracy test does not see; crossings move by ~1e-8 of the edge and
+    /// the areas miss the domain's by 1.7e-9 (tolerance 1e-9). Topology is exact.
+    #[test]
+    #[ignore = "known bug: subnormal power differences in the crossing construction"]
+    fn sites_one_ulp_apart_near_1e_minus_150() {
+        let x = 5e-150;
+        let ys = [
+            1.0000000000000001e-150,
+            1.0000000000000003e-150,
+            -1.5e-150,
+            -3.5e-150,
+            2.5000000000000005e-150,
+            3.5e-150,
+            0.0,
+            9.999999999999999e-151,
+            2e-150,
+            0.0,
+            -2e-150,
+        ];
+        let sites: Vec<_> = ys.iter().map(|&y| WeightedPoint::new(x, y, 0.0)).collect();
+        let domain = boxed((4e-150, -3.5e-150), (6e-150, 3.5e-150));
+        valid(&Case { sites, domain });
+    }
 }
