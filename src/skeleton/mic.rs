@@ -125,7 +125,7 @@ fn upper_half(a: &Point2, b: &Point2) -> bool {
 }
 
 /// `Ok` when the ring (distinct consecutive vertices) is convex and counterclockwise,
-/// collinear vertices allowed; every decision is an exact sign.
+/// collinear vertices allowed; every decision is a sign of `K` (exact for the engine).
 fn check_convex<K: Kernel>(ring: &[Point2]) -> Result<(), MicError> {
     let n = ring.len();
     let mut wraps = 0;
@@ -417,7 +417,8 @@ fn segments<'a>(
         .filter(|(p, q)| p != q)
 }
 
-/// Orientation of a simple ring, exact: the turn at its lowest-leftmost vertex.
+/// Orientation of a simple ring by `K` (exact for the engine): the turn at its
+/// lowest-leftmost vertex.
 fn ring_orientation<K: Kernel>(ring: &[Point2]) -> Sign {
     let n = ring.len();
     let mut k = 0;
