@@ -275,13 +275,13 @@ mod found {
         }
     }
 
-    /// Open (seed 20261213, case 530426 of the 1e6 run; 865146 is alike): a vertical row
-    /// at 5e-150 with sites one ulp apart. The crossing construction's power differences
-    /// are near 1e-316, subnormal, so its float value carries an absolute underflow error
-    /// its relative accuracy test does not see; crossings move by ~1e-8 of the edge and
-    /// the areas miss the domain's by 1.7e-9 (tolerance 1e-9). Topology is exact.
+    /// Seed 20261213, case 530426 of the 1e6 run (865146 is alike): a vertical row at
+    /// 5e-150 with sites one ulp apart. The crossing construction's power differences
+    /// were near 1e-316, subnormal, so their float values carried an absolute underflow
+    /// error the relative accuracy test did not see; crossings moved by ~1e-8 of the edge
+    /// and the areas missed the domain's by 1.7e-9 (tolerance 1e-9). The construction now
+    /// scales its terms by a power of two first.
     #[test]
-    #[ignore = "known bug: subnormal power differences in the crossing construction"]
     fn sites_one_ulp_apart_near_1e_minus_150() {
         let x = 5e-150;
         let ys = [

@@ -14,7 +14,7 @@ use super::triangulation::RegularTriangulation;
 use crate::hull3d::naive_lifted::NAIVE_WALK_CAP_MESSAGE;
 use crate::polygon::Domain;
 use crate::predicates::kernel::{Exact, Kernel, Naive};
-use crate::predicates::{power_difference_rounded, Point2, Sign, WeightedPoint};
+use crate::predicates::{power_difference_rounded_scaled, Point2, Sign, WeightedPoint};
 use std::marker::PhantomData;
 
 /// One site's share of the domain.
@@ -121,24 +121,38 @@ impl<'a, K: Kernel> Clipper<'a, K> {
                 // pow_i(q) - pow_j(q), written with d = sj - si as 2 (q - si).d - d.d
                 // + (wj - wi): no cancellation between two large powers when the sites
                 // are close (two sites one ulp apart put their bisector anywhere on the
-                // edge otherwise).
+                // edge otherwise). Only the ratio f0 / (f0 - f1) matters, so everything
+                // is scaled by a power of two that brings the largest term near 1:
+                // differences of tiny coordinates (1e-150 apart by an ulp) would
+                // otherwise multiply into subnormals and lose their digits.
                 let (dx, dy) = (sj.x - si.x, sj.y - si.y);
-                let f = |q: &Point2| {
-                    let (ax, ay) = (q.x - si.x, q.y - si.y);
-                    let v = 2.0 * (ax * dx + ay * dy) - (dx * dx + dy * dy) + (sj.w - si.w);
+                let dw = sj.w - si.w;
+                let (a0, a1) = ((q0.x - si.x, q0.y - si.y), (q1.x - si.x, q1.y - si.y));
+                let largest = [a0.0, a0.1, a1.0, a1.1, dx, dy, dw.abs().sqrt()]
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max(v.abs()));
+                let k = if largest > 0.0 && largest.is_finite() {
+                    -(largest.log2().floor() as i32)
+                } else {
+                    0
+                };
+                let (dx, dy, dw) = (ldexp(dx, k), ldexp(dy, k), ldexp(ldexp(dw, k), k));
+                let f = |q: &Point2, (ax, ay): (f64, f64)| {
+                    let (ax, ay) = (ldexp(ax, k), ldexp(ay, k));
+                    let v = 2.0 * (ax * dx + ay * dy) - (dx * dx + dy * dy) + dw;
                     // Far sites (or q near the bisector) cancel: unless the float value
                     // is certainly accurate to 1e-9, take the exact value, rounded.
                     let size = 2.0 * (ax.abs() * dx.abs() + ay.abs() * dy.abs())
                         + (dx * dx + dy * dy)
-                        + (sj.w - si.w).abs();
+                        + dw.abs();
                     // (The naive variant keeps the float value: no exact fallback.)
                     if !K::EXACT || v.abs() > size * (16.0 * f64::EPSILON) * 1e9 {
                         v
                     } else {
-                        power_difference_rounded(q, si, sj)
+                        power_difference_rounded_scaled(q, si, sj, 2 * k)
                     }
                 };
-                let (f0, f1) = (f(&q0), f(&q1));
+                let (f0, f1) = (f(&q0, a0), f(&q1, a1));
                 let t = if f0 == f1 {
                     0.5
                 } else {
@@ -395,4 +409,18 @@ fn summarize<K: Kernel>(
         neighbours,
         boundary_length,
     })
+}
+
+/// `x * 2^k` with the factor applied in steps that stay in range (exact unless the
+/// product itself leaves the normal range).
+fn ldexp(mut x: f64, mut k: i32) -> f64 {
+    while k > 1000 {
+        x *= 2f64.powi(1000);
+        k -= 1000;
+    }
+    while k < -1000 {
+        x *= 2f64.powi(-1000);
+        k += 1000;
+    }
+    x * 2f64.powi(k)
 }

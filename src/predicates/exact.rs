@@ -259,14 +259,26 @@ fn scaled_sites<const N: usize>(
 }
 
 /// `pow_a(q) - pow_b(q)`, evaluated exactly and then rounded (a construction).
+#[cfg(test)]
+pub(crate) fn power_difference_rounded(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> f64 {
+    power_difference_rounded_scaled(q, a, b, 0)
+}
+
+/// `(pow_a(q) - pow_b(q)) * 2^scale`, evaluated exactly and then rounded once, so a tiny
+/// or huge difference can be brought into the normal range without a second rounding.
 #[cold]
 #[inline(never)]
-pub(crate) fn power_difference_rounded(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> f64 {
+pub(crate) fn power_difference_rounded_scaled(
+    q: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    scale: i32,
+) -> f64 {
     let s = common_shift(&[q.x, q.y, a.x, a.y, b.x, b.y], &[a.w, b.w]);
     let qi = [int(q.x, s), int(q.y, s)];
     let site = |p: &WeightedPoint| [int(p.x, s), int(p.y, s), int(p.w, 2 * s)];
     // Powers scale by 2^(2s).
-    power_difference(&qi, &site(a), &site(b)).approx_f64_scaled(2 * s)
+    power_difference(&qi, &site(a), &site(b)).approx_f64_scaled(2 * s - scale)
 }
 
 /// Sign of `pow_a(q) - pow_b(q)`.

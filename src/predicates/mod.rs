@@ -219,10 +219,16 @@ pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
     filter::power_compare(q, a, b).unwrap_or_else(|| exact::power_compare(q, a, b))
 }
 
-/// `pow_a(q) - pow_b(q)` evaluated exactly, then rounded: a construction for when the
-/// float evaluation cancels (sites far from `q`, or `q` near their bisector).
-pub(crate) fn power_difference_rounded(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> f64 {
-    exact::power_difference_rounded(q, a, b)
+/// `(pow_a(q) - pow_b(q)) * 2^scale` evaluated exactly, then rounded once: a
+/// construction for when the float evaluation cancels (sites far from `q`, or `q` near
+/// their bisector).
+pub(crate) fn power_difference_rounded_scaled(
+    q: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    scale: i32,
+) -> f64 {
+    exact::power_difference_rounded_scaled(q, a, b, scale)
 }
 
 /// [`power_compare`] of `a` and `c` at the point where the segment `q0 q1` crosses the
