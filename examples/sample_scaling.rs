@@ -1,12 +1,12 @@
 //! Run time against the number of particles: the bunny scaled up so that the paper PSD
-//! gives about 300, 3 000 and 30 000 particles. For each size: the time per diagram
-//! iteration (20 iterations, no compression), and a whole default run with one attempt
-//! (diagram stage, compression, gap filling, exact check), skipped at 30 000 particles
-//! unless `--whole` is given (it takes many minutes).
+//! gives about 300, 3 000 and 30 000 particles. For each size: the time per power-diagram
+//! iteration (the diagram start, 20 iterations, no compression), and a whole default run
+//! with one attempt (front start, compression, gap filling, exact check), skipped at
+//! 30 000 particles unless `--whole` is given (it takes many minutes).
 //! `cargo run --release --example sample_scaling [-- --whole]`
 
 use powerpack::optimize::psd::Psd;
-use powerpack::optimize::sampler::{sample, SampleOptions};
+use powerpack::optimize::sampler::{sample, SampleOptions, Start};
 use powerpack::polygon::Domain;
 use powerpack::predicates::Point2;
 use std::time::Instant;
@@ -26,7 +26,9 @@ fn main() {
             bunny.holes().iter().map(|h| scale(h)).collect(),
         )
         .unwrap();
-        let mut diagram_only = SampleOptions::default().with_iterations(20);
+        let mut diagram_only = SampleOptions::default()
+            .with_start(Start::Diagram)
+            .with_iterations(20);
         diagram_only.jam_steps = 0;
         diagram_only.patience = 1000;
         diagram_only.attempts = 1;
