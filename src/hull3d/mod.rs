@@ -40,17 +40,23 @@ pub struct Insertion {
     pub new_face: FaceId,
 }
 
-/// One face: its vertices, its neighbours, and a mark (search epoch, or [`DEAD`]).
-/// Kept together so that visiting a face touches one cache line.
+/// One face: its vertices and its neighbours, 24 bytes, so visiting a face touches one
+/// cache line. A free slot has `v[0] == DEAD`. During an insertion the top bits of `n[0]`
+/// and `n[1]` mark faces found visible and not visible; they are clear between insertions.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct FaceRecord {
     pub(crate) v: [VertexId; 3],
     pub(crate) n: [FaceId; 3],
-    mark: u32,
 }
 
-/// Mark of a free face slot.
-const DEAD: u32 = u32::MAX;
+/// `v[0]` of a free face slot.
+const DEAD: VertexId = u32::MAX;
+/// Search marks (top bit of `n[0]`: visible, of `n[1]`: not visible), so face ids stay
+/// below 2^31.
+const MARK: u32 = 1 << 31;
+/// Vertex-face sentinels used only inside one insertion.
+const ON_HORIZON: FaceId = NO_FACE - 1;
+const SWALLOWED: FaceId = NO_FACE - 2;
 
 /// A triangulated sphere under incremental insertion.
 #[derive(Clone, Debug, Default)]
@@ -61,8 +67,6 @@ pub struct Hull {
     /// One incident live face per vertex (`NO_FACE` if none).
     pub(crate) vertex_face: Vec<FaceId>,
     // Scratch state reused by every insertion, so inserting allocates nothing once warm.
-    vertex_mark: Vec<u32>,
-    epoch: u32,
     stack: Vec<FaceId>,
     cavity: Vec<FaceId>,
     created: Vec<FaceId>,
@@ -76,7 +80,6 @@ impl Hull {
     pub fn with_vertices(vertex_count: usize) -> Hull {
         Hull {
             vertex_face: vec![NO_FACE; vertex_count],
-            vertex_mark: vec![0; vertex_count],
             ..Hull::default()
         }
     }
@@ -85,13 +88,29 @@ impl Hull {
     pub fn reserve_vertices(&mut self, vertex_count: usize) {
         if vertex_count > self.vertex_face.len() {
             self.vertex_face.resize(vertex_count, NO_FACE);
-            self.vertex_mark.resize(vertex_count, 0);
         }
     }
 
-    /// Reserves room for about `faces` faces.
+    /// Reserves room for about `faces` faces (exactly, so a known final size never
+    /// doubles the array).
     pub fn reserve_faces(&mut self, faces: usize) {
-        self.faces.reserve(faces.saturating_sub(self.faces.len()));
+        self.faces
+            .reserve_exact(faces.saturating_sub(self.faces.len()));
+    }
+
+    /// Frees the per-insertion scratch buffers.
+    pub fn shrink_scratch(&mut self) {
+        for v in [
+            &mut self.stack,
+            &mut self.cavity,
+            &mut self.created,
+            &mut self.free,
+        ] {
+            v.clear();
+            v.shrink_to_fit();
+        }
+        self.horizon = Vec::new();
+        self.by_start = Vec::new();
     }
 
     /// Starts the mesh as the two-sided "tetrahedron" of four vertices: `(a, b, c)` and
@@ -102,7 +121,7 @@ impl Hull {
         self.free.clear();
         self.vertex_face.iter_mut().for_each(|f| *f = NO_FACE);
         // f0 = abc, f1 = bad, f2 = cbd, f3 = acd.
-        let rec = |v, n| FaceRecord { v, n, mark: 0 };
+        let rec = |v, n| FaceRecord { v, n };
         self.faces.extend([
             rec([a, b, c], [2, 3, 1]),
             rec([b, a, d], [3, 2, 0]),
@@ -122,7 +141,7 @@ impl Hull {
 
     /// Iterator over live face ids.
     pub fn live_faces(&self) -> impl Iterator<Item = FaceId> + '_ {
-        (0..self.faces.len() as FaceId).filter(move |&f| self.faces[f as usize].mark != DEAD)
+        (0..self.faces.len() as FaceId).filter(move |&f| self.faces[f as usize].v[0] != DEAD)
     }
 
     #[inline]
@@ -137,7 +156,7 @@ impl Hull {
 
     #[inline]
     pub fn is_alive(&self, f: FaceId) -> bool {
-        self.faces[f as usize].mark != DEAD
+        self.faces[f as usize].v[0] != DEAD
     }
 
     #[inline]
@@ -145,29 +164,13 @@ impl Hull {
         self.vertex_face[v as usize]
     }
 
-    fn next_epoch(&mut self) -> u32 {
-        self.epoch = self.epoch.wrapping_add(2);
-        if self.epoch < 2 || self.epoch >= DEAD - 2 {
-            // Wrapped: clear the marks once every 2^31 insertions.
-            for f in self.faces.iter_mut().filter(|f| f.mark != DEAD) {
-                f.mark = 0;
-            }
-            self.vertex_mark.iter_mut().for_each(|m| *m = 0);
-            self.epoch = 2;
-        }
-        self.epoch
-    }
-
-    fn new_face(&mut self, v: [VertexId; 3], mark: u32) -> FaceId {
-        let rec = FaceRecord {
-            v,
-            n: [NO_FACE; 3],
-            mark,
-        };
+    fn new_face(&mut self, v: [VertexId; 3]) -> FaceId {
+        let rec = FaceRecord { v, n: [NO_FACE; 3] };
         if let Some(f) = self.free.pop() {
             self.faces[f as usize] = rec;
             f
         } else {
+            assert!(self.faces.len() < MARK as usize, "too many faces");
             self.faces.push(rec);
             (self.faces.len() - 1) as FaceId
         }
@@ -176,57 +179,65 @@ impl Hull {
     /// Inserts vertex `p`, which must see `seed`. Removes every face visible from `p`
     /// (the connected region around `seed`) and cones its boundary to `p`.
     pub fn insert<O: Oracle>(&mut self, oracle: &O, p: VertexId, seed: FaceId) -> Insertion {
-        let inside = self.next_epoch();
-        let outside = inside + 1;
         self.stack.clear();
         self.cavity.clear();
         self.created.clear();
         self.horizon.clear();
-        self.faces[seed as usize].mark = inside;
+        self.faces[seed as usize].n[0] |= MARK;
         self.stack.push(seed);
         while let Some(f) = self.stack.pop() {
             self.cavity.push(f);
             let rec = self.faces[f as usize];
             for i in 0..3 {
-                let g = rec.n[i];
-                let gm = self.faces[g as usize].mark;
-                if gm == inside {
+                let g = rec.n[i] & !MARK;
+                let gr = &self.faces[g as usize];
+                if gr.n[0] & MARK != 0 {
                     continue;
                 }
-                if gm != outside && oracle.visible(self.faces[g as usize].v, p) {
-                    self.faces[g as usize].mark = inside;
+                if gr.n[1] & MARK == 0 && oracle.visible(gr.v, p) {
+                    self.faces[g as usize].n[0] |= MARK;
                     self.stack.push(g);
                 } else {
-                    self.faces[g as usize].mark = outside;
+                    self.faces[g as usize].n[1] |= MARK;
                     // Boundary edge, oriented as in the removed face, with the face beyond.
                     self.horizon
                         .push((rec.v[(i + 1) % 3], rec.v[(i + 2) % 3], g));
                 }
             }
         }
+        for &(_, _, g) in &self.horizon {
+            self.faces[g as usize].n[1] &= !MARK;
+        }
         // Vertices of removed faces that are not on the boundary end up inside.
         let mut out = Insertion::default();
+        for &f in &self.cavity {
+            for v in self.faces[f as usize].v {
+                self.vertex_face[v as usize] = NO_FACE;
+            }
+        }
         for &(a, _, _) in &self.horizon {
-            self.vertex_mark[a as usize] = inside;
+            self.vertex_face[a as usize] = ON_HORIZON;
         }
         for &f in &self.cavity {
             for v in self.faces[f as usize].v {
-                if self.vertex_mark[v as usize] != inside {
-                    self.vertex_mark[v as usize] = inside;
-                    self.vertex_face[v as usize] = NO_FACE;
+                if self.vertex_face[v as usize] == NO_FACE {
+                    self.vertex_face[v as usize] = SWALLOWED;
                     out.swallowed.push(v);
                 }
             }
         }
+        for &v in &out.swallowed {
+            self.vertex_face[v as usize] = NO_FACE;
+        }
         for i in 0..self.cavity.len() {
             let f = self.cavity[i];
-            self.faces[f as usize].mark = DEAD;
+            self.faces[f as usize].v[0] = DEAD;
             self.free.push(f);
         }
         // Cone the boundary to p; each boundary vertex starts and ends exactly one edge.
         for i in 0..self.horizon.len() {
             let (a, b, outer) = self.horizon[i];
-            let f = self.new_face([a, b, p], outside);
+            let f = self.new_face([a, b, p]);
             self.created.push(f);
             self.faces[f as usize].n[2] = outer;
             let ov = self.faces[outer as usize].v;
