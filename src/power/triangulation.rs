@@ -90,6 +90,15 @@ impl RegularTriangulation {
     /// [`InputError`] naming the first point outside the input domain (NaN, infinite,
     /// out of range).
     pub fn new(points: &[WeightedPoint]) -> Result<Self, InputError> {
+        Self::build(points.to_vec(), false)
+    }
+
+    /// [`RegularTriangulation::new`] taking ownership of the points, so the input is
+    /// not copied (large inputs: about 24 bytes per point less at the peak).
+    ///
+    /// # Errors
+    /// As [`RegularTriangulation::new`].
+    pub fn from_points(points: Vec<WeightedPoint>) -> Result<Self, InputError> {
         Self::build(points, false)
     }
 
@@ -100,15 +109,17 @@ impl RegularTriangulation {
     /// corrupted mesh, and a walk that loops panics after [`NAIVE_WALK_CAP`] steps.
     #[doc(hidden)]
     pub fn new_naive(points: &[WeightedPoint]) -> Result<Self, InputError> {
-        Self::build(points, true)
+        Self::build(points.to_vec(), true)
     }
 
-    fn build(points: &[WeightedPoint], naive: bool) -> Result<Self, InputError> {
-        domain::validate_weighted_points(points)?;
+    fn build(mut points: Vec<WeightedPoint>, naive: bool) -> Result<Self, InputError> {
+        domain::validate_weighted_points(&points)?;
         let n = points.len();
-        let mut by_vertex = Vec::with_capacity(n + 1);
-        by_vertex.push(WeightedPoint::default());
-        by_vertex.extend_from_slice(points);
+        let float_exact = !naive && points.iter().all(crate::predicates::on_exact_float_grid);
+        // Slot 0 is the infinite vertex; an exact reserve keeps a full vector from doubling.
+        points.reserve_exact(1);
+        points.insert(0, WeightedPoint::default());
+        let by_vertex = points;
         let mut t = RegularTriangulation {
             status: vec![SiteStatus::Hidden; n],
             dimension: -1,
@@ -118,7 +129,7 @@ impl RegularTriangulation {
             vertex_of: (1..=n as u32).collect(),
             chain: Vec::new(),
             hint: NO_FACE,
-            float_exact: !naive && points.iter().all(crate::predicates::on_exact_float_grid),
+            float_exact,
             static_bound: None,
             walk_seed: 0x9e37_79b9_7f4a_7c15,
             stats: BuildStats::default(),
@@ -154,7 +165,7 @@ impl RegularTriangulation {
         self.status.push(SiteStatus::Hidden);
         self.hull.reserve_vertices(self.by_vertex.len());
         if self.dimension == 2 {
-            self.insert_2d(i as u32);
+            self.insert_2d(self.vid(i as u32));
         } else {
             let mut ids: Vec<u32> = (0..i as u32)
                 .filter(|&k| self.status[k as usize] == SiteStatus::Vertex)
@@ -251,7 +262,7 @@ impl RegularTriangulation {
         self.hint = 0;
         self.stats.faces_created += 4;
         for v in 4..=inserted {
-            self.insert_2d(self.input_of[v]);
+            self.insert_2d(v as VertexId);
         }
     }
 
@@ -351,11 +362,15 @@ impl RegularTriangulation {
         self.vertex_of[i as usize]
     }
 
-    /// Inserts input `i` into the 2D structure.
-    fn insert_2d(&mut self, i: u32) {
-        let p = self.vid(i);
-        let q = self.site(i as usize).position();
-        let seed = match self.walk(&q, self.hint) {
+    /// Inserts vertex id `p` into the 2D structure. Works by vertex id, so that the build
+    /// reads the per-vertex arrays in order.
+    fn insert_2d(&mut self, p: VertexId) {
+        let i = self.input_of[p as usize];
+        let q = self.pos(p);
+        let (mut seed, mut steps) = (self.walk_seed, self.stats.walk_steps);
+        let walked = self.walk(&q, self.hint, &mut seed, &mut steps);
+        (self.walk_seed, self.stats.walk_steps) = (seed, steps);
+        let seed = match walked {
             Walk::Outside(g) => g,
             Walk::Face(f) => {
                 let visible = if self.naive {
@@ -375,7 +390,7 @@ impl RegularTriangulation {
             }
             Walk::Vertex(f, v) => {
                 let heavier = perturbed::heavier(
-                    self.site(i as usize),
+                    &self.by_vertex[p as usize],
                     i as usize,
                     self.site(self.idx(v)),
                     self.idx(v),
@@ -420,20 +435,33 @@ impl RegularTriangulation {
         self.by_vertex[v as usize].position()
     }
 
-    fn next_random(&mut self) -> u64 {
-        // xorshift64*: a cheap, deterministic choice of the first edge to test.
-        let mut x = self.walk_seed;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.walk_seed = x;
-        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    /// Visibility walk towards `q` from `start`, with exact orientations. `seed` is the
+    /// random state choosing the first edge to test, `steps` counts visited triangles;
+    /// both live outside so that walking needs only `&self`.
+    fn walk(&self, q: &Point2, start: FaceId, seed: &mut u64, steps_total: &mut u64) -> Walk {
+        self.walk_with(q, start, self.naive, seed, steps_total)
     }
 
-    /// Visibility walk towards `q` from `start`, with exact orientations.
-    fn walk(&mut self, q: &Point2, start: FaceId) -> Walk {
+    /// [`Self::walk`] with naive (float, capped) or exact orientations.
+    fn walk_with(
+        &self,
+        q: &Point2,
+        start: FaceId,
+        naive: bool,
+        seed: &mut u64,
+        steps_total: &mut u64,
+    ) -> Walk {
+        let mut next_random = || {
+            // xorshift64*: a cheap, deterministic choice of the first edge to test.
+            let mut x = *seed;
+            x ^= x >> 12;
+            x ^= x << 25;
+            x ^= x >> 27;
+            *seed = x;
+            x.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        };
         // Plain float orientations are exact when q and every site are on the small grid.
-        let fast = self.naive
+        let fast = naive
             || self.float_exact
                 && crate::predicates::on_exact_float_grid(&WeightedPoint::new(q.x, q.y, 0.0));
         let orient = |a: &Point2, b: &Point2, c: &Point2| {
@@ -457,14 +485,14 @@ impl RegularTriangulation {
         let mut came_from = NO_FACE;
         let mut steps = 0u64;
         'walk: loop {
-            self.stats.walk_steps += 1;
+            *steps_total += 1;
             steps += 1;
-            if self.naive && steps > NAIVE_WALK_CAP {
+            if naive && steps > NAIVE_WALK_CAP {
                 panic!("{NAIVE_WALK_CAP_MESSAGE}");
             }
             let v = self.hull.face(f);
             let adj = self.hull.neighbours(f);
-            let r = (self.next_random() % 3) as usize;
+            let r = (next_random() % 3) as usize;
             let mut zeros = [false; 3];
             for k in 0..3 {
                 let i = (r + k) % 3;
@@ -557,6 +585,55 @@ impl RegularTriangulation {
             .filter(|v| !v.contains(&INFINITE))
             .map(|v| v.map(|x| self.idx(x)))
             .collect()
+    }
+
+    /// Number of finite triangles (0 below dimension 2).
+    pub fn num_triangles(&self) -> usize {
+        if self.dimension < 2 {
+            return 0;
+        }
+        self.hull
+            .live_faces()
+            .filter(|&f| !self.hull.face(f).contains(&INFINITE))
+            .count()
+    }
+
+    /// Calls `f` on every finite triangle, counterclockwise with its smallest index first,
+    /// in ascending order: the sorted canonical rotations of [`Self::triangles`], found
+    /// around each vertex in turn so that they are never all held at once.
+    pub fn for_each_sorted_triangle(&self, mut f: impl FnMut([usize; 3])) {
+        if self.dimension < 2 {
+            return;
+        }
+        let mut around: Vec<(usize, usize)> = Vec::with_capacity(16);
+        for i in 0..self.vertex_of.len() {
+            if self.status[i] != SiteStatus::Vertex {
+                continue;
+            }
+            let v = self.vid(i as u32);
+            around.clear();
+            let start = self.hull.vertex_face(v);
+            let mut g = start;
+            loop {
+                let w = self.hull.face(g);
+                let k = w.iter().position(|&x| x == v).expect("star face holds v");
+                let (b, c) = (w[(k + 1) % 3], w[(k + 2) % 3]);
+                if b != INFINITE && c != INFINITE {
+                    let (ib, ic) = (self.idx(b), self.idx(c));
+                    if ib > i && ic > i {
+                        around.push((ib, ic));
+                    }
+                }
+                g = self.hull.neighbours(g)[(k + 1) % 3];
+                if g == start {
+                    break;
+                }
+            }
+            around.sort_unstable();
+            for &(b, c) in &around {
+                f([i, b, c]);
+            }
+        }
     }
 
     /// The edges of the triangulation as index pairs `(i, j)` with `i < j`, sorted.
@@ -703,18 +780,6 @@ impl RegularTriangulation {
 
     /// Locates `q` exactly.
     pub fn locate(&self, q: &Point2) -> Location {
-        let mut me = self.clone_for_walk();
-        me.locate_mut(q)
-    }
-
-    fn clone_for_walk(&self) -> RegularTriangulation {
-        // Walking only mutates the random state and counters; a clone keeps `locate`
-        // usable through `&self`. Cheap relative to a walk for typical sizes is not true
-        // for huge inputs, so internal callers use `locate_mut`.
-        self.clone()
-    }
-
-    fn locate_mut(&mut self, q: &Point2) -> Location {
         match self.dimension {
             -1 => Location::Empty,
             0 => {
@@ -726,7 +791,8 @@ impl RegularTriangulation {
                 }
             }
             1 => self.locate_1d(q),
-            _ => match self.walk(q, self.hint) {
+            // A copy of the random state: locating changes nothing.
+            _ => match self.walk(q, self.hint, &mut self.walk_seed.clone(), &mut 0) {
                 Walk::Outside(_) => Location::Outside,
                 Walk::Vertex(_, v) => Location::Vertex(self.idx(v)),
                 Walk::Face(f) => {
@@ -881,15 +947,14 @@ impl RegularTriangulation {
             }
         }
         // Hidden sites are redundant.
-        let mut me = self.clone_for_walk();
         // The check stays exact even for a naive build.
-        me.naive = false;
+        let mut seed = self.walk_seed;
         for i in 0..n {
             if self.status[i] == SiteStatus::Vertex {
                 continue;
             }
             let p = *self.site(i);
-            match me.walk(&p.position(), self.hint) {
+            match self.walk_with(&p.position(), self.hint, false, &mut seed, &mut 0) {
                 Walk::Outside(_) => return err(format!("hidden site {i} is outside the hull")),
                 Walk::Vertex(_, v) => {
                     if self.site(self.idx(v)).w < p.w {
