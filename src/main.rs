@@ -1,7 +1,7 @@
 //! The `powerpack` command-line tool.
 
 use clap::{Parser, Subcommand};
-use powerpack::io::{points, triangulation_text::TriangulationText};
+use powerpack::io::{points, triangulation_text::write_canonical};
 use powerpack::power::RegularTriangulation;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -329,28 +329,41 @@ fn read_input(path: &Path) -> Result<String, CliError> {
 /// run never leaves a partial file. Non-regular targets such as `/dev/null` are written
 /// directly.
 fn write_output(path: Option<&Path>, text: &str) -> Result<(), CliError> {
+    write_output_with(path, |w| w.write_all(text.as_bytes()))
+}
+
+/// [`write_output`] for text produced piecewise by `write`, through a buffer, so large
+/// outputs are never held in memory whole.
+fn write_output_with(
+    path: Option<&Path>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    let buffered = |inner: &mut dyn Write| {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, inner);
+        write(&mut w)?;
+        w.flush()
+    };
     let Some(path) = path else {
         let mut out = std::io::stdout().lock();
-        return out
-            .write_all(text.as_bytes())
-            .map_err(|source| CliError::Write {
-                path: "standard output".into(),
-                source,
-            });
+        return buffered(&mut out).map_err(|source| CliError::Write {
+            path: "standard output".into(),
+            source,
+        });
     };
     let err = |source| CliError::Write {
         path: path.display().to_string(),
         source,
     };
     if path.exists() && !path.is_file() {
-        return std::fs::write(path, text).map_err(err);
+        let mut f = std::fs::File::create(path).map_err(err)?;
+        return buffered(&mut f).map_err(err);
     }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
-    tmp.write_all(text.as_bytes()).map_err(err)?;
+    buffered(tmp.as_file_mut()).map_err(err)?;
     // Temporary files are private (0600); a result file should read like any other.
     #[cfg(unix)]
     {
@@ -363,35 +376,54 @@ fn write_output(path: Option<&Path>, text: &str) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Reads a points file (`-` is standard input) line by line.
+fn read_points(path: &Path) -> Result<Vec<powerpack::predicates::WeightedPoint>, CliError> {
+    let name = path.display().to_string();
+    let read_err = |source| CliError::Read {
+        path: name.clone(),
+        source,
+    };
+    let parsed = if name == "-" {
+        points::parse_reader(std::io::stdin().lock())
+    } else {
+        let f = std::fs::File::open(path).map_err(read_err)?;
+        points::parse_reader(std::io::BufReader::with_capacity(1 << 16, f))
+    };
+    parsed
+        .map_err(read_err)?
+        .map_err(|source| CliError::Points {
+            path: name.clone(),
+            source,
+        })
+}
+
 fn triangulate(
     input: &Path,
     output: Option<&Path>,
     stats: bool,
     validate: bool,
 ) -> Result<(), CliError> {
-    let text = read_input(input)?;
     let t0 = Instant::now();
-    let pts = points::parse(&text).map_err(|source| CliError::Points {
-        path: input.display().to_string(),
-        source,
-    })?;
+    let pts = read_points(input)?;
     let parse_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let t = RegularTriangulation::new(&pts)?;
+    // Owned: the points move into the triangulation rather than being copied.
+    let t = RegularTriangulation::from_points(pts)?;
     let build_s = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
     if validate {
         t.validate()?;
     }
     let validate_s = t2.elapsed().as_secs_f64();
-    let out = TriangulationText::of(&t);
     if stats {
         let s = t.stats();
-        eprintln!("sites {}", t.num_sites());
+        let n = t.num_sites();
+        let vertices = (0..n).filter(|&i| t.is_vertex(i)).count();
+        eprintln!("sites {n}");
         eprintln!("dimension {}", t.dimension());
-        eprintln!("vertices {}", out.vertices.len());
-        eprintln!("hidden {}", out.hidden.len());
-        eprintln!("faces {}", out.faces.len());
+        eprintln!("vertices {vertices}");
+        eprintln!("hidden {}", n - vertices);
+        eprintln!("faces {}", t.num_triangles());
         eprintln!("walk_steps {}", s.walk_steps);
         eprintln!("parse_seconds {parse_s:.6}");
         eprintln!("build_seconds {build_s:.6}");
@@ -399,7 +431,7 @@ fn triangulate(
             eprintln!("validate_seconds {validate_s:.6}");
         }
     }
-    write_output(output, &out.to_string())
+    write_output_with(output, |w| write_canonical(&t, w))
 }
 
 fn load_domain(

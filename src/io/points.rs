@@ -18,31 +18,60 @@ pub enum PointsError {
 pub fn parse(text: &str) -> Result<Vec<WeightedPoint>, PointsError> {
     let mut out = Vec::new();
     for (k, raw) in text.lines().enumerate() {
-        let line = k + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = content.split_whitespace().collect();
-        if !(2..=3).contains(&fields.len()) {
-            return Err(PointsError::FieldCount {
-                line,
-                found: fields.len(),
-            });
-        }
-        let mut v = [0.0f64; 3];
-        for (slot, f) in v.iter_mut().zip(&fields) {
-            *slot = f.parse().map_err(|_| PointsError::NotANumber {
-                line,
-                text: f.to_string(),
-            })?;
-        }
-        let p = WeightedPoint::new(v[0], v[1], v[2]);
-        domain::validate_weighted(out.len(), &p)
-            .map_err(|source| PointsError::Domain { line, source })?;
-        out.push(p);
+        parse_line(k + 1, raw, &mut out)?;
     }
     Ok(out)
+}
+
+/// [`parse`] reading line by line, so a large file is never held in memory whole. The
+/// outer error is a read failure (including invalid UTF-8), the inner one a bad line.
+pub fn parse_reader<R: std::io::BufRead>(
+    mut reader: R,
+) -> std::io::Result<Result<Vec<WeightedPoint>, PointsError>> {
+    let mut out = Vec::new();
+    let mut buf = String::new();
+    let mut line = 0;
+    loop {
+        buf.clear();
+        if reader.read_line(&mut buf)? == 0 {
+            return Ok(Ok(out));
+        }
+        line += 1;
+        if let Err(e) = parse_line(line, &buf, &mut out) {
+            return Ok(Err(e));
+        }
+    }
+}
+
+/// Parses one line (any line ending is trimmed with the other whitespace) onto `out`.
+fn parse_line(line: usize, raw: &str, out: &mut Vec<WeightedPoint>) -> Result<(), PointsError> {
+    let content = raw.split('#').next().unwrap_or("").trim();
+    if content.is_empty() {
+        return Ok(());
+    }
+    let mut fields = [""; 3];
+    let mut found = 0;
+    for f in content.split_whitespace() {
+        if found < 3 {
+            fields[found] = f;
+        }
+        found += 1;
+    }
+    if !(2..=3).contains(&found) {
+        return Err(PointsError::FieldCount { line, found });
+    }
+    let mut v = [0.0f64; 3];
+    for (slot, f) in v.iter_mut().zip(&fields[..found]) {
+        *slot = f.parse().map_err(|_| PointsError::NotANumber {
+            line,
+            text: f.to_string(),
+        })?;
+    }
+    let p = WeightedPoint::new(v[0], v[1], v[2]);
+    domain::validate_weighted(out.len(), &p)
+        .map_err(|source| PointsError::Domain { line, source })?;
+    out.push(p);
+    Ok(())
 }
 
 /// Writes points in the same format, shortest round-trip decimals.
@@ -80,6 +109,18 @@ mod tests {
         assert!(matches!(e, PointsError::Domain { line: 1, .. }), "{e}");
         let e = parse("1 1e200 0\n").unwrap_err();
         assert!(e.to_string().contains("outside the input domain"), "{e}");
+    }
+
+    #[test]
+    fn reader_agrees_with_parse() {
+        let text = "# h\r\n1 2 3\r\n\n 4.5 -6 # c\n7 8";
+        let r = parse_reader(text.as_bytes()).unwrap().unwrap();
+        assert_eq!(r, parse(text).unwrap());
+        let e = parse_reader("1 2\n1 2 3 4\n".as_bytes())
+            .unwrap()
+            .unwrap_err();
+        assert!(matches!(e, PointsError::FieldCount { line: 2, found: 4 }));
+        assert!(parse_reader(&b"1 2\n\xff 3\n"[..]).is_err());
     }
 
     #[test]

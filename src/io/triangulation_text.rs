@@ -11,6 +11,7 @@
 
 use crate::power::RegularTriangulation;
 use std::fmt;
+use std::io::{self, Write};
 
 /// The content of a triangulation text file.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -39,6 +40,31 @@ pub fn canonical_face([a, b, c]: [usize; 3]) -> [usize; 3] {
     } else {
         [c, a, b]
     }
+}
+
+/// Writes the canonical text of `t`, byte for byte what
+/// `TriangulationText::of(t).to_string()` gives, without building it in memory.
+pub fn write_canonical<W: Write + ?Sized>(t: &RegularTriangulation, w: &mut W) -> io::Result<()> {
+    let n = t.num_sites();
+    let vertices = (0..n).filter(|&i| t.is_vertex(i)).count();
+    writeln!(w, "n_input {n}")?;
+    writeln!(w, "dimension {}", t.dimension())?;
+    writeln!(w, "vertices {vertices}")?;
+    for i in (0..n).filter(|&i| t.is_vertex(i)) {
+        writeln!(w, "{i}")?;
+    }
+    writeln!(w, "hidden {}", n - vertices)?;
+    for i in (0..n).filter(|&i| !t.is_vertex(i)) {
+        writeln!(w, "{i}")?;
+    }
+    writeln!(w, "faces {}", t.num_triangles())?;
+    let mut result = Ok(());
+    t.for_each_sorted_triangle(|[a, b, c]| {
+        if result.is_ok() {
+            result = writeln!(w, "{a} {b} {c}");
+        }
+    });
+    result
 }
 
 impl TriangulationText {
