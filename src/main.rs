@@ -431,7 +431,7 @@ fn triangulate(
             eprintln!("validate_seconds {validate_s:.6}");
         }
     }
-    write_output_with(output, |w| write_canonical(&t, w))
+    write_output_with(output, |w| write_canonical(t, w))
 }
 
 fn load_domain(

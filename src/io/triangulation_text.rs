@@ -43,8 +43,10 @@ pub fn canonical_face([a, b, c]: [usize; 3]) -> [usize; 3] {
 }
 
 /// Writes the canonical text of `t`, byte for byte what
-/// `TriangulationText::of(t).to_string()` gives, without building it in memory.
-pub fn write_canonical<W: Write + ?Sized>(t: &RegularTriangulation, w: &mut W) -> io::Result<()> {
+/// `TriangulationText::of(&t).to_string()` gives, without building it in memory
+/// (consumes `t` to sort its faces in its place, see
+/// [`RegularTriangulation::into_sorted_triangles`]).
+pub fn write_canonical<W: Write + ?Sized>(t: RegularTriangulation, w: &mut W) -> io::Result<()> {
     let n = t.num_sites();
     let vertices = (0..n).filter(|&i| t.is_vertex(i)).count();
     writeln!(w, "n_input {n}")?;
@@ -57,14 +59,12 @@ pub fn write_canonical<W: Write + ?Sized>(t: &RegularTriangulation, w: &mut W) -
     for i in (0..n).filter(|&i| !t.is_vertex(i)) {
         writeln!(w, "{i}")?;
     }
-    writeln!(w, "faces {}", t.num_triangles())?;
-    let mut result = Ok(());
-    t.for_each_sorted_triangle(|[a, b, c]| {
-        if result.is_ok() {
-            result = writeln!(w, "{a} {b} {c}");
-        }
-    });
-    result
+    let faces = t.into_sorted_triangles();
+    writeln!(w, "faces {}", faces.len())?;
+    for [a, b, c] in faces {
+        writeln!(w, "{a} {b} {c}")?;
+    }
+    Ok(())
 }
 
 impl TriangulationText {
@@ -178,5 +178,35 @@ impl fmt::Display for TriangulationText {
             writeln!(f, "{a} {b} {c}")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::predicates::WeightedPoint;
+
+    #[test]
+    fn streamed_text_matches_display() {
+        let random: Vec<WeightedPoint> = (0..500u64)
+            .map(|i| {
+                let h = |k: u64| ((i * 2654435761 + k * 40503) % 10007) as f64 / 10007.0;
+                WeightedPoint::new(h(1), h(2), 0.01 * h(3))
+            })
+            .collect();
+        let grid: Vec<WeightedPoint> = (0..100)
+            .map(|i| WeightedPoint::new((i % 10) as f64, (i / 10) as f64, 1.0))
+            .collect();
+        let line: Vec<WeightedPoint> = (0..5)
+            .map(|i| WeightedPoint::new(i as f64, 2.0 * i as f64, 0.0))
+            .collect();
+        let one = vec![WeightedPoint::new(1.0, 1.0, 0.0); 3];
+        for pts in [random, grid, line, one, Vec::new()] {
+            let t = RegularTriangulation::new(&pts).unwrap();
+            let want = TriangulationText::of(&t).to_string();
+            let mut got = Vec::new();
+            write_canonical(t, &mut got).unwrap();
+            assert_eq!(String::from_utf8(got).unwrap(), want);
+        }
     }
 }

@@ -598,42 +598,37 @@ impl RegularTriangulation {
             .count()
     }
 
-    /// Calls `f` on every finite triangle, counterclockwise with its smallest index first,
-    /// in ascending order: the sorted canonical rotations of [`Self::triangles`], found
-    /// around each vertex in turn so that they are never all held at once.
-    pub fn for_each_sorted_triangle(&self, mut f: impl FnMut([usize; 3])) {
+    /// The finite triangles as input indices, counterclockwise with the smallest index
+    /// first, sorted: the canonical faces of [`Self::triangles`] in 12 bytes each. Consumes
+    /// the triangulation and frees the points first, so that at a million points this
+    /// stays below the memory the build itself needed.
+    pub fn into_sorted_triangles(mut self) -> Vec<[u32; 3]> {
         if self.dimension < 2 {
-            return;
+            return Vec::new();
         }
-        let mut around: Vec<(usize, usize)> = Vec::with_capacity(16);
-        for i in 0..self.vertex_of.len() {
-            if self.status[i] != SiteStatus::Vertex {
+        self.by_vertex = Vec::new();
+        self.vertex_of = Vec::new();
+        self.status = Vec::new();
+        self.hull.vertex_face = Vec::new();
+        self.hull.shrink_scratch();
+        let mut out = Vec::with_capacity(self.num_triangles());
+        for f in self.hull.live_faces() {
+            let v = self.hull.face(f);
+            if v.contains(&INFINITE) {
                 continue;
             }
-            let v = self.vid(i as u32);
-            around.clear();
-            let start = self.hull.vertex_face(v);
-            let mut g = start;
-            loop {
-                let w = self.hull.face(g);
-                let k = w.iter().position(|&x| x == v).expect("star face holds v");
-                let (b, c) = (w[(k + 1) % 3], w[(k + 2) % 3]);
-                if b != INFINITE && c != INFINITE {
-                    let (ib, ic) = (self.idx(b), self.idx(c));
-                    if ib > i && ic > i {
-                        around.push((ib, ic));
-                    }
-                }
-                g = self.hull.neighbours(g)[(k + 1) % 3];
-                if g == start {
-                    break;
-                }
-            }
-            around.sort_unstable();
-            for &(b, c) in &around {
-                f([i, b, c]);
-            }
+            let [a, b, c] = v.map(|x| self.input_of[x as usize]);
+            out.push(if a < b && a < c {
+                [a, b, c]
+            } else if b < c {
+                [b, c, a]
+            } else {
+                [c, a, b]
+            });
         }
+        drop(self);
+        out.sort_unstable();
+        out
     }
 
     /// The edges of the triangulation as index pairs `(i, j)` with `i < j`, sorted.
@@ -954,7 +949,15 @@ impl RegularTriangulation {
                 continue;
             }
             let p = *self.site(i);
-            match self.walk_with(&p.position(), self.hint, false, &mut seed, &mut 0) {
+            // Start next to the vertex inserted just before it: close in space (BRIO).
+            let v = self.vid(i as u32) as usize;
+            let start = (1..v)
+                .rev()
+                .chain(v + 1..self.by_vertex.len())
+                .map(|u| self.hull.vertex_face(u as VertexId))
+                .find(|&f| f != NO_FACE)
+                .unwrap_or(self.hint);
+            match self.walk_with(&p.position(), start, false, &mut seed, &mut 0) {
                 Walk::Outside(_) => return err(format!("hidden site {i} is outside the hull")),
                 Walk::Vertex(_, v) => {
                     if self.site(self.idx(v)).w < p.w {
