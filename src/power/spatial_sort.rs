@@ -24,8 +24,45 @@ const HILBERT: [[(u8, u8); 4]; 4] = [
     [(0, 0), (3, 2), (1, 3), (2, 3)],
 ];
 
-/// Position of `(x, y)` (each in `0..2^16`) along the Hilbert curve of order 16.
+/// [`HILBERT`] applied four levels at a time: entry `state * 256 + (x4 << 4 | y4)` holds
+/// the 8-bit rank of those four levels and the orientation after them.
+const HILBERT4: [(u8, u8); 1024] = {
+    let mut t = [(0u8, 0u8); 1024];
+    let mut e = 0;
+    while e < 1024 {
+        let (mut state, x4, y4) = (e / 256, (e / 16) % 16, e % 16);
+        let mut d = 0;
+        let mut bit = 4;
+        while bit > 0 {
+            bit -= 1;
+            let q = (((x4 >> bit) & 1) << 1) | ((y4 >> bit) & 1);
+            let (rank, next) = HILBERT[state][q];
+            d = (d << 2) | rank as usize;
+            state = next as usize;
+        }
+        t[e] = (d as u8, state as u8);
+        e += 1;
+    }
+    t
+};
+
+/// Position of `(x, y)` (each in `0..2^16`) along the Hilbert curve of order 16, below
+/// 2^32.
 fn hilbert_key(x: u32, y: u32) -> u64 {
+    let mut d: u64 = 0;
+    let mut state = 0usize;
+    for step in (0..4).rev() {
+        let q = ((((x >> (4 * step)) & 15) << 4) | ((y >> (4 * step)) & 15)) as usize;
+        let (rank, next) = HILBERT4[state * 256 + q];
+        d = (d << 8) | u64::from(rank);
+        state = next as usize;
+    }
+    d
+}
+
+/// The one-level reference of [`hilbert_key`], for its test.
+#[cfg(test)]
+fn hilbert_key_by_levels(x: u32, y: u32) -> u64 {
     let mut d: u64 = 0;
     let mut state = 0usize;
     for bit in (0..16).rev() {
@@ -56,13 +93,14 @@ pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
     let q = |v: f64, lo: f64| {
         ((((v * 0.5 - lo * 0.5) * 2.0) / span) * 65535.0).clamp(0.0, 65535.0) as u32
     };
-    // Keys in input order (sequential reads), then shuffle and sort the (key, id) pairs
-    // themselves, so sorting never chases indices into the point array.
-    let mut keyed: Vec<(u64, u32)> = ids
+    // Keys in input order (sequential reads), packed with the id as `key << 32 | id`
+    // (the key has 32 bits), then shuffled and sorted themselves: 8 bytes per point, and
+    // sorting never chases indices into the point array.
+    let mut keyed: Vec<u64> = ids
         .iter()
         .map(|&i| {
             let p = &points[i as usize];
-            (hilbert_key(q(p.x, lo_x), q(p.y, lo_y)), i)
+            (hilbert_key(q(p.x, lo_x), q(p.y, lo_y)) << 32) | u64::from(i)
         })
         .collect();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(0x005e_ed0f_b210 ^ ids.len() as u64);
@@ -75,7 +113,7 @@ pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
         start = end;
         end = (end * 2).min(keyed.len());
     }
-    keyed.into_iter().map(|(_, i)| i).collect()
+    keyed.into_iter().map(|k| k as u32).collect()
 }
 
 #[cfg(test)]
@@ -106,6 +144,19 @@ mod tests {
             let (dx, dy) = (w[0].1.abs_diff(w[1].1), w[0].2.abs_diff(w[1].2));
             assert_eq!(dx + dy, 1, "{:?} -> {:?}", w[0], w[1]);
         }
+    }
+
+    #[test]
+    fn table_key_matches_level_by_level() {
+        let mut x = 0x1234_5678u32;
+        for _ in 0..20000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            let (a, b) = (x & 0xffff, x >> 16);
+            assert_eq!(hilbert_key(a, b), hilbert_key_by_levels(a, b));
+        }
+        assert_eq!(hilbert_key(65535, 0), hilbert_key_by_levels(65535, 0));
     }
 
     #[test]
