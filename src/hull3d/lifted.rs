@@ -61,25 +61,32 @@ impl<'a> LiftedOracle<'a> {
         let s = if self.float_exact {
             naive::power_test(a, b, c, d)
         } else {
-            match self.static_bound {
-                Some(bound) => {
-                    let det = filter::power_det(a, b, c, d);
-                    if det > bound {
-                        Sign::Positive
-                    } else if -det > bound {
-                        Sign::Negative
-                    } else {
-                        power_test(a, b, c, d)
-                    }
+            if let Some(bound) = self.static_bound {
+                let det = filter::power_det(a, b, c, d);
+                if det > bound {
+                    return Sign::Positive;
+                } else if -det > bound {
+                    return Sign::Negative;
                 }
-                None => power_test(a, b, c, d),
             }
+            power_test_out_of_line(a, b, c, d)
         };
         if s.is_zero() {
-            perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| self.rank(v)))
+            self.resolve(f, p)
         } else {
             s
         }
+    }
+
+    /// The symbolic perturbation of an exactly zero power test, out of line so the usual
+    /// path stays small.
+    #[inline(never)]
+    fn resolve(&self, f: [VertexId; 3], p: VertexId) -> Sign {
+        let [a, b, c] = f.map(|v| self.point(v));
+        perturbed::resolve_power(
+            [a, b, c, self.point(p)],
+            [f[0], f[1], f[2], p].map(|v| self.rank(v)),
+        )
     }
 
     /// Conflict of `p` with the infinite face whose finite edge is `u -> v` (the face lies
@@ -119,6 +126,17 @@ impl Oracle for LiftedOracle<'_> {
             self.power(f, p).is_positive()
         }
     }
+}
+
+/// The dynamic filter and exact test, when the static filter could not decide.
+#[inline(never)]
+fn power_test_out_of_line(
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+    d: &WeightedPoint,
+) -> Sign {
+    power_test(a, b, c, d)
 }
 
 /// The static power-determinant bound for a point set (`points[1..]`; entry 0 is the

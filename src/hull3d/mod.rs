@@ -208,26 +208,34 @@ impl Hull {
         for &(_, _, g) in &self.horizon {
             self.faces[g as usize].n[1] &= !MARK;
         }
-        // Vertices of removed faces that are not on the boundary end up inside.
+        // Vertices of removed faces that are not on the boundary end up inside. The cavity
+        // is a disk, so with k faces, h boundary edges and i inner vertices k = h + 2i - 2:
+        // the usual cavity (k = h - 2) has none and needs no search.
         let mut out = Insertion::default();
-        for &f in &self.cavity {
-            for v in self.faces[f as usize].v {
-                self.vertex_face[v as usize] = NO_FACE;
-            }
-        }
-        for &(a, _, _) in &self.horizon {
-            self.vertex_face[a as usize] = ON_HORIZON;
-        }
-        for &f in &self.cavity {
-            for v in self.faces[f as usize].v {
-                if self.vertex_face[v as usize] == NO_FACE {
-                    self.vertex_face[v as usize] = SWALLOWED;
-                    out.swallowed.push(v);
+        if self.cavity.len() + 2 != self.horizon.len() {
+            for &f in &self.cavity {
+                for v in self.faces[f as usize].v {
+                    self.vertex_face[v as usize] = NO_FACE;
                 }
             }
-        }
-        for &v in &out.swallowed {
-            self.vertex_face[v as usize] = NO_FACE;
+            for &(a, _, _) in &self.horizon {
+                self.vertex_face[a as usize] = ON_HORIZON;
+            }
+            for &f in &self.cavity {
+                for v in self.faces[f as usize].v {
+                    if self.vertex_face[v as usize] == NO_FACE {
+                        self.vertex_face[v as usize] = SWALLOWED;
+                        out.swallowed.push(v);
+                    }
+                }
+            }
+            for &v in &out.swallowed {
+                self.vertex_face[v as usize] = NO_FACE;
+            }
+            debug_assert_eq!(
+                self.cavity.len() + 2,
+                self.horizon.len() + 2 * out.swallowed.len()
+            );
         }
         for i in 0..self.cavity.len() {
             let f = self.cavity[i];

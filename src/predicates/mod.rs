@@ -122,9 +122,16 @@ fn rc3(p: &Point3) -> robust::Coord3D<f64> {
 /// the directed line `a -> b`), `Negative` when clockwise, `Zero` when collinear.
 #[inline]
 pub fn orient2d(a: &Point2, b: &Point2, c: &Point2) -> Sign {
-    if let Some(s) = filter::orient2d(a, b, c) {
-        return s;
+    match filter::orient2d(a, b, c) {
+        Some(s) => s,
+        None => orient2d_fallback(a, b, c),
     }
+}
+
+/// The rare exact part of [`orient2d`], out of line so the filter inlines into walks.
+#[cold]
+#[inline(never)]
+fn orient2d_fallback(a: &Point2, b: &Point2, c: &Point2) -> Sign {
     // Near-collinear or collinear: the exact integer path is cheap for grid-like values
     // and handles everything outside robust's band.
     if !all_in_band(&[a.x, a.y, b.x, b.y, c.x, c.y]) || exact::orient2d_is_small(a, b, c) {
