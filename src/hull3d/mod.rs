@@ -70,9 +70,9 @@ pub struct Hull {
     stack: Vec<FaceId>,
     cavity: Vec<FaceId>,
     created: Vec<FaceId>,
-    horizon: Vec<(VertexId, VertexId, FaceId)>,
-    /// Boundary edges' start vertices with their index, sorted, to link the new faces.
-    by_start: Vec<(VertexId, u32)>,
+    /// Boundary edges `a -> b` (as in the removed face), the face beyond, and the slot of
+    /// that face's neighbour list that points back into the cavity.
+    horizon: Vec<(VertexId, VertexId, FaceId, u32)>,
 }
 
 impl Hull {
@@ -110,7 +110,6 @@ impl Hull {
             v.shrink_to_fit();
         }
         self.horizon = Vec::new();
-        self.by_start = Vec::new();
     }
 
     /// Starts the mesh as the two-sided "tetrahedron" of four vertices: `(a, b, c)` and
@@ -190,7 +189,7 @@ impl Hull {
             let rec = self.faces[f as usize];
             for i in 0..3 {
                 let g = rec.n[i] & !MARK;
-                let gr = &self.faces[g as usize];
+                let gr = self.faces[g as usize];
                 if gr.n[0] & MARK != 0 {
                     continue;
                 }
@@ -199,13 +198,16 @@ impl Hull {
                     self.stack.push(g);
                 } else {
                     self.faces[g as usize].n[1] |= MARK;
+                    let back = (0..3)
+                        .find(|&j| gr.n[j] & !MARK == f)
+                        .expect("boundary edge has a twin (bug)");
                     // Boundary edge, oriented as in the removed face, with the face beyond.
                     self.horizon
-                        .push((rec.v[(i + 1) % 3], rec.v[(i + 2) % 3], g));
+                        .push((rec.v[(i + 1) % 3], rec.v[(i + 2) % 3], g, back as u32));
                 }
             }
         }
-        for &(_, _, g) in &self.horizon {
+        for &(_, _, g, _) in &self.horizon {
             self.faces[g as usize].n[1] &= !MARK;
         }
         // Vertices of removed faces that are not on the boundary end up inside. The cavity
@@ -218,7 +220,7 @@ impl Hull {
                     self.vertex_face[v as usize] = NO_FACE;
                 }
             }
-            for &(a, _, _) in &self.horizon {
+            for &(a, _, _, _) in &self.horizon {
                 self.vertex_face[a as usize] = ON_HORIZON;
             }
             for &f in &self.cavity {
@@ -242,54 +244,25 @@ impl Hull {
             self.faces[f as usize].v[0] = DEAD;
             self.free.push(f);
         }
-        // Cone the boundary to p; each boundary vertex starts and ends exactly one edge.
+        // Cone the boundary to p; each boundary vertex starts and ends exactly one edge,
+        // so afterwards `vertex_face[a]` is the new face on the edge starting at `a`.
         for i in 0..self.horizon.len() {
-            let (a, b, outer) = self.horizon[i];
+            let (a, b, outer, back) = self.horizon[i];
             let f = self.new_face([a, b, p]);
             self.created.push(f);
             self.faces[f as usize].n[2] = outer;
-            let ov = self.faces[outer as usize].v;
-            let k = (0..3)
-                .find(|&k| ov[(k + 1) % 3] == b && ov[(k + 2) % 3] == a)
-                .expect("boundary edge has a twin (bug)");
-            self.faces[outer as usize].n[k] = f;
+            self.faces[outer as usize].n[back as usize] = f;
             self.vertex_face[a as usize] = f;
             out.new_face = f;
         }
-        // Each boundary vertex starts exactly one boundary edge. The face on edge a -> b
-        // meets the face on the edge starting at b across b -> p (opposite a, slot 0);
-        // that face meets it back across p -> b (opposite its own b, slot 1).
-        let h = self.horizon.len();
-        if h <= 24 {
-            // Typical boundaries have about six edges: a scan beats sorting.
-            for k in 0..h {
-                let b = self.horizon[k].1;
-                let at = (0..h)
-                    .find(|&m| self.horizon[m].0 == b)
-                    .expect("the boundary is a cycle (bug)");
-                let (f, g) = (self.created[k], self.created[at]);
-                self.faces[f as usize].n[0] = g;
-                self.faces[g as usize].n[1] = f;
-            }
-        } else {
-            self.by_start.clear();
-            self.by_start.extend(
-                self.horizon
-                    .iter()
-                    .enumerate()
-                    .map(|(k, e)| (e.0, k as u32)),
-            );
-            self.by_start.sort_unstable();
-            for k in 0..h {
-                let b = self.horizon[k].1;
-                let at = self
-                    .by_start
-                    .binary_search_by_key(&b, |e| e.0)
-                    .expect("the boundary is a cycle (bug)");
-                let (f, g) = (self.created[k], self.created[self.by_start[at].1 as usize]);
-                self.faces[f as usize].n[0] = g;
-                self.faces[g as usize].n[1] = f;
-            }
+        // The face on edge a -> b meets the face on the edge starting at b across b -> p
+        // (opposite a, slot 0); that face meets it back across p -> b (opposite its own
+        // b, slot 1).
+        for k in 0..self.horizon.len() {
+            let b = self.horizon[k].1;
+            let (f, g) = (self.created[k], self.vertex_face[b as usize]);
+            self.faces[f as usize].n[0] = g;
+            self.faces[g as usize].n[1] = f;
         }
         self.vertex_face[p as usize] = out.new_face;
         out
