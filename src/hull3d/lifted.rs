@@ -83,10 +83,15 @@ impl<'a> LiftedOracle<'a> {
     #[inline(never)]
     fn resolve(&self, f: [VertexId; 3], p: VertexId) -> Sign {
         let [a, b, c] = f.map(|v| self.point(v));
-        perturbed::resolve_power(
+        let (pts, ranks) = (
             [a, b, c, self.point(p)],
             [f[0], f[1], f[2], p].map(|v| self.rank(v)),
-        )
+        );
+        if self.float_exact {
+            perturbed::resolve_power_with(pts, ranks, naive::orient2d)
+        } else {
+            perturbed::resolve_power(pts, ranks)
+        }
     }
 
     /// Conflict of `p` with the infinite face whose finite edge is `u -> v` (the face lies
@@ -104,11 +109,24 @@ impl<'a> LiftedOracle<'a> {
         match o {
             Sign::Positive => true,
             Sign::Negative => false,
-            Sign::Zero => perturbed::power_test_collinear(
-                [pu, pv, pp],
-                [self.rank(u), self.rank(v), self.rank(p)],
-            )
-            .is_positive(),
+            Sign::Zero => {
+                // On the small grid the float lifted-line test is exact: skip the big
+                // integers unless the perturbation must decide.
+                let s = if self.float_exact {
+                    naive::power_test_collinear(pu, pv, pp)
+                } else {
+                    Sign::Zero
+                };
+                if s.is_zero() {
+                    perturbed::power_test_collinear(
+                        [pu, pv, pp],
+                        [self.rank(u), self.rank(v), self.rank(p)],
+                    )
+                    .is_positive()
+                } else {
+                    s.is_positive()
+                }
+            }
         }
     }
 }

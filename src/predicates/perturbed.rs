@@ -51,6 +51,16 @@ pub fn power_test(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
 
 /// The tie-break of [`power_test`] once the unperturbed determinant is known to be zero.
 pub(crate) fn resolve_power(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
+    resolve_power_with(p, ids, orient2d)
+}
+
+/// [`resolve_power`] with a given exact `orient2d` (the plain float one is exact on the
+/// small grid of [`super::on_exact_float_grid`]).
+pub(crate) fn resolve_power_with(
+    p: [&WeightedPoint; 4],
+    ids: [usize; 4],
+    o: impl Fn(&Point2, &Point2, &Point2) -> Sign,
+) -> Sign {
     let [a, b, c, d] = p.map(|q| q.position());
     // With equal weights the power determinant is the incircle one, already zero.
     let equal_weights = p[1..].iter().all(|q| q.w == p[0].w);
@@ -60,14 +70,23 @@ pub(crate) fn resolve_power(p: [&WeightedPoint; 4], ids: [usize; 4]) -> Sign {
             return delaunay;
         }
     }
-    let o = |x: &Point2, y: &Point2, z: &Point2| orient2d(x, y, z);
-    // z_i -> z_i - eps_i; D = za O(bcd) - zb O(acd) + zc O(abd) - zd O(abc).
-    leading([
-        (ids[0], -o(&b, &c, &d)),
-        (ids[1], o(&a, &c, &d)),
-        (ids[2], -o(&a, &b, &d)),
-        (ids[3], o(&a, &b, &c)),
-    ])
+    // z_i -> z_i - eps_i; D = za O(bcd) - zb O(acd) + zc O(abd) - zd O(abc). The first
+    // nonzero coefficient in increasing index order decides; evaluated lazily, since
+    // the first one usually does.
+    let mut order = [0, 1, 2, 3];
+    order.sort_unstable_by_key(|&k| ids[k]);
+    for k in order {
+        let s = match k {
+            0 => -o(&b, &c, &d),
+            1 => o(&a, &c, &d),
+            2 => -o(&a, &b, &d),
+            _ => o(&a, &b, &c),
+        };
+        if !s.is_zero() {
+            return s;
+        }
+    }
+    Sign::Zero
 }
 
 /// The perturbed [`super::power_test_collinear`]: `c` against the edge `a b` of collinear
