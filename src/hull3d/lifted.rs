@@ -61,24 +61,36 @@ impl<'a> LiftedOracle<'a> {
         let s = if self.float_exact {
             naive::power_test(a, b, c, d)
         } else {
-            match self.static_bound {
-                Some(bound) => {
-                    let det = filter::power_det(a, b, c, d);
-                    if det > bound {
-                        Sign::Positive
-                    } else if -det > bound {
-                        Sign::Negative
-                    } else {
-                        power_test(a, b, c, d)
-                    }
+            if let Some(bound) = self.static_bound {
+                let det = filter::power_det(a, b, c, d);
+                if det > bound {
+                    return Sign::Positive;
+                } else if -det > bound {
+                    return Sign::Negative;
                 }
-                None => power_test(a, b, c, d),
             }
+            power_test_out_of_line(a, b, c, d)
         };
         if s.is_zero() {
-            perturbed::resolve_power([a, b, c, d], [f[0], f[1], f[2], p].map(|v| self.rank(v)))
+            self.resolve(f, p)
         } else {
             s
+        }
+    }
+
+    /// The symbolic perturbation of an exactly zero power test, out of line so the usual
+    /// path stays small.
+    #[inline(never)]
+    fn resolve(&self, f: [VertexId; 3], p: VertexId) -> Sign {
+        let [a, b, c] = f.map(|v| self.point(v));
+        let (pts, ranks) = (
+            [a, b, c, self.point(p)],
+            [f[0], f[1], f[2], p].map(|v| self.rank(v)),
+        );
+        if self.float_exact {
+            perturbed::resolve_power_with(pts, ranks, naive::orient2d)
+        } else {
+            perturbed::resolve_power(pts, ranks)
         }
     }
 
@@ -97,11 +109,24 @@ impl<'a> LiftedOracle<'a> {
         match o {
             Sign::Positive => true,
             Sign::Negative => false,
-            Sign::Zero => perturbed::power_test_collinear(
-                [pu, pv, pp],
-                [self.rank(u), self.rank(v), self.rank(p)],
-            )
-            .is_positive(),
+            Sign::Zero => {
+                // On the small grid the float lifted-line test is exact: skip the big
+                // integers unless the perturbation must decide.
+                let s = if self.float_exact {
+                    naive::power_test_collinear(pu, pv, pp)
+                } else {
+                    Sign::Zero
+                };
+                if s.is_zero() {
+                    perturbed::power_test_collinear(
+                        [pu, pv, pp],
+                        [self.rank(u), self.rank(v), self.rank(p)],
+                    )
+                    .is_positive()
+                } else {
+                    s.is_positive()
+                }
+            }
         }
     }
 }
@@ -119,6 +144,17 @@ impl Oracle for LiftedOracle<'_> {
             self.power(f, p).is_positive()
         }
     }
+}
+
+/// The dynamic filter and exact test, when the static filter could not decide.
+#[inline(never)]
+fn power_test_out_of_line(
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+    d: &WeightedPoint,
+) -> Sign {
+    power_test(a, b, c, d)
 }
 
 /// The static power-determinant bound for a point set (`points[1..]`; entry 0 is the
