@@ -131,8 +131,10 @@ impl<'a, K: Kernel> Clipper<'a, K> {
                 let largest = [a0.0, a0.1, a1.0, a1.1, dx, dy, dw.abs().sqrt()]
                     .iter()
                     .fold(0.0f64, |m, v| m.max(v.abs()));
+                // Minus the binary exponent (read from the bits: a log2 per crossing
+                // showed in profiles); subnormals count as 2^-1023, enough to scale.
                 let k = if largest > 0.0 && largest.is_finite() {
-                    -(largest.log2().floor() as i32)
+                    1023 - ((largest.to_bits() >> 52) & 0x7ff) as i32
                 } else {
                     0
                 };
