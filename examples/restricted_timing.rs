@@ -31,12 +31,18 @@ fn main() {
                 sites.push(WeightedPoint::new(q.x, q.y, r * r));
             }
         }
-        let t0 = Instant::now();
-        let t = RegularTriangulation::new(&sites).unwrap();
-        let tri = t0.elapsed().as_secs_f64();
-        let t1 = Instant::now();
-        let d = t.restricted_to(&domain);
-        let res = t1.elapsed().as_secs_f64();
+        // The fastest of five runs of each, since the machine is shared.
+        let (mut tri, mut res) = (f64::INFINITY, f64::INFINITY);
+        let mut d = None;
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            let t = RegularTriangulation::new(&sites).unwrap();
+            tri = tri.min(t0.elapsed().as_secs_f64());
+            let t1 = Instant::now();
+            d = Some(t.restricted_to(&domain));
+            res = res.min(t1.elapsed().as_secs_f64());
+        }
+        let d = d.expect("five runs");
         println!(
             "| {n} | {tri:.4} | {res:.4} | {:.1} | {} |",
             res / tri,
