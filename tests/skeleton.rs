@@ -670,17 +670,95 @@ fn skeleton_matches_cgal_reference_cases() {
     assert!(with_holes >= 3 && nonconvex >= 5);
 }
 
+/// Rounded regular n-gons: the float vertices are not exactly regular, so the exact
+/// event times differ (by about 1e-16) and the skeleton keeps up to n - 2 distinct nodes
+/// at the centre, as CGAL's does. They form one cluster at the centre, at the apothem.
 #[test]
-fn skeleton_regular_ngons_single_centre_node() {
+fn skeleton_regular_ngons_one_centre_cluster() {
     for n in 3..=40 {
         let ring = regular(n, 5.0, 0.37 * n as f64, -2.0, 7.0);
         let sk = StraightSkeleton::new(&ring, &[]).unwrap();
         sk.validate().unwrap_or_else(|e| panic!("n={n}: {e}"));
         let inner: Vec<_> = sk.interior_nodes().collect();
-        assert_eq!(inner.len(), 1, "n={n}: {inner:?}");
+        assert!(
+            !inner.is_empty() && inner.len() <= n - 2,
+            "n={n}: {inner:?}"
+        );
         let apothem = 5.0 * (PI / n as f64).cos();
-        assert!((inner[0].time - apothem).abs() < 1e-9 * apothem, "n={n}");
-        assert_eq!(sk.arcs.len(), n);
+        for node in &inner {
+            assert!((node.time - apothem).abs() < 1e-9 * apothem, "n={n}");
+            let off = (node.position_approx.x + 2.0).hypot(node.position_approx.y - 7.0);
+            assert!(off < 1e-9, "n={n}: {node:?}");
+        }
+        // A tree: n input vertices, n arcs from them, inner nodes joined by the rest.
+        assert_eq!(sk.arcs.len(), n + inner.len() - 1, "n={n}");
+    }
+}
+
+/// Exactly simultaneous events with irrational times: exact ties give one node each.
+#[test]
+fn skeleton_exact_ties_merge_into_one_node() {
+    let p = |v: &[(f64, f64)]| {
+        v.iter()
+            .map(|&(x, y)| Point2::new(x, y))
+            .collect::<Vec<_>>()
+    };
+    // A rhombus has an incircle: all four sides (length sqrt 5) reach the centre at
+    // t = 2 / sqrt 5 at once.
+    let rhombus = p(&[(2.0, 0.0), (0.0, 1.0), (-2.0, 0.0), (0.0, -1.0)]);
+    let sk = StraightSkeleton::new(&rhombus, &[]).unwrap();
+    sk.validate().unwrap();
+    let inner: Vec<_> = sk.interior_nodes().collect();
+    assert_eq!(inner.len(), 1, "{inner:?}");
+    assert!((inner[0].time - 2.0 / 5f64.sqrt()).abs() < 1e-15);
+    assert_eq!(sk.arcs.len(), 4);
+    // The same rhombus scaled by 2^-3 and moved (exact transforms): still one node.
+    let moved: Vec<Point2> = rhombus
+        .iter()
+        .map(|q| Point2::new(q.x * 0.125 + 1e3, q.y * 0.125 - 7.5))
+        .collect();
+    assert_eq!(
+        StraightSkeleton::new(&moved, &[])
+            .unwrap()
+            .interior_nodes()
+            .count(),
+        1
+    );
+    // A regular-octagon-like ring with the square's symmetry and sqrt 2 edge lengths:
+    // every event comes in an exact group of four (or one at the centre). No two nodes
+    // may be closer than float noise: exact ties were merged, distinct events are apart.
+    for (a, b) in [(3.0, 1.0), (5.0, 2.0), (7.0, 3.0), (2.0, 1.0)] {
+        let ring = p(&[
+            (a, b),
+            (b, a),
+            (-b, a),
+            (-a, b),
+            (-a, -b),
+            (-b, -a),
+            (b, -a),
+            (a, -b),
+        ]);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        sk.validate().unwrap_or_else(|e| panic!("({a}, {b}): {e}"));
+        let inner: Vec<(f64, f64, f64)> = sk
+            .interior_nodes()
+            .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
+            .collect();
+        assert_eq!(
+            clusters(&inner, 1e-9).len(),
+            inner.len(),
+            "({a}, {b}): {inner:?}"
+        );
+        assert!(inner.len() == 1 || inner.len() % 4 == 0 || inner.len() % 4 == 1);
+        // Invariant under the quarter turn (x, y) -> (-y, x).
+        for &(x, y, t) in &inner {
+            assert!(
+                inner
+                    .iter()
+                    .any(|m| (m.0 + y).hypot(m.1 - x) < 1e-12 && (m.2 - t).abs() < 1e-12),
+                "({a}, {b}): {inner:?}"
+            );
+        }
     }
 }
 

@@ -100,14 +100,14 @@ impl Ef {
 }
 
 /// A signed integer, magnitude in little-endian 64-bit limbs (no trailing zero limbs).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct Int {
     neg: bool,
     mag: Vec<u64>,
 }
 
 impl Int {
-    fn zero() -> Int {
+    pub(crate) fn zero() -> Int {
         Int {
             neg: false,
             mag: Vec::new(),
@@ -153,11 +153,44 @@ impl Int {
         }
     }
 
-    fn negated(mut self) -> Int {
+    pub(crate) fn negated(mut self) -> Int {
         if !self.mag.is_empty() {
             self.neg = !self.neg;
         }
         self
+    }
+
+    pub(crate) fn is_zero(&self) -> bool {
+        self.mag.is_empty()
+    }
+
+    /// The nearest-ish `f64` and a bound on its absolute error: the top two limbs
+    /// converted (each rounding by at most a relative 2^-53, the sum once more) and the
+    /// lower limbs dropped (below a relative 2^-64). Infinite for huge magnitudes, which
+    /// callers treat as undecided.
+    pub(crate) fn to_f64_bounded(&self) -> (f64, f64) {
+        let k = self.mag.len();
+        let v = match k {
+            0 => return (0.0, 0.0),
+            1 => self.mag[0] as f64,
+            _ => {
+                let hi = self.mag[k - 1] as f64 * 18_446_744_073_709_551_616.0;
+                let lo = self.mag[k - 2] as f64;
+                let v = hi + lo;
+                if k > 2 {
+                    v * 2f64.powi(64 * (k as i32 - 2))
+                } else {
+                    v
+                }
+            }
+        };
+        let v = if self.neg { -v } else { v };
+        let e = if k == 1 && self.mag[0] < (1u64 << 53) {
+            0.0
+        } else {
+            v.abs() * 1e-15
+        };
+        (v, e)
     }
 
     pub(crate) fn add(&self, o: &Int) -> Int {

@@ -11,6 +11,7 @@
 pub mod exact;
 mod lp;
 mod mic;
+mod radical;
 pub mod straight;
 
 pub use mic::{

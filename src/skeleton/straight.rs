@@ -17,8 +17,10 @@
 //! use a tolerance relative to the polygon size, documented at [`MERGE_TOL`]. The MIC
 //! does not depend on this module: `mic.rs` is exact-certified on its own.
 
+use super::radical::{EventKernel, Key, KeyDef};
 use crate::predicates::domain::validate_point2;
 use crate::predicates::{orient2d, InputError, Point2, Sign};
+use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) for merging coincident nodes and for
 /// the end tests of split events. Simultaneous events computed in floats differ by a few
@@ -113,10 +115,22 @@ struct Vert {
     next: usize,
     node: usize,
     active: bool,
-    reflex: bool,
+    /// Exact sign of `cross(D_left, D_right)`: `Less` reflex, `Equal` parallel edges.
+    turn: Ordering,
+    /// Between exactly antiparallel edges: the tip of a zero-width spike, created when
+    /// the two offset lines coincide; it lives for an instant only.
+    spike: bool,
 }
 
 impl Vert {
+    /// A split candidate: reflex, or straight (parallel edges).
+    fn reflex(&self) -> bool {
+        self.turn != Ordering::Greater && !self.spike
+    }
+}
+
+impl Vert {
+    /// Position at time `t`: a float construction.
     fn at(&self, t: f64) -> [f64; 2] {
         [
             self.origin[0] + self.vel[0] * (t - self.t0),
@@ -157,8 +171,15 @@ struct Wavefront {
     verts: Vec<Vert>,
     nodes: Vec<SkeletonNode>,
     arcs: Vec<SkeletonArc>,
+    /// The exact event time of every node.
+    node_keys: Vec<Key>,
+    /// Per arc: traced by a moving vertex (`true`), or the instant collapse of a
+    /// zero-width region (`false`).
+    arc_moving: Vec<bool>,
+    kernel: EventKernel,
     scale: f64,
-    /// Closing speeds below this (relative to the largest weight) count as zero.
+    /// Closing speeds below this (relative to the largest weight) count as zero: the
+    /// float fallback for vertices between parallel edges only.
     speed_tol: f64,
 }
 
@@ -188,8 +209,8 @@ impl Wavefront {
         node: usize,
     ) -> usize {
         let vel = self.velocity(left, right);
-        // Reflex, or straight enough to run into an opposite edge: a split candidate.
-        let reflex = cross(self.edges[left].u, self.edges[right].u) < 1e-12;
+        let turn = self.kernel.turn(left, right);
+        let spike = turn == Ordering::Equal && self.kernel.antiparallel(left, right);
         self.verts.push(Vert {
             origin: at,
             t0: t,
@@ -200,17 +221,19 @@ impl Wavefront {
             next: usize::MAX,
             node,
             active: true,
-            reflex,
+            turn,
+            spike,
         });
         self.verts.len() - 1
     }
 
-    fn add_node(&mut self, p: [f64; 2], t: f64) -> usize {
+    fn add_node(&mut self, p: [f64; 2], key: &Key) -> usize {
         self.nodes.push(SkeletonNode {
             position_approx: Point2::new(p[0], p[1]),
-            time: t,
+            time: key.approx,
             input_vertex: None,
         });
+        self.node_keys.push(*key);
         self.nodes.len() - 1
     }
 
@@ -223,16 +246,39 @@ impl Wavefront {
                 left_edge: vert.left,
                 right_edge: vert.right,
             });
+            self.arc_moving.push(true);
         }
     }
 
-    /// The earliest event at or after `now`; edge events win ties.
-    fn next_event(&self, now: f64) -> Option<(f64, Event)> {
+    /// The earliest event at or after `now`; edge events win exact ties, then the lower
+    /// vertex index.
+    ///
+    /// An edge event of wavefront edge `e` between vertices `(l, e)` and `(e, r)` is the
+    /// time the offset lines `l, e, r` meet; it is an event iff the edge shrinks, whose
+    /// sign is `-sign(D) turn(l, e) turn(e, r)` (the edge length is a multiple of
+    /// `D t - T`). A reflex vertex `(a, b)` hits the line of edge `e` when `a, b, e` meet;
+    /// it approaches that line iff `sign(D) turn(a, b) < 0`, and the hit lies on the
+    /// wavefront edge `(c, e) -> (e, d)` iff the event is on the inner side (or on) the
+    /// lines `c` and `d`, up to the turn signs. All of these are exact
+    /// ([`EventKernel`]). Vertices between parallel edges have no such description and
+    /// keep the float computation (`Key::float`, tolerance [`MERGE_TOL`]).
+    fn next_event(&self, now: &Key) -> Option<(Key, Event)> {
+        let k = &self.kernel;
         let tol = MERGE_TOL * self.scale;
-        let mut best: Option<(f64, Event)> = None;
-        let consider = |t: f64, e: Event, best: &mut Option<(f64, Event)>| {
-            if t.is_finite() && best.map_or(true, |(bt, _)| t < bt) {
-                *best = Some((t, e));
+        let nowt = now.approx;
+        let mut best: Option<(Key, Event)> = None;
+        // The shortest wavefront edge at a spike tip: the spike zips up now, tip first.
+        let mut spike: Option<(f64, usize)> = None;
+        let better = |key: &Key, best: &Option<(Key, Event)>| {
+            best.as_ref()
+                .map_or(true, |(b, _)| k.cmp(key, b) == Ordering::Less)
+        };
+        // A float time at `now` (up to the tolerance) is `now` itself.
+        let float_key = |t: f64| {
+            if t <= nowt {
+                *now
+            } else {
+                Key::float(t)
             }
         };
         for (a, va) in self.verts.iter().enumerate() {
@@ -240,49 +286,139 @@ impl Wavefront {
                 continue;
             }
             let vb = &self.verts[va.next];
+            // The float construction of the time: from the float vertex motion, which is
+            // well conditioned where `T / D` is not (nearly parallel edges).
             let u = self.edges[va.right].u;
             let d = [u[1], -u[0]];
-            let (pa, pb) = (va.at(now), vb.at(now));
+            let (pa, pb) = (va.at(nowt), vb.at(nowt));
             let len = dot([pb[0] - pa[0], pb[1] - pa[1]], d);
             let closing = dot([va.vel[0] - vb.vel[0], va.vel[1] - vb.vel[1]], d);
-            // A zero or negative length (left by a simultaneous event) collapses now
-            // if the edge shrinks; a growing one is a real new edge.
-            if closing > self.speed_tol {
-                consider(now + len.max(0.0) / closing, Event::Edge { a }, &mut best);
-            } else if len <= tol && closing >= -self.speed_tol {
-                // Zero length and not growing: its two vertices move together (three
-                // offset lines concurrent at all times). It ends now.
-                consider(now, Event::Edge { a }, &mut best);
-            }
-        }
-        let edge_best = best.map(|(t, _)| t);
-        for (v, vv) in self.verts.iter().enumerate() {
-            if !(vv.active && vv.reflex) {
+            if va.spike || vb.spike {
+                if spike.map_or(true, |(l, _)| len.abs() < l) {
+                    spike = Some((len.abs(), a));
+                }
                 continue;
             }
-            let pv = vv.at(now);
+            if va.turn != Ordering::Equal && vb.turn != Ordering::Equal {
+                let (l, e, r) = (va.left, va.right, vb.right);
+                let key = match k.triple_or_always(l, e, r) {
+                    Ok(key) => key,
+                    // `D = 0`: the edge length is a constant multiple of `T`. Zero
+                    // length (`T = 0`, the three lines concurrent at all times): it
+                    // ends now; otherwise it never collapses.
+                    Err(true) => {
+                        let key = now.with_approx(nowt);
+                        if better(&key, &best) {
+                            best = Some((key, Event::Edge { a }));
+                        }
+                        continue;
+                    }
+                    Err(false) => continue,
+                };
+                let shrink = matches!(
+                    (key.dsign(), va.turn == vb.turn),
+                    (Ordering::Less, true) | (Ordering::Greater, false)
+                );
+                if !shrink {
+                    continue;
+                }
+                // The edge shrinks and is not shorter than zero now, so it collapses
+                // at or after now; an earlier exact time would be a bug: treat it as now.
+                let key = if k.cmp(&key, now) == Ordering::Greater {
+                    let t = nowt + len.max(0.0) / closing;
+                    key.with_approx(if t.is_finite() && closing > 0.0 {
+                        t
+                    } else {
+                        key.approx.max(nowt)
+                    })
+                } else {
+                    key.with_approx(nowt)
+                };
+                if better(&key, &best) {
+                    best = Some((key, Event::Edge { a }));
+                }
+                continue;
+            }
+            // A zero or negative length (left by a simultaneous event) collapses now
+            // if the edge shrinks; a growing one is a real new edge.
+            let t = if closing > self.speed_tol {
+                nowt + len.max(0.0) / closing
+            } else if len <= tol && closing >= -self.speed_tol {
+                // Zero length and not growing: its two vertices move together. It ends now.
+                nowt
+            } else {
+                continue;
+            };
+            let key = float_key(t);
+            if t.is_finite() && better(&key, &best) {
+                best = Some((key, Event::Edge { a }));
+            }
+        }
+        if let Some((_, a)) = spike {
+            return Some((now.with_approx(nowt), Event::Edge { a }));
+        }
+        for (v, vv) in self.verts.iter().enumerate() {
+            if !(vv.active && vv.reflex()) {
+                continue;
+            }
+            let pv = vv.at(nowt);
             for (x, vx) in self.verts.iter().enumerate() {
                 if !vx.active || x == v || vx.next == v {
                     continue;
                 }
+                let vy = &self.verts[vx.next];
                 let e = self.edges[vx.right];
-                let s = dot(e.u, pv) - e.b - e.w * now;
+                let s = dot(e.u, pv) - e.b - e.w * nowt;
                 let rate = dot(e.u, vv.vel) - e.w;
-                if rate >= 0.0 || s < -tol {
+                let key = if vv.turn != Ordering::Equal {
+                    let Some(key) = k.triple(vv.left, vv.right, vx.right) else {
+                        continue;
+                    };
+                    // Approaching the line: sign(D) turn(a, b) < 0, turn(a, b) < 0 here.
+                    if key.dsign() != Ordering::Greater {
+                        continue;
+                    }
+                    match k.cmp(&key, now) {
+                        Ordering::Less => continue,
+                        // Exactly now: keep the triple (the end tests need it).
+                        Ordering::Equal => key.with_approx(nowt),
+                        Ordering::Greater => {
+                            let t = nowt + s.max(0.0) / -rate;
+                            key.with_approx(if t.is_finite() && rate < 0.0 {
+                                t
+                            } else {
+                                key.approx.max(nowt)
+                            })
+                        }
+                    }
+                } else {
+                    if rate >= 0.0 || s < -tol {
+                        continue;
+                    }
+                    float_key(nowt + s.max(0.0) / -rate)
+                };
+                if !better(&key, &best) {
                     continue;
                 }
-                let t = now + s.max(0.0) / -rate;
-                if edge_best.is_some_and(|bt| t >= bt) || best.is_some_and(|(bt, _)| t >= bt) {
-                    continue;
-                }
-                // The hit must lie on the wavefront edge x -> x.next at time t.
+                // The hit must lie on the wavefront edge x -> y at the event time.
+                let exact = matches!(key.def, KeyDef::Triple(_));
+                let t = key.approx;
                 let p = vv.at(t);
-                let (px, py) = (vx.at(t), self.verts[vx.next].at(t));
                 let d = [e.u[1], -e.u[0]];
-                let from_x = dot([p[0] - px[0], p[1] - px[1]], d);
-                let to_y = dot([py[0] - p[0], py[1] - p[1]], d);
-                if from_x >= -tol && to_y >= -tol {
-                    consider(t, Event::Split { v, x }, &mut best);
+                let from_x = if exact && vx.turn != Ordering::Equal {
+                    k.side(&key, vx.left) != vx.turn.reverse()
+                } else {
+                    let px = vx.at(t);
+                    dot([p[0] - px[0], p[1] - px[1]], d) >= -tol
+                };
+                let to_y = if exact && vy.turn != Ordering::Equal {
+                    k.side(&key, vy.right) != vy.turn.reverse()
+                } else {
+                    let py = vy.at(t);
+                    dot([py[0] - p[0], py[1] - p[1]], d) >= -tol
+                };
+                if from_x && to_y {
+                    best = Some((key, Event::Split { v, x }));
                 }
             }
         }
@@ -302,11 +438,23 @@ impl Wavefront {
     /// A ring with no area left at time `t` (two vertices, or all on one line) ends
     /// now: its vertices join clusters of coincident positions, and consecutive
     /// clusters along the line are joined by arcs between the two edges over them.
-    fn collapse_if_flat(&mut self, v: usize, t: f64) {
+    ///
+    /// Only rings of at most two vertices or with a vertex between antiparallel edges
+    /// (exact test) can be flat: a ring turns back on itself only there. The flatness
+    /// test itself and the clustering are float, with tolerance [`MERGE_TOL`].
+    fn collapse_if_flat(&mut self, v: usize, now: &Key) {
         if !self.verts[v].active {
             return;
         }
+        let t = now.approx;
         let ring = self.ring(v);
+        let antiparallel = |k: &usize| {
+            let vk = &self.verts[*k];
+            vk.turn == Ordering::Equal && self.kernel.antiparallel(vk.left, vk.right)
+        };
+        if ring.len() > 2 && !ring.iter().any(antiparallel) {
+            return;
+        }
         let pos: Vec<[f64; 2]> = ring.iter().map(|&k| self.verts[k].at(t)).collect();
         let m = ring.len();
         let area: f64 = (0..m)
@@ -341,11 +489,11 @@ impl Wavefront {
                     let own = self.verts[ring[i]].node;
                     let at = self.nodes[own];
                     let node = if near(&[at.position_approx.x, at.position_approx.y])
-                        && (at.time - t).abs() <= tol
+                        && self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal
                     {
                         own
                     } else {
-                        self.add_node(here, t)
+                        self.add_node(here, now)
                     };
                     clusters.push((here, node));
                     clusters.len() - 1
@@ -400,17 +548,24 @@ impl Wavefront {
                 left_edge: e1,
                 right_edge: e2.unwrap_or(e1),
             });
+            self.arc_moving.push(false);
         }
         for k in ring {
             self.verts[k].active = false;
         }
     }
 
-    fn edge_event(&mut self, a: usize, t: f64) {
+    fn edge_event(&mut self, a: usize, key: &Key) {
+        let t = key.approx;
         let b = self.verts[a].next;
         let (pa, pb) = (self.verts[a].at(t), self.verts[b].at(t));
-        let p = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
-        let n = self.add_node(p, t);
+        // A spike tip zips up to its other end.
+        let p = match (self.verts[a].spike, self.verts[b].spike) {
+            (true, false) => pb,
+            (false, true) => pa,
+            _ => [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])],
+        };
+        let n = self.add_node(p, key);
         self.arc(a, n);
         self.arc(b, n);
         let (prev, next) = (self.verts[a].prev, self.verts[b].next);
@@ -427,12 +582,13 @@ impl Wavefront {
         let c = self.new_vertex(p, t, left, right, n);
         self.link(prev, c);
         self.link(c, next);
-        self.collapse_if_flat(c, t);
+        self.collapse_if_flat(c, key);
     }
 
-    fn split_event(&mut self, v: usize, x: usize, t: f64) {
+    fn split_event(&mut self, v: usize, x: usize, key: &Key) {
+        let t = key.approx;
         let p = self.verts[v].at(t);
-        let n = self.add_node(p, t);
+        let n = self.add_node(p, key);
         self.arc(v, n);
         let vv = self.verts[v];
         let y = self.verts[x].next;
@@ -444,8 +600,8 @@ impl Wavefront {
         self.link(v1, y);
         self.link(x, v2);
         self.link(v2, vv.next);
-        self.collapse_if_flat(v1, t);
-        self.collapse_if_flat(v2, t);
+        self.collapse_if_flat(v1, key);
+        self.collapse_if_flat(v2, key);
     }
 
     fn link(&mut self, a: usize, b: usize) {
@@ -586,7 +742,12 @@ impl StraightSkeleton {
                 w: self.weights[i],
             });
         }
+        let next: Vec<usize> = (0..n).map(|i| self.next_in_ring(i)).collect();
+        let kernel = EventKernel::new(&pts, &next, &self.weights);
         let mut wf = Wavefront {
+            node_keys: vec![Key::zero(); n],
+            arc_moving: Vec::new(),
+            kernel,
             edges,
             verts: Vec::with_capacity(4 * n),
             nodes: pts
@@ -604,29 +765,31 @@ impl StraightSkeleton {
         };
         for (i, p) in pts.iter().enumerate() {
             let prev = self.prev_in_ring(i);
-            let v = wf.new_vertex([p.x, p.y], 0.0, prev, i, i);
-            // Input vertices: the exact orientation decides (reflex or straight).
-            wf.verts[v].reflex =
-                orient2d(&pts[prev], p, &pts[self.next_in_ring(i)]) != Sign::Positive;
+            // Reflex or not: the exact turn of the input edges, i.e. orient2d.
+            wf.new_vertex([p.x, p.y], 0.0, prev, i, i);
         }
         for i in 0..n {
             let nx = self.next_in_ring(i);
             wf.link(i, nx);
         }
-        let mut now = 0.0;
+        let mut now = Key::zero();
         let cap = 50 * n + 100;
         for _ in 0..cap {
             if !wf.verts.iter().any(|v| v.active) {
                 break;
             }
-            let Some((t, ev)) = wf.next_event(now) else {
+            let Some((t, ev)) = wf.next_event(&now) else {
                 let active = wf.verts.iter().filter(|v| v.active).count();
                 return Err(SkeletonError::NoProgress { active });
             };
-            let t = t.max(now);
+            let t = if wf.kernel.cmp(&t, &now) == Ordering::Less {
+                now
+            } else {
+                t
+            };
             match ev {
-                Event::Edge { a } => wf.edge_event(a, t),
-                Event::Split { v, x } => wf.split_event(v, x, t),
+                Event::Edge { a } => wf.edge_event(a, &t),
+                Event::Split { v, x } => wf.split_event(v, x, &t),
             }
             now = t;
         }
@@ -636,15 +799,17 @@ impl StraightSkeleton {
         }
         self.nodes = wf.nodes;
         self.arcs = wf.arcs;
-        self.merge_coincident(scale);
+        self.merge_coincident(&wf.node_keys, &wf.arc_moving, &wf.kernel);
         self.faces = self.trace_faces();
         Ok(())
     }
 
-    /// Merges nodes joined by an arc of (relative) length and duration below
-    /// [`MERGE_TOL`], then drops loops and duplicate arcs.
-    fn merge_coincident(&mut self, scale: f64) {
-        let tol = MERGE_TOL * scale.max(f64::MIN_POSITIVE);
+    /// Merges the two event nodes of every arc of zero duration (exactly equal event
+    /// times) traced by a moving vertex: that vertex did not move, so the nodes
+    /// coincide. Arcs between antiparallel edges are excluded: they are the instant
+    /// collapse of a zero-width region and have a length. Then drops loops and duplicate
+    /// arcs.
+    fn merge_coincident(&mut self, keys: &[Key], moving: &[bool], kernel: &EventKernel) {
         let mut parent: Vec<usize> = (0..self.nodes.len()).collect();
         fn find(p: &mut [usize], mut i: usize) -> usize {
             while p[i] != i {
@@ -653,14 +818,13 @@ impl StraightSkeleton {
             }
             i
         }
-        for a in &self.arcs {
+        for (a, &moving) in self.arcs.iter().zip(moving) {
             let (na, nb) = (self.nodes[a.from], self.nodes[a.to]);
-            let d = (na.position_approx.x - nb.position_approx.x)
-                .hypot(na.position_approx.y - nb.position_approx.y);
-            if na.input_vertex.is_none()
+            if moving
+                && na.input_vertex.is_none()
                 && nb.input_vertex.is_none()
-                && d <= tol
-                && (na.time - nb.time).abs() <= tol
+                && !kernel.antiparallel(a.left_edge, a.right_edge)
+                && kernel.cmp(&keys[a.from], &keys[a.to]) == Ordering::Equal
             {
                 let (ra, rb) = (find(&mut parent, a.from), find(&mut parent, a.to));
                 if ra != rb {
@@ -746,7 +910,10 @@ impl StraightSkeleton {
 
     /// Checks the planar structure: every input vertex has one arc; arcs go forward in
     /// time; `nodes - arcs = 1 - holes` (Euler); no two arcs cross (exact `orient2d` on
-    /// the node positions); every face closes; face areas add up to the polygon's; every
+    /// the node positions, for arcs longer than the check's tolerance `1e-7` times the
+    /// polygon's extent and without endpoints that close: node positions are float
+    /// constructions, and simultaneous-looking events of rounded input, such as a
+    /// regular n-gon's, leave nodes far closer than their error); every face closes; face areas add up to the polygon's; every
     /// arc endpoint lies on the offset lines of both its edges.
     ///
     /// # Errors
@@ -799,9 +966,27 @@ impl StraightSkeleton {
                 self.arcs.len()
             ));
         }
+        let long = |a: &SkeletonArc| {
+            let (p, q) = (
+                self.nodes[a.from].position_approx,
+                self.nodes[a.to].position_approx,
+            );
+            (p.x - q.x).hypot(p.y - q.y) > tol
+        };
         for (i, a) in self.arcs.iter().enumerate() {
+            if !long(a) {
+                continue;
+            }
             for b in &self.arcs[i + 1..] {
-                if [a.from, a.to].iter().any(|x| *x == b.from || *x == b.to) {
+                let near = |x: usize, y: usize| {
+                    let (p, q) = (self.nodes[x].position_approx, self.nodes[y].position_approx);
+                    (p.x - q.x).hypot(p.y - q.y) <= tol
+                };
+                if [a.from, a.to]
+                    .iter()
+                    .any(|&x| near(x, b.from) || near(x, b.to))
+                    || !long(b)
+                {
                     continue;
                 }
                 let p = |k: usize| self.nodes[k].position_approx;

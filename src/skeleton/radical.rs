@@ -1,0 +1,715 @@
+//! Exact event decisions of the straight skeleton.
+//!
+//! Every wavefront edge lies on the offset line of one input edge `i`:
+//! `N_i . x = C_i + w_i L_i t`, with `D_i = q_i - p_i`, `N_i = (-D_i.y, D_i.x)` (the
+//! inward normal, not normalised), `C_i = N_i . p_i`, the weight `w_i` and the length
+//! `L_i = sqrt(D_i . D_i)`. Every event of the wavefront is where three of these lines
+//! meet, so its time is `t = T / D` with (Cramer, rows `(N_i.x, N_i.y, -w_i L_i)`)
+//!
+//! - `T = sum_cyc C_i cross(N_j, N_k)`, an integer polynomial of the input, and
+//! - `D = -sum_cyc w_i L_i cross(N_j, N_k)`, linear in the three square roots.
+//!
+//! Comparing two event times, the sign of `D` (do the lines meet at all), and the side
+//! of a fourth line on which an event lies are signs of sums `sum_k c_k prod sqrt(m_k)`
+//! with integer `c_k` and integer radicands `m_k` (all inputs of one skeleton are scaled
+//! by one power of two to integers, the weights by another; every expression is
+//! homogeneous, so the scaling does not change a sign). Each sign is first evaluated in
+//! floats with a rigorous error bound ([`Ef`]); when that cannot decide, it is decided
+//! exactly in [`Alg`] by eliminating one square root at a time:
+//! `sign(P + Q sqrt(m))` follows from `sign(P)`, `sign(Q)` and `sign(P^2 - Q^2 m)`, each
+//! with one radical fewer. Exact ties are therefore found as ties.
+
+use super::exact::{Ef, Int};
+use crate::predicates::{decompose, Point2};
+use std::cmp::Ordering;
+use std::collections::HashMap;
+
+const U: f64 = f64::EPSILON / 2.0;
+
+/// The ring operations shared by the float filter and the exact evaluation, so that each
+/// formula is written once.
+pub(crate) trait Num: Clone {
+    fn add(&self, o: &Self) -> Self;
+    fn sub(&self, o: &Self) -> Self;
+    fn mul(&self, o: &Self) -> Self;
+    fn neg(&self) -> Self;
+}
+
+impl Num for Ef {
+    fn add(&self, o: &Self) -> Self {
+        Ef::add(*self, *o)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        Ef::sub(*self, *o)
+    }
+    fn mul(&self, o: &Self) -> Self {
+        Ef::mul(*self, *o)
+    }
+    fn neg(&self) -> Self {
+        Ef {
+            v: -self.v,
+            e: self.e,
+        }
+    }
+}
+
+/// `sqrt` of a bounded value, with a bound: the true root lies between the roots of the
+/// certified lower and upper bounds (each rounded by at most an ulp).
+fn ef_sqrt(m: Ef) -> Ef {
+    let hi = m.upper();
+    let lo = m.lower().max(0.0);
+    let s = m.v.max(0.0).sqrt();
+    let up = hi.sqrt() * (1.0 + 4.0 * U) - s;
+    let down = s - lo.sqrt() * (1.0 - 4.0 * U);
+    Ef {
+        v: s,
+        e: up.max(down).max(0.0) + 4.0 * U * s,
+    }
+}
+
+/// The radicands of one skeleton: the distinct, non-square `D_i . D_i`.
+#[derive(Debug, Default)]
+pub(crate) struct Radicands {
+    m: Vec<Int>,
+    root: Vec<Ef>,
+}
+
+/// An exact element of `Z[sqrt m_0, sqrt m_1, ...]`: terms `c * prod_{r in set} sqrt m_r`,
+/// sorted by set, no zero coefficient, no repeated radical within a set.
+#[derive(Clone, Debug)]
+pub(crate) struct Alg<'a> {
+    rads: &'a Radicands,
+    terms: Vec<(Vec<u32>, Int)>,
+}
+
+impl<'a> Alg<'a> {
+    fn int(rads: &'a Radicands, c: Int) -> Self {
+        let terms = if c.is_zero() {
+            Vec::new()
+        } else {
+            vec![(Vec::new(), c)]
+        };
+        Alg { rads, terms }
+    }
+
+    fn root(rads: &'a Radicands, r: u32) -> Self {
+        Alg {
+            rads,
+            terms: vec![(vec![r], Int::from_f64_scaled(1.0, 0))],
+        }
+    }
+
+    fn normalized(rads: &'a Radicands, mut terms: Vec<(Vec<u32>, Int)>) -> Self {
+        terms.sort_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Vec<u32>, Int)> = Vec::with_capacity(terms.len());
+        for (set, c) in terms {
+            match out.last_mut() {
+                Some(last) if last.0 == set => last.1 = last.1.add(&c),
+                _ => out.push((set, c)),
+            }
+        }
+        out.retain(|t| !t.1.is_zero());
+        Alg { rads, terms: out }
+    }
+
+    /// The certified sign by the float filter, or `None`.
+    fn filtered(&self) -> Option<Ordering> {
+        let mut sum = Ef::exact(0.0);
+        for (set, c) in &self.terms {
+            let (v, e) = c.to_f64_bounded();
+            let mut t = Ef { v, e };
+            for &r in set {
+                t = t.mul(self.rads.root[r as usize]);
+            }
+            sum = sum.add(t);
+        }
+        sum.sign()
+    }
+
+    /// The exact sign.
+    pub(crate) fn sign(&self) -> Ordering {
+        match self.terms.len() {
+            0 => return Ordering::Equal,
+            // Radicals are positive.
+            1 => return self.terms[0].1.signum(),
+            _ => {}
+        }
+        if let Some(s) = self.filtered() {
+            return s;
+        }
+        let r = self
+            .terms
+            .iter()
+            .filter_map(|t| t.0.last().copied())
+            .max()
+            .expect("two distinct terms involve a radical");
+        let (mut p, mut q) = (Vec::new(), Vec::new());
+        for (set, c) in &self.terms {
+            if set.last() == Some(&r) {
+                q.push((set[..set.len() - 1].to_vec(), c.clone()));
+            } else {
+                p.push((set.clone(), c.clone()));
+            }
+        }
+        let p = Alg::normalized(self.rads, p);
+        let q = Alg::normalized(self.rads, q);
+        let (sp, sq) = (p.sign(), q.sign());
+        if sq == Ordering::Equal || sp == sq {
+            return sp;
+        }
+        if sp == Ordering::Equal {
+            return sq;
+        }
+        // Opposite signs: compare P^2 with Q^2 m.
+        let m = Alg::int(self.rads, self.rads.m[r as usize].clone());
+        match p.mul(&p).sub(&q.mul(&q).mul(&m)).sign() {
+            Ordering::Greater => sp,
+            Ordering::Less => sq,
+            Ordering::Equal => Ordering::Equal,
+        }
+    }
+}
+
+impl Num for Alg<'_> {
+    fn add(&self, o: &Self) -> Self {
+        let mut t = self.terms.clone();
+        t.extend(o.terms.iter().cloned());
+        Alg::normalized(self.rads, t)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self.add(&o.neg())
+    }
+    fn mul(&self, o: &Self) -> Self {
+        let mut out = Vec::with_capacity(self.terms.len() * o.terms.len());
+        for (sa, ca) in &self.terms {
+            for (sb, cb) in &o.terms {
+                let mut c = ca.mul(cb);
+                let mut set = Vec::with_capacity(sa.len() + sb.len());
+                let (mut i, mut j) = (0, 0);
+                while i < sa.len() || j < sb.len() {
+                    match (sa.get(i), sb.get(j)) {
+                        (Some(x), Some(y)) if x == y => {
+                            c = c.mul(&self.rads.m[*x as usize]);
+                            i += 1;
+                            j += 1;
+                        }
+                        (Some(x), Some(y)) if x < y => {
+                            set.push(*x);
+                            i += 1;
+                        }
+                        (Some(x), None) => {
+                            set.push(*x);
+                            i += 1;
+                        }
+                        (_, Some(y)) => {
+                            set.push(*y);
+                            j += 1;
+                        }
+                        (None, None) => unreachable!(),
+                    }
+                }
+                out.push((set, c));
+            }
+        }
+        Alg::normalized(self.rads, out)
+    }
+    fn neg(&self) -> Self {
+        Alg {
+            rads: self.rads,
+            terms: self
+                .terms
+                .iter()
+                .map(|(s, c)| (s.clone(), c.clone().negated()))
+                .collect(),
+        }
+    }
+}
+
+/// One offset line: `nx x + ny y = c + wl t`.
+#[derive(Clone, Debug)]
+struct Line<R> {
+    nx: R,
+    ny: R,
+    c: R,
+    wl: R,
+}
+
+fn cross<R: Num>(a: &Line<R>, b: &Line<R>) -> R {
+    a.nx.mul(&b.ny).sub(&a.ny.mul(&b.nx))
+}
+
+fn det3<R: Num>(m: [[&R; 3]; 3]) -> R {
+    let minor =
+        |a: usize, b: usize, i: usize, j: usize| m[a][i].mul(m[b][j]).sub(&m[a][j].mul(m[b][i]));
+    m[0][0]
+        .mul(&minor(1, 2, 1, 2))
+        .sub(&m[0][1].mul(&minor(1, 2, 0, 2)))
+        .add(&m[0][2].mul(&minor(1, 2, 0, 1)))
+}
+
+/// `(T, D)` of three lines: they meet at time `T / D`.
+fn time_of<R: Num>(l: [&Line<R>; 3]) -> (R, R) {
+    let (x12, x20, x01) = (cross(l[1], l[2]), cross(l[2], l[0]), cross(l[0], l[1]));
+    let t = l[0]
+        .c
+        .mul(&x12)
+        .add(&l[1].c.mul(&x20))
+        .add(&l[2].c.mul(&x01));
+    let d = l[0]
+        .wl
+        .mul(&x12)
+        .add(&l[1].wl.mul(&x20))
+        .add(&l[2].wl.mul(&x01))
+        .neg();
+    (t, d)
+}
+
+/// `D (n_4 . P - c_4 - wl_4 t)` at the point `P` and time `t` where the three lines meet:
+/// its sign times `sign(D)` says on which side of the fourth line the event lies
+/// (positive: ahead of it, on its inner side).
+fn side_of<R: Num>(l: [&Line<R>; 3], f: &Line<R>) -> R {
+    let (t, d) = time_of(l);
+    let m: Vec<R> = l.iter().map(|x| x.wl.neg()).collect();
+    let xn = det3([
+        [&l[0].c, &l[0].ny, &m[0]],
+        [&l[1].c, &l[1].ny, &m[1]],
+        [&l[2].c, &l[2].ny, &m[2]],
+    ]);
+    let yn = det3([
+        [&l[0].nx, &l[0].c, &m[0]],
+        [&l[1].nx, &l[1].c, &m[1]],
+        [&l[2].nx, &l[2].c, &m[2]],
+    ]);
+    f.nx.mul(&xn)
+        .add(&f.ny.mul(&yn))
+        .sub(&f.wl.mul(&t))
+        .sub(&f.c.mul(&d))
+}
+
+/// How the length of an edge is represented exactly.
+#[derive(Clone, Debug)]
+enum Length {
+    /// An integer (axis-parallel edges, Pythagorean lengths).
+    Int(Int),
+    /// `sqrt(m_r)`.
+    Root(u32),
+}
+
+/// What an event time is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum KeyDef {
+    /// Time zero: the input polygon.
+    Zero,
+    /// The time three offset lines meet (edge indices in the order `D` was taken).
+    Triple([u32; 3]),
+    /// A float time: events of vertices between parallel edges (see `straight.rs`).
+    Float,
+}
+
+/// An event time: its exact definition, the float filter values of `T` and `D`, the
+/// exact sign of `D` and a float approximation (a construction).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Key {
+    pub(crate) def: KeyDef,
+    t: Ef,
+    d: Ef,
+    dsign: Ordering,
+    /// The time as a float construction.
+    pub(crate) approx: f64,
+}
+
+impl Key {
+    pub(crate) fn zero() -> Key {
+        Key {
+            def: KeyDef::Zero,
+            t: Ef::exact(0.0),
+            d: Ef::exact(1.0),
+            dsign: Ordering::Greater,
+            approx: 0.0,
+        }
+    }
+
+    pub(crate) fn float(t: f64) -> Key {
+        Key {
+            def: KeyDef::Float,
+            t: Ef::exact(t),
+            d: Ef::exact(1.0),
+            dsign: Ordering::Greater,
+            approx: t,
+        }
+    }
+
+    /// The same exact time with another float construction of its value.
+    pub(crate) fn with_approx(mut self, t: f64) -> Key {
+        if self.def != KeyDef::Zero {
+            self.approx = t;
+        }
+        self
+    }
+
+    /// The exact sign of the denominator `D` of a triple key.
+    pub(crate) fn dsign(&self) -> Ordering {
+        self.dsign
+    }
+}
+
+/// Exact event predicates of one skeleton's input (edges in global numbering).
+#[derive(Debug)]
+pub(crate) struct EventKernel {
+    ef: Vec<Line<Ef>>,
+    nx: Vec<Int>,
+    ny: Vec<Int>,
+    c: Vec<Int>,
+    w: Vec<Int>,
+    len: Vec<Length>,
+    rads: Radicands,
+}
+
+/// One common power-of-two shift making every value an integer.
+fn shift_of(vals: impl Iterator<Item = f64>) -> i32 {
+    vals.filter(|v| *v != 0.0)
+        .map(|v| -decompose(v).1)
+        .max()
+        .unwrap_or(0)
+}
+
+fn mul_sign(a: Ordering, b: Ordering) -> Ordering {
+    match (a, b) {
+        (Ordering::Equal, _) | (_, Ordering::Equal) => Ordering::Equal,
+        (x, y) if x == y => Ordering::Greater,
+        _ => Ordering::Less,
+    }
+}
+
+impl EventKernel {
+    /// `pts`: the global vertex list; edge `i` runs from `pts[i]` to `pts[next[i]]`.
+    pub(crate) fn new(pts: &[Point2], next: &[usize], weights: &[f64]) -> EventKernel {
+        let cs = shift_of(pts.iter().flat_map(|p| [p.x, p.y]));
+        let ws = shift_of(weights.iter().copied());
+        let int = |v: f64, s: i32| Int::from_f64_scaled(v, s);
+        let mut k = EventKernel {
+            ef: Vec::with_capacity(pts.len()),
+            nx: Vec::new(),
+            ny: Vec::new(),
+            c: Vec::new(),
+            w: Vec::new(),
+            len: Vec::new(),
+            rads: Radicands::default(),
+        };
+        let mut seen: HashMap<Int, u32> = HashMap::new();
+        for (i, p) in pts.iter().enumerate() {
+            let q = pts[next[i]];
+            // Exact integers.
+            let (px, py) = (int(p.x, cs), int(p.y, cs));
+            let dx = int(q.x, cs).sub(&px);
+            let dy = int(q.y, cs).sub(&py);
+            let nx = dy.clone().negated();
+            let ny = dx.clone();
+            let c = nx.mul(&px).add(&ny.mul(&py));
+            let m = dx.mul(&dx).add(&dy.mul(&dy));
+            let abs = |v: &Int| {
+                if v.signum() == Ordering::Less {
+                    v.clone().negated()
+                } else {
+                    v.clone()
+                }
+            };
+            let len = if dx.is_zero() {
+                Length::Int(abs(&dy))
+            } else if dy.is_zero() {
+                Length::Int(abs(&dx))
+            } else {
+                let (mv, me) = m.to_f64_bounded();
+                let s = mv.sqrt().round();
+                let square = (me == 0.0 || mv < 2f64.powi(100))
+                    && s < 2f64.powi(52)
+                    && int(s, 0).mul(&int(s, 0)) == m;
+                if square {
+                    Length::Int(int(s, 0))
+                } else {
+                    let next_id = k.rads.m.len() as u32;
+                    let id = *seen.entry(m.clone()).or_insert(next_id);
+                    if id == next_id {
+                        let (v, e) = m.to_f64_bounded();
+                        k.rads.root.push(ef_sqrt(Ef { v, e }));
+                        k.rads.m.push(m);
+                    }
+                    Length::Root(id)
+                }
+            };
+            // Float filter values, from the unscaled inputs.
+            let e = Ef::exact;
+            let fdx = e(q.x).sub(e(p.x));
+            let fdy = e(q.y).sub(e(p.y));
+            let fnx = Num::neg(&fdy);
+            let fny = fdx;
+            let fl = ef_sqrt(fdx.mul(fdx).add(fdy.mul(fdy)));
+            k.ef.push(Line {
+                nx: fnx,
+                ny: fny,
+                c: fnx.mul(e(p.x)).add(fny.mul(e(p.y))),
+                wl: e(weights[i]).mul(fl),
+            });
+            k.nx.push(nx);
+            k.ny.push(ny);
+            k.c.push(c);
+            k.w.push(int(weights[i], ws));
+            k.len.push(len);
+        }
+        k
+    }
+
+    fn alg_line(&self, i: usize) -> Line<Alg<'_>> {
+        let r = &self.rads;
+        let len = match &self.len[i] {
+            Length::Int(v) => Alg::int(r, v.clone()),
+            Length::Root(id) => Alg::root(r, *id),
+        };
+        Line {
+            nx: Alg::int(r, self.nx[i].clone()),
+            ny: Alg::int(r, self.ny[i].clone()),
+            c: Alg::int(r, self.c[i].clone()),
+            wl: Alg::int(r, self.w[i].clone()).mul(&len),
+        }
+    }
+
+    /// Exact sign of `cross(D_a, D_b)`: positive when edge `b` turns left from `a`.
+    pub(crate) fn turn(&self, a: usize, b: usize) -> Ordering {
+        if let Some(s) = cross(&self.ef[a], &self.ef[b]).sign() {
+            return s;
+        }
+        self.nx[a]
+            .mul(&self.ny[b])
+            .sub(&self.ny[a].mul(&self.nx[b]))
+            .signum()
+    }
+
+    /// Whether edges `a` and `b` are exactly antiparallel (their offset lines approach
+    /// each other and coincide at one time).
+    pub(crate) fn antiparallel(&self, a: usize, b: usize) -> bool {
+        if self.turn(a, b) != Ordering::Equal {
+            return false;
+        }
+        let (x, y) = (&self.ef[a], &self.ef[b]);
+        match x.nx.mul(y.nx).add(x.ny.mul(y.ny)).sign() {
+            Some(s) => s == Ordering::Less,
+            None => {
+                self.nx[a]
+                    .mul(&self.nx[b])
+                    .add(&self.ny[a].mul(&self.ny[b]))
+                    .signum()
+                    == Ordering::Less
+            }
+        }
+    }
+
+    /// The time the offset lines of edges `a`, `b`, `c` meet, or `None` when they never
+    /// meet at a single time (`D = 0` exactly: parallel edges, or a repeated edge).
+    pub(crate) fn triple(&self, a: usize, b: usize, c: usize) -> Option<Key> {
+        self.triple_or_always(a, b, c).ok()
+    }
+
+    /// As [`EventKernel::triple`], with `Err(true)` when the lines meet at all times
+    /// (`D = T = 0`) and `Err(false)` when never.
+    pub(crate) fn triple_or_always(&self, a: usize, b: usize, c: usize) -> Result<Key, bool> {
+        // In the caller's order: the sign of `D` (and `T`) depends on it.
+        let s = [a as u32, b as u32, c as u32];
+        let (t, d) = time_of([
+            &self.ef[s[0] as usize],
+            &self.ef[s[1] as usize],
+            &self.ef[s[2] as usize],
+        ]);
+        let dsign = match d.sign() {
+            Some(x) => x,
+            None => self.exact_td(&s).1.sign(),
+        };
+        if dsign == Ordering::Equal {
+            let tsign = match t.sign() {
+                Some(x) => x,
+                None => self.exact_td(&s).0.sign(),
+            };
+            return Err(tsign == Ordering::Equal);
+        }
+        Ok(Key {
+            def: KeyDef::Triple(s),
+            t,
+            d,
+            dsign,
+            approx: t.v / d.v,
+        })
+    }
+
+    fn exact_td(&self, s: &[u32; 3]) -> (Alg<'_>, Alg<'_>) {
+        let l = s.map(|i| self.alg_line(i as usize));
+        time_of([&l[0], &l[1], &l[2]])
+    }
+
+    fn exact_key(&self, k: &Key) -> (Alg<'_>, Alg<'_>) {
+        let one = Int::from_f64_scaled(1.0, 0);
+        match k.def {
+            KeyDef::Triple(s) => self.exact_td(&s),
+            _ => (Alg::int(&self.rads, Int::zero()), Alg::int(&self.rads, one)),
+        }
+    }
+
+    /// Exact comparison of two event times. `Float` keys (and only they) compare by
+    /// their float values.
+    pub(crate) fn cmp(&self, a: &Key, b: &Key) -> Ordering {
+        match (a.def, b.def) {
+            (KeyDef::Float, _) | (_, KeyDef::Float) => return a.approx.total_cmp(&b.approx),
+            (KeyDef::Zero, KeyDef::Zero) => return Ordering::Equal,
+            (KeyDef::Triple(mut x), KeyDef::Triple(mut y)) => {
+                x.sort_unstable();
+                y.sort_unstable();
+                if x == y {
+                    return Ordering::Equal;
+                }
+            }
+            _ => {}
+        }
+        let s = mul_sign(a.dsign, b.dsign);
+        // sign(T_a / D_a - T_b / D_b) = sign(T_a D_b - T_b D_a) sign(D_a D_b).
+        if let Some(v) = a.t.mul(b.d).sub(b.t.mul(a.d)).sign() {
+            return mul_sign(v, s);
+        }
+        let (ta, da) = self.exact_key(a);
+        let (tb, db) = self.exact_key(b);
+        mul_sign(ta.mul(&db).sub(&tb.mul(&da)).sign(), s)
+    }
+
+    /// For a triple key, on which side of the offset line of edge `f` the event lies at
+    /// its time: `Greater` ahead of it (inside), `Equal` on it.
+    pub(crate) fn side(&self, k: &Key, f: usize) -> Ordering {
+        let KeyDef::Triple(s) = k.def else {
+            panic!("side() needs a triple key; this is a bug")
+        };
+        let v = side_of(
+            [
+                &self.ef[s[0] as usize],
+                &self.ef[s[1] as usize],
+                &self.ef[s[2] as usize],
+            ],
+            &self.ef[f],
+        );
+        let sv = match v.sign() {
+            Some(x) => x,
+            None => {
+                let l = s.map(|i| self.alg_line(i as usize));
+                side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign()
+            }
+        };
+        mul_sign(sv, k.dsign)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring(v: &[(f64, f64)]) -> (Vec<Point2>, Vec<usize>) {
+        let pts: Vec<Point2> = v.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+        let n = pts.len();
+        (pts, (0..n).map(|i| (i + 1) % n).collect())
+    }
+
+    #[test]
+    fn radical_sign_by_elimination() {
+        let mut rads = Radicands::default();
+        for m in [2.0, 3.0, 8.0] {
+            let m = Int::from_f64_scaled(m, 0);
+            let (v, e) = m.to_f64_bounded();
+            rads.root.push(ef_sqrt(Ef { v, e }));
+            rads.m.push(m);
+        }
+        let i = |v: f64| Alg::int(&rads, Int::from_f64_scaled(v, 0));
+        let r = |k: u32| Alg::root(&rads, k);
+        // 2 sqrt 2 - sqrt 8 = 0, exactly, although the filter cannot see it.
+        assert_eq!(i(2.0).mul(&r(0)).sub(&r(2)).sign(), Ordering::Equal);
+        // sqrt 2 + sqrt 3 vs sqrt(5 + 2 sqrt 6) = sqrt 2 + sqrt 3: (sqrt2 + sqrt3)^2 = 5 + 2 sqrt 6.
+        let s = r(0).add(&r(1));
+        let sq = s.mul(&s);
+        assert_eq!(
+            sq.sub(&i(5.0)).sub(&i(2.0).mul(&r(0)).mul(&r(1))).sign(),
+            Ordering::Equal
+        );
+        // 1351/780 > sqrt 3 by about 2.5e-7; 2 sqrt 2 > sqrt 8 - 1e-30 style ties.
+        assert_eq!(
+            i(1351.0).sub(&i(780.0).mul(&r(1))).sign(),
+            Ordering::Greater
+        );
+        assert_eq!(i(1350.0).sub(&i(780.0).mul(&r(1))).sign(), Ordering::Less);
+        // (3 - 2 sqrt 2)^30 = x - y sqrt 2 ~ 1e-23 with x, y ~ 1e22: a near-tie far below
+        // the float resolution, decided exactly (and its conjugate product is 1).
+        let (mut a, mut b) = (i(1.0), i(1.0));
+        for _ in 0..30 {
+            a = a.mul(&i(3.0).sub(&i(2.0).mul(&r(0))));
+            b = b.mul(&i(3.0).add(&i(2.0).mul(&r(0))));
+        }
+        assert!(a.filtered().is_none());
+        assert_eq!(a.sign(), Ordering::Greater);
+        assert_eq!(a.neg().sign(), Ordering::Less);
+        assert_eq!(a.mul(&b).sub(&i(1.0)).sign(), Ordering::Equal);
+    }
+
+    #[test]
+    fn square_events_tie_exactly() {
+        let (pts, next) = ring(&[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]);
+        let k = EventKernel::new(&pts, &next, &[1.0; 4]);
+        let a = k.triple(3, 0, 1).unwrap();
+        let b = k.triple(0, 1, 2).unwrap();
+        assert_eq!(k.cmp(&a, &b), Ordering::Equal);
+        assert!((a.approx - 1.0).abs() < 1e-15);
+        assert_eq!(k.cmp(&Key::zero(), &a), Ordering::Less);
+        // Opposite sides never meet at one time with the third.
+        assert!(k.triple(0, 2, 0).is_none());
+        // The centre is on every line at t = 1.
+        for f in 0..4 {
+            assert_eq!(k.side(&a, f), Ordering::Equal);
+        }
+    }
+
+    #[test]
+    fn rhombus_with_irrational_lengths_ties() {
+        // All four sides have length sqrt 5 and distance 2 / sqrt 5 from the origin.
+        let (pts, next) = ring(&[(2.0, 0.0), (0.0, 1.0), (-2.0, 0.0), (0.0, -1.0)]);
+        let k = EventKernel::new(&pts, &next, &[1.0; 4]);
+        let a = k.triple(0, 1, 2).unwrap();
+        let b = k.triple(1, 2, 3).unwrap();
+        let c = k.triple(2, 3, 0).unwrap();
+        assert_eq!(k.cmp(&a, &b), Ordering::Equal);
+        assert_eq!(k.cmp(&b, &c), Ordering::Equal);
+        assert!((a.approx - 2.0 / 5f64.sqrt()).abs() < 1e-15);
+        // Opposite sides are parallel: every triple holds one such pair and its time is
+        // when that pair's lines coincide. A weight 1 + 2^-40 on side 1 makes the pair
+        // (1, 3) meet earlier, by about 1e-12, and leaves the pair (0, 2) alone.
+        let k = EventKernel::new(&pts, &next, &[1.0, 1.0 + 2f64.powi(-40), 1.0, 1.0]);
+        let a = k.triple(0, 1, 2).unwrap();
+        let c = k.triple(2, 3, 0).unwrap();
+        let b = k.triple(1, 2, 3).unwrap();
+        assert_eq!(k.cmp(&a, &c), Ordering::Equal);
+        assert_eq!(k.cmp(&b, &a), Ordering::Less);
+    }
+
+    #[test]
+    fn tiny_time_differences_are_decided() {
+        // Two triangles whose incircle radii differ far below the float resolution of
+        // their T / D: the filter declines and the exact path decides.
+        let (pts, next) = ring(&[(0.0, 0.0), (3.0, 0.0), (0.0, 4.0)]);
+        let k = EventKernel::new(&pts, &next, &[1.0; 3]);
+        let t = k.triple(0, 1, 2).unwrap();
+        assert!((t.approx - 1.0).abs() < 1e-15);
+        let eps = 2f64.powi(-50);
+        let (pts2, _) = ring(&[(0.0, 0.0), (3.0, 0.0), (0.0, 4.0 + eps)]);
+        let mut all = pts.clone();
+        all.extend(pts2);
+        let next2: Vec<usize> = (0..6)
+            .map(|i| if i % 3 == 2 { i - 2 } else { i + 1 })
+            .collect();
+        let k = EventKernel::new(&all, &next2, &[1.0; 6]);
+        let a = k.triple(0, 1, 2).unwrap();
+        let b = k.triple(3, 4, 5).unwrap();
+        assert_eq!(k.cmp(&a, &b), Ordering::Less);
+        assert_eq!(k.cmp(&b, &a), Ordering::Greater);
+        assert_eq!(k.cmp(&a, &a), Ordering::Equal);
+    }
+}
