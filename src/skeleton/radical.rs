@@ -67,6 +67,129 @@ fn ef_sqrt(m: Ef) -> Ef {
     }
 }
 
+/// A double-double value `hi + lo` with a rigorous bound `e` on its distance to the exact
+/// value: the second filter, for near-ties (rounded regular polygons put event times
+/// within an ulp of each other). Relative error bounds of the double-word operations
+/// after Joldes, Muller and Popescu (2017), taken with margin: addition `3u^2`,
+/// multiplication `5u^2`, both bounded here by `8u^2`; one Newton step for `sqrt`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Dd {
+    hi: f64,
+    lo: f64,
+    e: f64,
+}
+
+const U2: f64 = U * U;
+/// Covers underflow of the double-word steps (a few subnormal roundings).
+const DD_TINY: f64 = f64::MIN_POSITIVE * 64.0;
+
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
+impl Dd {
+    fn exact(v: f64) -> Dd {
+        Dd {
+            hi: v,
+            lo: 0.0,
+            e: 0.0,
+        }
+    }
+
+    /// `a - b` of two floats, exactly.
+    fn diff(a: f64, b: f64) -> Dd {
+        let (hi, lo) = two_sum(a, -b);
+        Dd { hi, lo, e: 0.0 }
+    }
+
+    fn mag(&self) -> f64 {
+        self.hi.abs() * (1.0 + 4.0 * U)
+    }
+
+    fn sqrt(self) -> Dd {
+        let lower = self.hi - (self.lo.abs() + self.e) * (1.0 + 4.0 * U);
+        if !(lower > 0.0 && self.hi.is_finite()) {
+            return Dd {
+                hi: f64::NAN,
+                lo: 0.0,
+                e: f64::INFINITY,
+            };
+        }
+        let s0 = self.hi.sqrt();
+        let p = s0 * s0;
+        let pe = s0.mul_add(s0, -p);
+        let r = ((self.hi - p) - pe) + self.lo;
+        let (hi, lo) = fast_two_sum(s0, r / (2.0 * s0));
+        // Propagated: |sqrt(x) - sqrt(y)| <= |x - y| / (2 sqrt(min)).
+        let prop = self.e / (2.0 * (lower * (1.0 - 4.0 * U)).sqrt()) * (1.0 + 8.0 * U);
+        Dd {
+            hi,
+            lo,
+            e: prop + 16.0 * U2 * hi.abs() + DD_TINY,
+        }
+    }
+
+    /// The certified sign, or `None`.
+    fn sign(&self) -> Option<Ordering> {
+        if !(self.hi.is_finite() && self.lo.is_finite() && self.e.is_finite()) {
+            return None;
+        }
+        let margin = (self.lo.abs() + self.e) * (1.0 + 4.0 * U);
+        if self.hi > 0.0 && self.hi - margin > 0.0 {
+            Some(Ordering::Greater)
+        } else if self.hi < 0.0 && self.hi + margin < 0.0 {
+            Some(Ordering::Less)
+        } else if self.hi == 0.0 && self.lo == 0.0 && self.e == 0.0 {
+            Some(Ordering::Equal)
+        } else {
+            None
+        }
+    }
+}
+
+impl Num for Dd {
+    fn add(&self, o: &Self) -> Self {
+        let (s, e1) = two_sum(self.hi, o.hi);
+        let (t, e2) = two_sum(self.lo, o.lo);
+        let (s, e1) = fast_two_sum(s, e1 + t);
+        let (hi, lo) = fast_two_sum(s, e1 + e2);
+        Dd {
+            hi,
+            lo,
+            e: self.e + o.e + 8.0 * U2 * (self.mag() + o.mag()) + DD_TINY,
+        }
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self.add(&o.neg())
+    }
+    fn mul(&self, o: &Self) -> Self {
+        let ch = self.hi * o.hi;
+        let cl1 = self.hi.mul_add(o.hi, -ch);
+        let tl = self.hi.mul_add(o.lo, self.lo * o.hi);
+        let (hi, lo) = fast_two_sum(ch, cl1 + tl);
+        let (ma, mb) = (self.mag(), o.mag());
+        Dd {
+            hi,
+            lo,
+            e: ma * o.e + mb * self.e + self.e * o.e + 8.0 * U2 * ma * mb + DD_TINY,
+        }
+    }
+    fn neg(&self) -> Self {
+        Dd {
+            hi: -self.hi,
+            lo: -self.lo,
+            e: self.e,
+        }
+    }
+}
+
 /// The radicands of one skeleton: the distinct, non-square `D_i . D_i`.
 #[derive(Debug, Default)]
 pub(crate) struct Radicands {
@@ -357,6 +480,7 @@ impl Key {
 #[derive(Debug)]
 pub(crate) struct EventKernel {
     ef: Vec<Line<Ef>>,
+    dd: Vec<Line<Dd>>,
     nx: Vec<Int>,
     ny: Vec<Int>,
     c: Vec<Int>,
@@ -389,6 +513,7 @@ impl EventKernel {
         let int = |v: f64, s: i32| Int::from_f64_scaled(v, s);
         let mut k = EventKernel {
             ef: Vec::with_capacity(pts.len()),
+            dd: Vec::with_capacity(pts.len()),
             nx: Vec::new(),
             ny: Vec::new(),
             c: Vec::new(),
@@ -449,6 +574,15 @@ impl EventKernel {
                 ny: fny,
                 c: fnx.mul(e(p.x)).add(fny.mul(e(p.y))),
                 wl: e(weights[i]).mul(fl),
+            });
+            let (ddx, ddy) = (Dd::diff(q.x, p.x), Dd::diff(q.y, p.y));
+            let dnx = ddy.neg();
+            let dl = ddx.mul(&ddx).add(&ddy.mul(&ddy)).sqrt();
+            k.dd.push(Line {
+                nx: dnx,
+                ny: ddx,
+                c: dnx.mul(&Dd::exact(p.x)).add(&ddx.mul(&Dd::exact(p.y))),
+                wl: Dd::exact(weights[i]).mul(&dl),
             });
             k.nx.push(nx);
             k.ny.push(ny);
@@ -519,12 +653,12 @@ impl EventKernel {
             &self.ef[s[1] as usize],
             &self.ef[s[2] as usize],
         ]);
-        let dsign = match d.sign() {
+        let dsign = match d.sign().or_else(|| self.dd_td(&s).1.sign()) {
             Some(x) => x,
             None => self.exact_td(&s).1.sign(),
         };
         if dsign == Ordering::Equal {
-            let tsign = match t.sign() {
+            let tsign = match t.sign().or_else(|| self.dd_td(&s).0.sign()) {
                 Some(x) => x,
                 None => self.exact_td(&s).0.sign(),
             };
@@ -537,6 +671,17 @@ impl EventKernel {
             dsign,
             approx: t.v / d.v,
         })
+    }
+
+    fn dd_td(&self, s: &[u32; 3]) -> (Dd, Dd) {
+        time_of(s.map(|i| &self.dd[i as usize]))
+    }
+
+    fn dd_key(&self, k: &Key) -> (Dd, Dd) {
+        match k.def {
+            KeyDef::Triple(s) => self.dd_td(&s),
+            _ => (Dd::exact(k.t.v), Dd::exact(k.d.v)),
+        }
     }
 
     fn exact_td(&self, s: &[u32; 3]) -> (Alg<'_>, Alg<'_>) {
@@ -572,9 +717,37 @@ impl EventKernel {
         if let Some(v) = a.t.mul(b.d).sub(b.t.mul(a.d)).sign() {
             return mul_sign(v, s);
         }
+        let ((ta, da), (tb, db)) = (self.dd_key(a), self.dd_key(b));
+        if let Some(v) = ta.mul(&db).sub(&tb.mul(&da)).sign() {
+            return mul_sign(v, s);
+        }
         let (ta, da) = self.exact_key(a);
         let (tb, db) = self.exact_key(b);
         mul_sign(ta.mul(&db).sub(&tb.mul(&da)).sign(), s)
+    }
+
+    /// [`EventKernel::cmp`] by the exact evaluation alone (the independent check of
+    /// the filters in tests).
+    #[cfg(test)]
+    fn cmp_exact(&self, a: &Key, b: &Key) -> Ordering {
+        let (ta, da) = self.exact_key(a);
+        let (tb, db) = self.exact_key(b);
+        mul_sign(
+            ta.mul(&db).sub(&tb.mul(&da)).sign(),
+            mul_sign(da.sign(), db.sign()),
+        )
+    }
+
+    /// [`EventKernel::side`] by the exact evaluation alone.
+    #[cfg(test)]
+    fn side_exact(&self, k: &Key, f: usize) -> Ordering {
+        let KeyDef::Triple(s) = k.def else { panic!() };
+        let l = s.map(|i| self.alg_line(i as usize));
+        let (_, d) = self.exact_td(&s);
+        mul_sign(
+            side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign(),
+            d.sign(),
+        )
     }
 
     /// For a triple key, on which side of the offset line of edge `f` the event lies at
@@ -583,6 +756,9 @@ impl EventKernel {
         let KeyDef::Triple(s) = k.def else {
             panic!("side() needs a triple key; this is a bug")
         };
+        if s.contains(&(f as u32)) {
+            return Ordering::Equal;
+        }
         let v = side_of(
             [
                 &self.ef[s[0] as usize],
@@ -591,7 +767,11 @@ impl EventKernel {
             ],
             &self.ef[f],
         );
-        let sv = match v.sign() {
+        let dd = || {
+            let l = s.map(|i| &self.dd[i as usize]);
+            side_of(l, &self.dd[f]).sign()
+        };
+        let sv = match v.sign().or_else(dd) {
             Some(x) => x,
             None => {
                 let l = s.map(|i| self.alg_line(i as usize));
@@ -711,5 +891,71 @@ mod tests {
         assert_eq!(k.cmp(&a, &b), Ordering::Less);
         assert_eq!(k.cmp(&b, &a), Ordering::Greater);
         assert_eq!(k.cmp(&a, &a), Ordering::Equal);
+    }
+
+    #[test]
+    fn filters_agree_with_the_exact_signs() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(17);
+        let mut decided_late = 0;
+        for trial in 0..24 {
+            // Rounded regular polygons (near-ties at the ulp level), some with random
+            // weights, and random star-shaped rings.
+            let n = rng.gen_range(3..24);
+            let pts: Vec<Point2> = (0..n)
+                .map(|i| {
+                    let a = 0.1 * trial as f64 + i as f64 * std::f64::consts::TAU / n as f64;
+                    let r = if trial % 4 == 3 {
+                        rng.gen_range(0.5..1.0)
+                    } else {
+                        5.0
+                    };
+                    Point2::new(1e3 + r * a.cos(), -3.0 + r * a.sin())
+                })
+                .collect();
+            let next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+            let w: Vec<f64> = (0..n)
+                .map(|_| {
+                    if trial % 4 == 2 {
+                        rng.gen_range(0.5..2.0)
+                    } else {
+                        1.0
+                    }
+                })
+                .collect();
+            let k = EventKernel::new(&pts, &next, &w);
+            let mut keys = Vec::new();
+            for _ in 0..30 {
+                let (a, b, c) = (
+                    rng.gen_range(0..n),
+                    rng.gen_range(0..n),
+                    rng.gen_range(0..n),
+                );
+                if let Some(key) = k.triple(a, b, c) {
+                    keys.push(key);
+                }
+            }
+            for e in 0..n {
+                if let Some(key) = k.triple((e + n - 1) % n, e, (e + 1) % n) {
+                    keys.push(key);
+                }
+            }
+            for a in &keys {
+                for b in &keys {
+                    let exact = k.cmp_exact(a, b);
+                    assert_eq!(k.cmp(a, b), exact, "trial {trial}");
+                    if a.t.mul(b.d).sub(b.t.mul(a.d)).sign().is_none() {
+                        decided_late += 1;
+                    }
+                }
+                for f in 0..n {
+                    assert_eq!(k.side(a, f), k.side_exact(a, f), "trial {trial}");
+                }
+            }
+        }
+        assert!(
+            decided_late > 1000,
+            "the near-tie paths were exercised: {decided_late}"
+        );
     }
 }
