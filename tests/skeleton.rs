@@ -630,6 +630,8 @@ fn skeleton_matches_cgal_reference_cases() {
             .collect();
         let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{stem}: {e}"));
         sk.validate().unwrap_or_else(|e| panic!("{stem}: {e}"));
+        sk.validate_exact()
+            .unwrap_or_else(|e| panic!("{stem}: {e}"));
         let ours: Vec<(f64, f64, f64)> = sk
             .interior_nodes()
             .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
@@ -1035,5 +1037,47 @@ fn skeleton_random_integer_star_polygons() {
         };
         sk.validate()
             .unwrap_or_else(|e| panic!("trial {trial}: {e}: {ring2:?}"));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// Random convex rings (some with nearly collinear vertices or very short edges) and
+    /// star-shaped rings (some with holes), unit or random weights: the skeleton
+    /// validates, and every event node lies exactly on the offset lines of the edges of
+    /// its arcs at its time (its time is its distance to them over their weights).
+    #[test]
+    fn prop_skeleton_validates_and_node_times_are_exact(
+        seed in any::<u64>(),
+        kind in 0usize..6,
+        weighted in any::<bool>(),
+    ) {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let (outer, holes) = if kind < 3 {
+            (random_convex(&mut rng, kind), vec![])
+        } else {
+            let n = rng.gen_range(6..20);
+            let holes = if kind == 5 { vec![square_hole(0.0, 0.0, 0.1)] } else { vec![] };
+            (star(&mut rng, n, 0.5), holes)
+        };
+        prop_assume!(outer.len() >= 3);
+        let m = outer.len() + holes.iter().map(|h| h.len()).sum::<usize>();
+        let w: Vec<f64> = (0..m)
+            .map(|_| if weighted { rng.gen_range(0.5..2.0) } else { 1.0 })
+            .collect();
+        let sk = StraightSkeleton::with_weights(&outer, &holes, &w).unwrap();
+        let checked = sk.validate_exact();
+        prop_assert!(checked.is_ok(), "{:?}", checked);
+        // Nearly collinear edges at different speeds meet at a point that runs away at
+        // about (weight difference) / angle, 1e13 here: the float positions (not the
+        // structure, checked exactly above) are then too far off for the float check.
+        if !(weighted && (kind == 1 || kind == 2)) {
+            prop_assert!(sk.validate().is_ok(), "{:?}", sk.validate());
+        }
+        // Generic input: every event node is a plain three-line event.
+        if kind == 0 || kind >= 3 {
+            prop_assert_eq!(checked.unwrap(), sk.interior_nodes().count());
+        }
     }
 }

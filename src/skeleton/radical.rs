@@ -439,6 +439,9 @@ pub(crate) struct Key {
     dsign: Ordering,
     /// The time as a float construction.
     pub(crate) approx: f64,
+    /// Taken over from another event at the same time: the triple gives the time but not
+    /// the position.
+    pub(crate) borrowed: bool,
 }
 
 impl Key {
@@ -449,6 +452,7 @@ impl Key {
             d: Ef::exact(1.0),
             dsign: Ordering::Greater,
             approx: 0.0,
+            borrowed: false,
         }
     }
 
@@ -459,6 +463,7 @@ impl Key {
             d: Ef::exact(1.0),
             dsign: Ordering::Greater,
             approx: t,
+            borrowed: false,
         }
     }
 
@@ -467,6 +472,13 @@ impl Key {
         if self.def != KeyDef::Zero {
             self.approx = t;
         }
+        self
+    }
+
+    /// This time for another event at the same instant, at another place.
+    pub(crate) fn borrowed_at(mut self, t: f64) -> Key {
+        self = self.with_approx(t);
+        self.borrowed = true;
         self
     }
 
@@ -670,6 +682,7 @@ impl EventKernel {
             d,
             dsign,
             approx: t.v / d.v,
+            borrowed: false,
         })
     }
 
@@ -748,6 +761,15 @@ impl EventKernel {
             side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign(),
             d.sign(),
         )
+    }
+
+    /// Whether the event of a (not borrowed) triple key lies on the offset line of
+    /// edge `f` at its time, exactly.
+    pub(crate) fn on_line(&self, k: &Key, f: usize) -> Option<bool> {
+        match k.def {
+            KeyDef::Triple(_) if !k.borrowed => Some(self.side(k, f) == Ordering::Equal),
+            _ => None,
+        }
     }
 
     /// For a triple key, on which side of the offset line of edge `f` the event lies at

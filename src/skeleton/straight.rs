@@ -70,6 +70,8 @@ pub struct StraightSkeleton {
     pub faces: Vec<SkeletonFace>,
     rings: Vec<Vec<Point2>>,
     weights: Vec<f64>,
+    /// The exact time of every node (and, unless borrowed, the three lines it is on).
+    node_keys: Vec<Key>,
 }
 
 /// Why a skeleton could not be built or does not validate.
@@ -276,7 +278,7 @@ impl Wavefront {
         // A float time at `now` (up to the tolerance) is `now` itself.
         let float_key = |t: f64| {
             if t <= nowt {
-                *now
+                now.borrowed_at(nowt)
             } else {
                 Key::float(t)
             }
@@ -307,7 +309,7 @@ impl Wavefront {
                     // length (`T = 0`, the three lines concurrent at all times): it
                     // ends now; otherwise it never collapses.
                     Err(true) => {
-                        let key = now.with_approx(nowt);
+                        let key = now.borrowed_at(nowt);
                         if better(&key, &best) {
                             best = Some((key, Event::Edge { a }));
                         }
@@ -355,7 +357,7 @@ impl Wavefront {
             }
         }
         if let Some((_, a)) = spike {
-            return Some((now.with_approx(nowt), Event::Edge { a }));
+            return Some((now.borrowed_at(nowt), Event::Edge { a }));
         }
         for (v, vv) in self.verts.iter().enumerate() {
             if !(vv.active && vv.reflex()) {
@@ -493,7 +495,7 @@ impl Wavefront {
                     {
                         own
                     } else {
-                        self.add_node(here, now)
+                        self.add_node(here, &now.borrowed_at(t))
                     };
                     clusters.push((here, node));
                     clusters.len() - 1
@@ -681,6 +683,7 @@ impl StraightSkeleton {
             faces: Vec::new(),
             rings,
             weights: weights.to_vec(),
+            node_keys: Vec::new(),
         };
         sk.build()?;
         Ok(sk)
@@ -834,11 +837,13 @@ impl StraightSkeleton {
         }
         let mut remap = vec![usize::MAX; self.nodes.len()];
         let mut nodes = Vec::new();
+        let mut node_keys = Vec::new();
         for i in 0..self.nodes.len() {
             let r = find(&mut parent, i);
             if remap[r] == usize::MAX {
                 remap[r] = nodes.len();
                 nodes.push(self.nodes[r]);
+                node_keys.push(keys[r]);
             }
             remap[i] = remap[r];
         }
@@ -856,6 +861,7 @@ impl StraightSkeleton {
             }
         }
         self.nodes = nodes;
+        self.node_keys = node_keys;
         self.arcs = arcs;
     }
 
@@ -1047,6 +1053,40 @@ impl StraightSkeleton {
             ));
         }
         Ok(())
+    }
+
+    /// The exact counterpart of the offset-line check of [`StraightSkeleton::validate`]:
+    /// every event node that three offset lines define (its time `T / D` and its point)
+    /// lies exactly on the offset lines of both edges of every arc at it, at its time.
+    /// That is CGAL's invariant "a node's time is its distance to its defining edges
+    /// over their weights", decided by the exact predicates rather than a tolerance.
+    /// Nodes of float events (vertices between parallel edges) and nodes that took the
+    /// time of another event (flat collapses) are skipped; the result counts the
+    /// checked nodes.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Invalid`] naming the first node off a line.
+    pub fn validate_exact(&self) -> Result<usize, SkeletonError> {
+        let pts = self.global_points();
+        let next: Vec<usize> = (0..pts.len()).map(|i| self.next_in_ring(i)).collect();
+        let kernel = EventKernel::new(&pts, &next, &self.weights);
+        let mut checked = vec![false; self.nodes.len()];
+        for (k, a) in self.arcs.iter().enumerate() {
+            for node in [a.from, a.to] {
+                for e in [a.left_edge, a.right_edge] {
+                    match kernel.on_line(&self.node_keys[node], e) {
+                        Some(true) => checked[node] = true,
+                        Some(false) => {
+                            return Err(SkeletonError::Invalid(format!(
+                                "arc {k}: node {node} is not exactly on the offset line of edge {e}"
+                            )))
+                        }
+                        None => {}
+                    }
+                }
+            }
+        }
+        Ok(checked.iter().filter(|c| **c).count())
     }
 
     /// An SVG picture: the polygon, its skeleton arcs and the nodes.
