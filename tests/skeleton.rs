@@ -645,14 +645,22 @@ fn skeleton_matches_cgal_reference_cases() {
         let tol = 1e-7 * size;
         let (a, b) = (clusters(&cgal, tol), clusters(&ours, tol));
         if stem.starts_with("known_diff_") {
-            // Documented disagreement (see reference/regen_ss2.sh): ours must still
-            // validate and agree on the events before the degenerate one.
+            // A convention for a degenerate event, not an error on either side (see
+            // reference/regen_ss2.sh). Edges 5 and 10 lie on one line; when edges 6..9
+            // between them are gone, the zero-length wavefront edge 6 sits between two
+            // coincident offset lines (D = T = 0: concurrent at all times). We remove it
+            // and move the vertex of 5 and 10 along their common normal (node on lines
+            // 5, 10, 14 at t = 4.6658); CGAL keeps edge 6, whose vertex then slides along
+            // the common line (node on lines 5, 6, 10, 12 at t = 4.5677). The other 11
+            // nodes agree.
             let common = a.iter().filter(|n| {
                 b.iter()
                     .any(|m| (m.0 - n.0).hypot(m.1 - n.1) <= tol && (m.2 - n.2).abs() <= tol)
             });
-            assert!(
-                common.count() + 3 >= a.len(),
+            assert_eq!(a.len(), b.len(), "{stem}: CGAL {a:?}\nours {b:?}");
+            assert_eq!(
+                common.count() + 1,
+                a.len(),
                 "{stem}: CGAL {a:?}\nours {b:?}"
             );
             continue;

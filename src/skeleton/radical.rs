@@ -21,6 +21,7 @@
 
 use super::exact::{Ef, Int};
 use crate::predicates::{decompose, Point2};
+use std::cell::{OnceCell, RefCell};
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -125,6 +126,10 @@ impl Dd {
         let s0 = self.hi.sqrt();
         let p = s0 * s0;
         let pe = s0.mul_add(s0, -p);
+        if self.is_exact_float() && p == self.hi && pe == 0.0 {
+            // A perfect square.
+            return Dd::exact(s0);
+        }
         let r = ((self.hi - p) - pe) + self.lo;
         let (hi, lo) = fast_two_sum(s0, r / (2.0 * s0));
         // Propagated: |sqrt(x) - sqrt(y)| <= |x - y| / (2 sqrt(min)).
@@ -154,8 +159,22 @@ impl Dd {
     }
 }
 
+impl Dd {
+    /// A single float known exactly: double-word operations on two of these are exact
+    /// (two_sum, two_prod), which lets integer inputs reach exact ties.
+    fn is_exact_float(&self) -> bool {
+        self.lo == 0.0 && self.e == 0.0
+    }
+}
+
 impl Num for Dd {
     fn add(&self, o: &Self) -> Self {
+        if self.is_exact_float() && o.is_exact_float() {
+            let (hi, lo) = two_sum(self.hi, o.hi);
+            if hi.is_finite() {
+                return Dd { hi, lo, e: 0.0 };
+            }
+        }
         let (s, e1) = two_sum(self.hi, o.hi);
         let (t, e2) = two_sum(self.lo, o.lo);
         let (s, e1) = fast_two_sum(s, e1 + t);
@@ -170,6 +189,15 @@ impl Num for Dd {
         self.add(&o.neg())
     }
     fn mul(&self, o: &Self) -> Self {
+        if self.is_exact_float() && o.is_exact_float() {
+            let hi = self.hi * o.hi;
+            let lo = self.hi.mul_add(o.hi, -hi);
+            // Exact unless the product underflows (or overflows).
+            let zero = self.hi == 0.0 || o.hi == 0.0;
+            if hi.is_finite() && (zero || hi.abs() > f64::MIN_POSITIVE * 2f64.powi(54)) {
+                return Dd { hi, lo, e: 0.0 };
+            }
+        }
         let ch = self.hi * o.hi;
         let cl1 = self.hi.mul_add(o.hi, -ch);
         let tl = self.hi.mul_add(o.lo, self.lo * o.hi);
@@ -488,11 +516,31 @@ impl Key {
     }
 }
 
+type TriplePair = ([u32; 3], [u32; 3]);
+
 /// Exact event predicates of one skeleton's input (edges in global numbering).
 #[derive(Debug)]
 pub(crate) struct EventKernel {
     ef: Vec<Line<Ef>>,
     dd: Vec<Line<Dd>>,
+    pts: Vec<Point2>,
+    next: Vec<usize>,
+    weights: Vec<f64>,
+    /// The integer data, built on the first undecided filter only.
+    exact: OnceCell<ExactData>,
+    /// Results of the exact path, which the event scan asks for again and again (it
+    /// rescans every candidate at every event): comparisons by sorted triple pairs,
+    /// side tests by sorted triple and edge.
+    cmp_memo: RefCell<HashMap<TriplePair, Ordering>>,
+    side_memo: RefCell<HashMap<([u32; 3], u32), Ordering>>,
+    /// Exact signs of `(D, T)` by ordered triple (parallel edges give `D = 0`, which no
+    /// filter can certify).
+    td_memo: RefCell<HashMap<[u32; 3], (Ordering, Ordering)>>,
+}
+
+/// The scaled integers of every edge and the radicands.
+#[derive(Debug)]
+struct ExactData {
     nx: Vec<Int>,
     ny: Vec<Int>,
     c: Vec<Int>,
@@ -520,60 +568,19 @@ fn mul_sign(a: Ordering, b: Ordering) -> Ordering {
 impl EventKernel {
     /// `pts`: the global vertex list; edge `i` runs from `pts[i]` to `pts[next[i]]`.
     pub(crate) fn new(pts: &[Point2], next: &[usize], weights: &[f64]) -> EventKernel {
-        let cs = shift_of(pts.iter().flat_map(|p| [p.x, p.y]));
-        let ws = shift_of(weights.iter().copied());
-        let int = |v: f64, s: i32| Int::from_f64_scaled(v, s);
         let mut k = EventKernel {
             ef: Vec::with_capacity(pts.len()),
             dd: Vec::with_capacity(pts.len()),
-            nx: Vec::new(),
-            ny: Vec::new(),
-            c: Vec::new(),
-            w: Vec::new(),
-            len: Vec::new(),
-            rads: Radicands::default(),
+            pts: pts.to_vec(),
+            next: next.to_vec(),
+            weights: weights.to_vec(),
+            exact: OnceCell::new(),
+            cmp_memo: RefCell::new(HashMap::new()),
+            side_memo: RefCell::new(HashMap::new()),
+            td_memo: RefCell::new(HashMap::new()),
         };
-        let mut seen: HashMap<Int, u32> = HashMap::new();
         for (i, p) in pts.iter().enumerate() {
             let q = pts[next[i]];
-            // Exact integers.
-            let (px, py) = (int(p.x, cs), int(p.y, cs));
-            let dx = int(q.x, cs).sub(&px);
-            let dy = int(q.y, cs).sub(&py);
-            let nx = dy.clone().negated();
-            let ny = dx.clone();
-            let c = nx.mul(&px).add(&ny.mul(&py));
-            let m = dx.mul(&dx).add(&dy.mul(&dy));
-            let abs = |v: &Int| {
-                if v.signum() == Ordering::Less {
-                    v.clone().negated()
-                } else {
-                    v.clone()
-                }
-            };
-            let len = if dx.is_zero() {
-                Length::Int(abs(&dy))
-            } else if dy.is_zero() {
-                Length::Int(abs(&dx))
-            } else {
-                let (mv, me) = m.to_f64_bounded();
-                let s = mv.sqrt().round();
-                let square = (me == 0.0 || mv < 2f64.powi(100))
-                    && s < 2f64.powi(52)
-                    && int(s, 0).mul(&int(s, 0)) == m;
-                if square {
-                    Length::Int(int(s, 0))
-                } else {
-                    let next_id = k.rads.m.len() as u32;
-                    let id = *seen.entry(m.clone()).or_insert(next_id);
-                    if id == next_id {
-                        let (v, e) = m.to_f64_bounded();
-                        k.rads.root.push(ef_sqrt(Ef { v, e }));
-                        k.rads.m.push(m);
-                    }
-                    Length::Root(id)
-                }
-            };
             // Float filter values, from the unscaled inputs.
             let e = Ef::exact;
             let fdx = e(q.x).sub(e(p.x));
@@ -596,26 +603,27 @@ impl EventKernel {
                 c: dnx.mul(&Dd::exact(p.x)).add(&ddx.mul(&Dd::exact(p.y))),
                 wl: Dd::exact(weights[i]).mul(&dl),
             });
-            k.nx.push(nx);
-            k.ny.push(ny);
-            k.c.push(c);
-            k.w.push(int(weights[i], ws));
-            k.len.push(len);
         }
         k
     }
 
+    fn exact(&self) -> &ExactData {
+        self.exact
+            .get_or_init(|| ExactData::new(&self.pts, &self.next, &self.weights))
+    }
+
     fn alg_line(&self, i: usize) -> Line<Alg<'_>> {
-        let r = &self.rads;
-        let len = match &self.len[i] {
+        let x = self.exact();
+        let r = &x.rads;
+        let len = match &x.len[i] {
             Length::Int(v) => Alg::int(r, v.clone()),
             Length::Root(id) => Alg::root(r, *id),
         };
         Line {
-            nx: Alg::int(r, self.nx[i].clone()),
-            ny: Alg::int(r, self.ny[i].clone()),
-            c: Alg::int(r, self.c[i].clone()),
-            wl: Alg::int(r, self.w[i].clone()).mul(&len),
+            nx: Alg::int(r, x.nx[i].clone()),
+            ny: Alg::int(r, x.ny[i].clone()),
+            c: Alg::int(r, x.c[i].clone()),
+            wl: Alg::int(r, x.w[i].clone()).mul(&len),
         }
     }
 
@@ -624,10 +632,8 @@ impl EventKernel {
         if let Some(s) = cross(&self.ef[a], &self.ef[b]).sign() {
             return s;
         }
-        self.nx[a]
-            .mul(&self.ny[b])
-            .sub(&self.ny[a].mul(&self.nx[b]))
-            .signum()
+        let x = self.exact();
+        x.nx[a].mul(&x.ny[b]).sub(&x.ny[a].mul(&x.nx[b])).signum()
     }
 
     /// Whether edges `a` and `b` are exactly antiparallel (their offset lines approach
@@ -640,11 +646,8 @@ impl EventKernel {
         match x.nx.mul(y.nx).add(x.ny.mul(y.ny)).sign() {
             Some(s) => s == Ordering::Less,
             None => {
-                self.nx[a]
-                    .mul(&self.nx[b])
-                    .add(&self.ny[a].mul(&self.ny[b]))
-                    .signum()
-                    == Ordering::Less
+                let x = self.exact();
+                x.nx[a].mul(&x.nx[b]).add(&x.ny[a].mul(&x.ny[b])).signum() == Ordering::Less
             }
         }
     }
@@ -665,14 +668,23 @@ impl EventKernel {
             &self.ef[s[1] as usize],
             &self.ef[s[2] as usize],
         ]);
+        let exact = || {
+            if let Some(r) = self.td_memo.borrow().get(&s) {
+                return *r;
+            }
+            let (t, d) = self.exact_td(&s);
+            let r = (d.sign(), t.sign());
+            self.td_memo.borrow_mut().insert(s, r);
+            r
+        };
         let dsign = match d.sign().or_else(|| self.dd_td(&s).1.sign()) {
             Some(x) => x,
-            None => self.exact_td(&s).1.sign(),
+            None => exact().0,
         };
         if dsign == Ordering::Equal {
             let tsign = match t.sign().or_else(|| self.dd_td(&s).0.sign()) {
                 Some(x) => x,
-                None => self.exact_td(&s).0.sign(),
+                None => exact().1,
             };
             return Err(tsign == Ordering::Equal);
         }
@@ -706,7 +718,10 @@ impl EventKernel {
         let one = Int::from_f64_scaled(1.0, 0);
         match k.def {
             KeyDef::Triple(s) => self.exact_td(&s),
-            _ => (Alg::int(&self.rads, Int::zero()), Alg::int(&self.rads, one)),
+            _ => {
+                let r = &self.exact().rads;
+                (Alg::int(r, Int::zero()), Alg::int(r, one))
+            }
         }
     }
 
@@ -734,9 +749,24 @@ impl EventKernel {
         if let Some(v) = ta.mul(&db).sub(&tb.mul(&da)).sign() {
             return mul_sign(v, s);
         }
+        let sorted = |k: &Key| match k.def {
+            KeyDef::Triple(mut x) => {
+                x.sort_unstable();
+                x
+            }
+            _ => [u32::MAX; 3],
+        };
+        let memo = (sorted(a), sorted(b));
+        if let Some(r) = self.cmp_memo.borrow().get(&memo) {
+            return *r;
+        }
         let (ta, da) = self.exact_key(a);
         let (tb, db) = self.exact_key(b);
-        mul_sign(ta.mul(&db).sub(&tb.mul(&da)).sign(), s)
+        let r = mul_sign(ta.mul(&db).sub(&tb.mul(&da)).sign(), s);
+        let mut m = self.cmp_memo.borrow_mut();
+        m.insert(memo, r);
+        m.insert((memo.1, memo.0), r.reverse());
+        r
     }
 
     /// [`EventKernel::cmp`] by the exact evaluation alone (the independent check of
@@ -793,14 +823,85 @@ impl EventKernel {
             let l = s.map(|i| &self.dd[i as usize]);
             side_of(l, &self.dd[f]).sign()
         };
-        let sv = match v.sign().or_else(dd) {
-            Some(x) => x,
-            None => {
-                let l = s.map(|i| self.alg_line(i as usize));
-                side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign()
-            }
+        if let Some(sv) = v.sign().or_else(dd) {
+            return mul_sign(sv, k.dsign);
+        }
+        let mut sorted = s;
+        sorted.sort_unstable();
+        if let Some(r) = self.side_memo.borrow().get(&(sorted, f as u32)) {
+            return *r;
+        }
+        let l = s.map(|i| self.alg_line(i as usize));
+        let r = mul_sign(
+            side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign(),
+            k.dsign,
+        );
+        self.side_memo.borrow_mut().insert((sorted, f as u32), r);
+        r
+    }
+}
+
+impl ExactData {
+    fn new(pts: &[Point2], next: &[usize], weights: &[f64]) -> ExactData {
+        let cs = shift_of(pts.iter().flat_map(|p| [p.x, p.y]));
+        let ws = shift_of(weights.iter().copied());
+        let int = |v: f64, s: i32| Int::from_f64_scaled(v, s);
+        let mut k = ExactData {
+            nx: Vec::new(),
+            ny: Vec::new(),
+            c: Vec::new(),
+            w: Vec::new(),
+            len: Vec::new(),
+            rads: Radicands::default(),
         };
-        mul_sign(sv, k.dsign)
+        let mut seen: HashMap<Int, u32> = HashMap::new();
+        for (i, p) in pts.iter().enumerate() {
+            let q = pts[next[i]];
+            // Exact integers.
+            let (px, py) = (int(p.x, cs), int(p.y, cs));
+            let dx = int(q.x, cs).sub(&px);
+            let dy = int(q.y, cs).sub(&py);
+            let nx = dy.clone().negated();
+            let ny = dx.clone();
+            let c = nx.mul(&px).add(&ny.mul(&py));
+            let m = dx.mul(&dx).add(&dy.mul(&dy));
+            let abs = |v: &Int| {
+                if v.signum() == Ordering::Less {
+                    v.clone().negated()
+                } else {
+                    v.clone()
+                }
+            };
+            let len = if dx.is_zero() {
+                Length::Int(abs(&dy))
+            } else if dy.is_zero() {
+                Length::Int(abs(&dx))
+            } else {
+                let (mv, me) = m.to_f64_bounded();
+                let s = mv.sqrt().round();
+                let square = (me == 0.0 || mv < 2f64.powi(100))
+                    && s < 2f64.powi(52)
+                    && int(s, 0).mul(&int(s, 0)) == m;
+                if square {
+                    Length::Int(int(s, 0))
+                } else {
+                    let next_id = k.rads.m.len() as u32;
+                    let id = *seen.entry(m.clone()).or_insert(next_id);
+                    if id == next_id {
+                        let (v, e) = m.to_f64_bounded();
+                        k.rads.root.push(ef_sqrt(Ef { v, e }));
+                        k.rads.m.push(m);
+                    }
+                    Length::Root(id)
+                }
+            };
+            k.nx.push(nx);
+            k.ny.push(ny);
+            k.c.push(c);
+            k.w.push(int(weights[i], ws));
+            k.len.push(len);
+        }
+        k
     }
 }
 
