@@ -8,23 +8,34 @@
 //! simulation is event by event, each event found by scanning every candidate again
 //! (quadratic per event): simple, and it handles many simultaneous events (regular
 //! polygons) by processing them one at a time at the same time, each leaving a
-//! zero-length wavefront edge that collapses next. Coincident nodes are merged at the
-//! end.
+//! zero-length wavefront edge that collapses next. The nodes of zero-duration arcs are
+//! merged at the end.
 //!
-//! Exactness: the reflex/convex status of input vertices comes from the exact
-//! `orient2d`; event times and positions are float constructions (`*_approx`), and event
-//! ordering compares those floats. Node merging and the "is the hit inside the edge" test
-//! use a tolerance relative to the polygon size, documented at [`MERGE_TOL`]. The MIC
-//! does not depend on this module: `mic.rs` is exact-certified on its own.
+//! Exactness: every event of a wavefront vertex between two non-parallel edges is where
+//! three offset lines of input edges meet, at time `T / D` (see `radical.rs`). Which
+//! event comes first, exact ties, whether the lines meet at all (`D = 0`), whether an
+//! edge shrinks, whether a reflex vertex approaches an edge's line, whether the hit lies
+//! on the wavefront edge, the turn of every vertex and the merging of simultaneous nodes
+//! are all decided by exact predicates on the input coordinates, weights and edge lengths
+//! (f64 filter, double-double filter, then exact integer arithmetic with square roots).
+//! Event times and node positions are float constructions (`time`, `position_approx`).
+//!
+//! Still float, with the tolerance [`MERGE_TOL`]: events of vertices between exactly
+//! parallel edges (collinear neighbours moving along their common normal; these get
+//! `Key::float` times), the end tests of a split at such a vertex, and the flatness test
+//! and point clustering of a ring that contains a spike (a vertex between antiparallel
+//! edges, whose offset lines have just coincided). Whether a ring can be flat at all,
+//! and which vertices are spikes, is exact. The MIC does not depend on this module:
+//! `mic.rs` is exact-certified on its own.
 
 use super::radical::{EventKernel, Key, KeyDef};
 use crate::predicates::domain::validate_point2;
 use crate::predicates::{orient2d, InputError, Point2, Sign};
 use std::cmp::Ordering;
 
-/// Relative tolerance (times the bounding-box size) for merging coincident nodes and for
-/// the end tests of split events. Simultaneous events computed in floats differ by a few
-/// ulps of the size; real features closer than this are not resolved.
+/// Relative tolerance (times the bounding-box size) of the float fallback only: events of
+/// vertices between parallel edges, and the collapse of rings with a spike (see the
+/// module documentation). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
 
 /// A skeleton node: an input vertex (time 0) or an event.
