@@ -72,7 +72,8 @@ fn ef_sqrt(m: Ef) -> Ef {
 /// value: the second filter, for near-ties (rounded regular polygons put event times
 /// within an ulp of each other). Relative error bounds of the double-word operations
 /// after Joldes, Muller and Popescu (2017), taken with margin: addition `3u^2`,
-/// multiplication `5u^2`, both bounded here by `8u^2`; one Newton step for `sqrt`.
+/// multiplication `7u^2` (cross terms without fma), both bounded here by `8u^2`; one
+/// Newton step for `sqrt`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Dd {
     hi: f64,
@@ -88,6 +89,29 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
+}
+
+/// `a b = p + e` exactly (barring overflow, which makes the filter decline): the fused
+/// multiply-add where the target has it, Dekker's product otherwise (a software `fma`
+/// call is much slower).
+#[inline]
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    #[cfg(target_feature = "fma")]
+    {
+        (p, a.mul_add(b, -p))
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        const SPLIT: f64 = 134_217_729.0; // 2^27 + 1
+        let split = |x: f64| {
+            let c = SPLIT * x;
+            let hi = c - (c - x);
+            (hi, x - hi)
+        };
+        let ((ah, al), (bh, bl)) = (split(a), split(b));
+        (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+    }
 }
 
 fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
@@ -124,8 +148,7 @@ impl Dd {
             };
         }
         let s0 = self.hi.sqrt();
-        let p = s0 * s0;
-        let pe = s0.mul_add(s0, -p);
+        let (p, pe) = two_prod(s0, s0);
         if self.is_exact_float() && p == self.hi && pe == 0.0 {
             // A perfect square.
             return Dd::exact(s0);
@@ -190,17 +213,15 @@ impl Num for Dd {
     }
     fn mul(&self, o: &Self) -> Self {
         if self.is_exact_float() && o.is_exact_float() {
-            let hi = self.hi * o.hi;
-            let lo = self.hi.mul_add(o.hi, -hi);
+            let (hi, lo) = two_prod(self.hi, o.hi);
             // Exact unless the product underflows (or overflows).
             let zero = self.hi == 0.0 || o.hi == 0.0;
             if hi.is_finite() && (zero || hi.abs() > f64::MIN_POSITIVE * 2f64.powi(54)) {
                 return Dd { hi, lo, e: 0.0 };
             }
         }
-        let ch = self.hi * o.hi;
-        let cl1 = self.hi.mul_add(o.hi, -ch);
-        let tl = self.hi.mul_add(o.lo, self.lo * o.hi);
+        let (ch, cl1) = two_prod(self.hi, o.hi);
+        let tl = self.hi * o.lo + self.lo * o.hi;
         let (hi, lo) = fast_two_sum(ch, cl1 + tl);
         let (ma, mb) = (self.mag(), o.mag());
         Dd {
@@ -536,6 +557,10 @@ pub(crate) struct EventKernel {
     /// Exact signs of `(D, T)` by ordered triple (parallel edges give `D = 0`, which no
     /// filter can certify).
     td_memo: RefCell<HashMap<[u32; 3], (Ordering, Ordering)>>,
+    /// Double-double `(T, D)` by ordered triple.
+    dd_memo: RefCell<HashMap<[u32; 3], (Dd, Dd)>>,
+    /// Exact turns that needed the integer path, by edge pair.
+    turn_memo: RefCell<HashMap<(u32, u32), Ordering>>,
 }
 
 /// The scaled integers of every edge and the radicands.
@@ -578,6 +603,8 @@ impl EventKernel {
             cmp_memo: RefCell::new(HashMap::new()),
             side_memo: RefCell::new(HashMap::new()),
             td_memo: RefCell::new(HashMap::new()),
+            dd_memo: RefCell::new(HashMap::new()),
+            turn_memo: RefCell::new(HashMap::new()),
         };
         for (i, p) in pts.iter().enumerate() {
             let q = pts[next[i]];
@@ -632,8 +659,14 @@ impl EventKernel {
         if let Some(s) = cross(&self.ef[a], &self.ef[b]).sign() {
             return s;
         }
+        let key = (a as u32, b as u32);
+        if let Some(r) = self.turn_memo.borrow().get(&key) {
+            return *r;
+        }
         let x = self.exact();
-        x.nx[a].mul(&x.ny[b]).sub(&x.ny[a].mul(&x.nx[b])).signum()
+        let r = x.nx[a].mul(&x.ny[b]).sub(&x.ny[a].mul(&x.nx[b])).signum();
+        self.turn_memo.borrow_mut().insert(key, r);
+        r
     }
 
     /// Whether edges `a` and `b` are exactly antiparallel (their offset lines approach
@@ -655,12 +688,16 @@ impl EventKernel {
     /// The time the offset lines of edges `a`, `b`, `c` meet, or `None` when they never
     /// meet at a single time (`D = 0` exactly: parallel edges, or a repeated edge).
     pub(crate) fn triple(&self, a: usize, b: usize, c: usize) -> Option<Key> {
-        self.triple_or_always(a, b, c).ok()
+        self.triple_impl(a, b, c, false).ok()
     }
 
     /// As [`EventKernel::triple`], with `Err(true)` when the lines meet at all times
     /// (`D = T = 0`) and `Err(false)` when never.
     pub(crate) fn triple_or_always(&self, a: usize, b: usize, c: usize) -> Result<Key, bool> {
+        self.triple_impl(a, b, c, true)
+    }
+
+    fn triple_impl(&self, a: usize, b: usize, c: usize, need_t: bool) -> Result<Key, bool> {
         // In the caller's order: the sign of `D` (and `T`) depends on it.
         let s = [a as u32, b as u32, c as u32];
         let (t, d) = time_of([
@@ -670,10 +707,32 @@ impl EventKernel {
         ]);
         let exact = || {
             if let Some(r) = self.td_memo.borrow().get(&s) {
-                return *r;
+                if r.0 != Ordering::Equal || !need_t || r.1 != Ordering::Equal {
+                    return *r;
+                }
             }
-            let (t, d) = self.exact_td(&s);
-            let r = (d.sign(), t.sign());
+            // `D = 0` without the radicals: two edges of the same direction and weight,
+            // or all three parallel (then `D` is a multiple of a zero cross product).
+            let [a, b, c] = s.map(|i| i as usize);
+            let par = |i: usize, j: usize| i == j || self.turn(i, j) == Ordering::Equal;
+            let same = |i: usize, j: usize| {
+                i == j
+                    || (par(i, j) && !self.antiparallel(i, j) && self.weights[i] == self.weights[j])
+            };
+            let d_zero =
+                (par(a, b) && par(b, c) && par(a, c)) || same(a, b) || same(b, c) || same(a, c);
+            let dsign = if d_zero {
+                Ordering::Equal
+            } else {
+                self.exact_td(&s).1.sign()
+            };
+            // `T` matters only when `D = 0`, and only to edge events.
+            let tsign = if dsign == Ordering::Equal && need_t {
+                self.exact_td(&s).0.sign()
+            } else {
+                Ordering::Equal
+            };
+            let r = (dsign, tsign);
             self.td_memo.borrow_mut().insert(s, r);
             r
         };
@@ -682,6 +741,9 @@ impl EventKernel {
             None => exact().0,
         };
         if dsign == Ordering::Equal {
+            if !need_t {
+                return Err(false);
+            }
             let tsign = match t.sign().or_else(|| self.dd_td(&s).0.sign()) {
                 Some(x) => x,
                 None => exact().1,
@@ -699,7 +761,12 @@ impl EventKernel {
     }
 
     fn dd_td(&self, s: &[u32; 3]) -> (Dd, Dd) {
-        time_of(s.map(|i| &self.dd[i as usize]))
+        if let Some(r) = self.dd_memo.borrow().get(s) {
+            return *r;
+        }
+        let r = time_of(s.map(|i| &self.dd[i as usize]));
+        self.dd_memo.borrow_mut().insert(*s, r);
+        r
     }
 
     fn dd_key(&self, k: &Key) -> (Dd, Dd) {
