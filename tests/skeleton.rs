@@ -1089,3 +1089,60 @@ proptest! {
         }
     }
 }
+
+/// Not a pass/fail test: counts how often the skeleton of harsh random input (integer
+/// star polygons: collinear edges and exact ties everywhere; a quarter with integer
+/// weights 1..3, so parallel edges at different speeds) fails `validate()` /
+/// `validate_exact()` or stops. Run with
+/// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn stress_counts_integer_stars() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(12345);
+    let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
+    for trial in 0..20000 {
+        let n = rng.gen_range(5..16);
+        let scale = [1.0, 3.0, 0.5][trial % 3];
+        let mut ring: Vec<Point2> = Vec::new();
+        for i in 0..n {
+            let a = i as f64 * TAU / n as f64;
+            let r = rng.gen_range(4..10) as f64;
+            let q = Point2::new((r * a.cos()).round() * scale, (r * a.sin()).round() * scale);
+            if ring.last() != Some(&q) {
+                ring.push(q);
+            }
+        }
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let weighted = trial % 4 == 1;
+        let w: Vec<f64> = (0..ring.len())
+            .map(|_| {
+                if weighted {
+                    rng.gen_range(1..4) as f64
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        match StraightSkeleton::with_weights(&ring, &[], &w) {
+            Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
+                stuck += 1;
+                stuck_w += usize::from(weighted);
+            }
+            Err(_) => continue,
+            Ok(sk) => {
+                if sk.validate().is_ok() && sk.validate_exact().is_ok() {
+                    ok += 1;
+                } else {
+                    bad += 1;
+                    bad_w += usize::from(weighted);
+                }
+            }
+        }
+    }
+    eprintln!("ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted)");
+}
