@@ -630,6 +630,8 @@ fn skeleton_matches_cgal_reference_cases() {
             .collect();
         let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{stem}: {e}"));
         sk.validate().unwrap_or_else(|e| panic!("{stem}: {e}"));
+        sk.validate_exact()
+            .unwrap_or_else(|e| panic!("{stem}: {e}"));
         let ours: Vec<(f64, f64, f64)> = sk
             .interior_nodes()
             .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
@@ -643,14 +645,22 @@ fn skeleton_matches_cgal_reference_cases() {
         let tol = 1e-7 * size;
         let (a, b) = (clusters(&cgal, tol), clusters(&ours, tol));
         if stem.starts_with("known_diff_") {
-            // Documented disagreement (see reference/regen_ss2.sh): ours must still
-            // validate and agree on the events before the degenerate one.
+            // A convention for a degenerate event, not an error on either side (see
+            // reference/regen_ss2.sh). Edges 5 and 10 lie on one line; when edges 6..9
+            // between them are gone, the zero-length wavefront edge 6 sits between two
+            // coincident offset lines (D = T = 0: concurrent at all times). We remove it
+            // and move the vertex of 5 and 10 along their common normal (node on lines
+            // 5, 10, 14 at t = 4.6658); CGAL keeps edge 6, whose vertex then slides along
+            // the common line (node on lines 5, 6, 10, 12 at t = 4.5677). The other 11
+            // nodes agree.
             let common = a.iter().filter(|n| {
                 b.iter()
                     .any(|m| (m.0 - n.0).hypot(m.1 - n.1) <= tol && (m.2 - n.2).abs() <= tol)
             });
-            assert!(
-                common.count() + 3 >= a.len(),
+            assert_eq!(a.len(), b.len(), "{stem}: CGAL {a:?}\nours {b:?}");
+            assert_eq!(
+                common.count() + 1,
+                a.len(),
                 "{stem}: CGAL {a:?}\nours {b:?}"
             );
             continue;
@@ -670,17 +680,95 @@ fn skeleton_matches_cgal_reference_cases() {
     assert!(with_holes >= 3 && nonconvex >= 5);
 }
 
+/// Rounded regular n-gons: the float vertices are not exactly regular, so the exact
+/// event times differ (by about 1e-16) and the skeleton keeps up to n - 2 distinct nodes
+/// at the centre, as CGAL's does. They form one cluster at the centre, at the apothem.
 #[test]
-fn skeleton_regular_ngons_single_centre_node() {
+fn skeleton_regular_ngons_one_centre_cluster() {
     for n in 3..=40 {
         let ring = regular(n, 5.0, 0.37 * n as f64, -2.0, 7.0);
         let sk = StraightSkeleton::new(&ring, &[]).unwrap();
         sk.validate().unwrap_or_else(|e| panic!("n={n}: {e}"));
         let inner: Vec<_> = sk.interior_nodes().collect();
-        assert_eq!(inner.len(), 1, "n={n}: {inner:?}");
+        assert!(
+            !inner.is_empty() && inner.len() <= n - 2,
+            "n={n}: {inner:?}"
+        );
         let apothem = 5.0 * (PI / n as f64).cos();
-        assert!((inner[0].time - apothem).abs() < 1e-9 * apothem, "n={n}");
-        assert_eq!(sk.arcs.len(), n);
+        for node in &inner {
+            assert!((node.time - apothem).abs() < 1e-9 * apothem, "n={n}");
+            let off = (node.position_approx.x + 2.0).hypot(node.position_approx.y - 7.0);
+            assert!(off < 1e-9, "n={n}: {node:?}");
+        }
+        // A tree: n input vertices, n arcs from them, inner nodes joined by the rest.
+        assert_eq!(sk.arcs.len(), n + inner.len() - 1, "n={n}");
+    }
+}
+
+/// Exactly simultaneous events with irrational times: exact ties give one node each.
+#[test]
+fn skeleton_exact_ties_merge_into_one_node() {
+    let p = |v: &[(f64, f64)]| {
+        v.iter()
+            .map(|&(x, y)| Point2::new(x, y))
+            .collect::<Vec<_>>()
+    };
+    // A rhombus has an incircle: all four sides (length sqrt 5) reach the centre at
+    // t = 2 / sqrt 5 at once.
+    let rhombus = p(&[(2.0, 0.0), (0.0, 1.0), (-2.0, 0.0), (0.0, -1.0)]);
+    let sk = StraightSkeleton::new(&rhombus, &[]).unwrap();
+    sk.validate().unwrap();
+    let inner: Vec<_> = sk.interior_nodes().collect();
+    assert_eq!(inner.len(), 1, "{inner:?}");
+    assert!((inner[0].time - 2.0 / 5f64.sqrt()).abs() < 1e-15);
+    assert_eq!(sk.arcs.len(), 4);
+    // The same rhombus scaled by 2^-3 and moved (exact transforms): still one node.
+    let moved: Vec<Point2> = rhombus
+        .iter()
+        .map(|q| Point2::new(q.x * 0.125 + 1e3, q.y * 0.125 - 7.5))
+        .collect();
+    assert_eq!(
+        StraightSkeleton::new(&moved, &[])
+            .unwrap()
+            .interior_nodes()
+            .count(),
+        1
+    );
+    // A regular-octagon-like ring with the square's symmetry and sqrt 2 edge lengths:
+    // every event comes in an exact group of four (or one at the centre). No two nodes
+    // may be closer than float noise: exact ties were merged, distinct events are apart.
+    for (a, b) in [(3.0, 1.0), (5.0, 2.0), (7.0, 3.0), (2.0, 1.0)] {
+        let ring = p(&[
+            (a, b),
+            (b, a),
+            (-b, a),
+            (-a, b),
+            (-a, -b),
+            (-b, -a),
+            (b, -a),
+            (a, -b),
+        ]);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        sk.validate().unwrap_or_else(|e| panic!("({a}, {b}): {e}"));
+        let inner: Vec<(f64, f64, f64)> = sk
+            .interior_nodes()
+            .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
+            .collect();
+        assert_eq!(
+            clusters(&inner, 1e-9).len(),
+            inner.len(),
+            "({a}, {b}): {inner:?}"
+        );
+        assert!(inner.len() == 1 || inner.len() % 4 == 0 || inner.len() % 4 == 1);
+        // Invariant under the quarter turn (x, y) -> (-y, x).
+        for &(x, y, t) in &inner {
+            assert!(
+                inner
+                    .iter()
+                    .any(|m| (m.0 + y).hypot(m.1 - x) < 1e-12 && (m.2 - t).abs() < 1e-12),
+                "({a}, {b}): {inner:?}"
+            );
+        }
     }
 }
 
@@ -958,4 +1046,103 @@ fn skeleton_random_integer_star_polygons() {
         sk.validate()
             .unwrap_or_else(|e| panic!("trial {trial}: {e}: {ring2:?}"));
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// Random convex rings (some with nearly collinear vertices or very short edges) and
+    /// star-shaped rings (some with holes), unit or random weights: the skeleton
+    /// validates, and every event node lies exactly on the offset lines of the edges of
+    /// its arcs at its time (its time is its distance to them over their weights).
+    #[test]
+    fn prop_skeleton_validates_and_node_times_are_exact(
+        seed in any::<u64>(),
+        kind in 0usize..6,
+        weighted in any::<bool>(),
+    ) {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let (outer, holes) = if kind < 3 {
+            (random_convex(&mut rng, kind), vec![])
+        } else {
+            let n = rng.gen_range(6..20);
+            let holes = if kind == 5 { vec![square_hole(0.0, 0.0, 0.1)] } else { vec![] };
+            (star(&mut rng, n, 0.5), holes)
+        };
+        prop_assume!(outer.len() >= 3);
+        let m = outer.len() + holes.iter().map(|h| h.len()).sum::<usize>();
+        let w: Vec<f64> = (0..m)
+            .map(|_| if weighted { rng.gen_range(0.5..2.0) } else { 1.0 })
+            .collect();
+        let sk = StraightSkeleton::with_weights(&outer, &holes, &w).unwrap();
+        let checked = sk.validate_exact();
+        prop_assert!(checked.is_ok(), "{:?}", checked);
+        // Nearly collinear edges at different speeds meet at a point that runs away at
+        // about (weight difference) / angle, 1e13 here: the float positions (not the
+        // structure, checked exactly above) are then too far off for the float check.
+        if !(weighted && (kind == 1 || kind == 2)) {
+            prop_assert!(sk.validate().is_ok(), "{:?}", sk.validate());
+        }
+        // Generic input: every event node is a plain three-line event.
+        if kind == 0 || kind >= 3 {
+            prop_assert_eq!(checked.unwrap(), sk.interior_nodes().count());
+        }
+    }
+}
+
+/// Not a pass/fail test: counts how often the skeleton of harsh random input (integer
+/// star polygons: collinear edges and exact ties everywhere; a quarter with integer
+/// weights 1..3, so parallel edges at different speeds) fails `validate()` /
+/// `validate_exact()` or stops. Run with
+/// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn stress_counts_integer_stars() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(12345);
+    let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
+    for trial in 0..20000 {
+        let n = rng.gen_range(5..16);
+        let scale = [1.0, 3.0, 0.5][trial % 3];
+        let mut ring: Vec<Point2> = Vec::new();
+        for i in 0..n {
+            let a = i as f64 * TAU / n as f64;
+            let r = rng.gen_range(4..10) as f64;
+            let q = Point2::new((r * a.cos()).round() * scale, (r * a.sin()).round() * scale);
+            if ring.last() != Some(&q) {
+                ring.push(q);
+            }
+        }
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let weighted = trial % 4 == 1;
+        let w: Vec<f64> = (0..ring.len())
+            .map(|_| {
+                if weighted {
+                    rng.gen_range(1..4) as f64
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        match StraightSkeleton::with_weights(&ring, &[], &w) {
+            Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
+                stuck += 1;
+                stuck_w += usize::from(weighted);
+            }
+            Err(_) => continue,
+            Ok(sk) => {
+                if sk.validate().is_ok() && sk.validate_exact().is_ok() {
+                    ok += 1;
+                } else {
+                    bad += 1;
+                    bad_w += usize::from(weighted);
+                }
+            }
+        }
+    }
+    eprintln!("ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted)");
 }

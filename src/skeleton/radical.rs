@@ -1,0 +1,1151 @@
+//! Exact event decisions of the straight skeleton.
+//!
+//! Every wavefront edge lies on the offset line of one input edge `i`:
+//! `N_i . x = C_i + w_i L_i t`, with `D_i = q_i - p_i`, `N_i = (-D_i.y, D_i.x)` (the
+//! inward normal, not normalised), `C_i = N_i . p_i`, the weight `w_i` and the length
+//! `L_i = sqrt(D_i . D_i)`. Every event of the wavefront is where three of these lines
+//! meet, so its time is `t = T / D` with (Cramer, rows `(N_i.x, N_i.y, -w_i L_i)`)
+//!
+//! - `T = sum_cyc C_i cross(N_j, N_k)`, an integer polynomial of the input, and
+//! - `D = -sum_cyc w_i L_i cross(N_j, N_k)`, linear in the three square roots.
+//!
+//! Comparing two event times, the sign of `D` (do the lines meet at all), and the side
+//! of a fourth line on which an event lies are signs of sums `sum_k c_k prod sqrt(m_k)`
+//! with integer `c_k` and integer radicands `m_k` (all inputs of one skeleton are scaled
+//! by one power of two to integers, the weights by another; every expression is
+//! homogeneous, so the scaling does not change a sign). Each sign is first evaluated in
+//! floats with a rigorous error bound ([`Ef`]); when that cannot decide, it is decided
+//! exactly in [`Alg`] by eliminating one square root at a time:
+//! `sign(P + Q sqrt(m))` follows from `sign(P)`, `sign(Q)` and `sign(P^2 - Q^2 m)`, each
+//! with one radical fewer. Exact ties are therefore found as ties.
+
+use super::exact::{Ef, Int};
+use crate::predicates::{decompose, Point2};
+use std::cell::{OnceCell, RefCell};
+use std::cmp::Ordering;
+use std::collections::HashMap;
+
+const U: f64 = f64::EPSILON / 2.0;
+
+/// The ring operations shared by the float filter and the exact evaluation, so that each
+/// formula is written once.
+pub(crate) trait Num: Clone {
+    fn add(&self, o: &Self) -> Self;
+    fn sub(&self, o: &Self) -> Self;
+    fn mul(&self, o: &Self) -> Self;
+    fn neg(&self) -> Self;
+}
+
+impl Num for Ef {
+    fn add(&self, o: &Self) -> Self {
+        Ef::add(*self, *o)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        Ef::sub(*self, *o)
+    }
+    fn mul(&self, o: &Self) -> Self {
+        Ef::mul(*self, *o)
+    }
+    fn neg(&self) -> Self {
+        Ef {
+            v: -self.v,
+            e: self.e,
+        }
+    }
+}
+
+/// `sqrt` of a bounded value, with a bound: the true root lies between the roots of the
+/// certified lower and upper bounds (each rounded by at most an ulp).
+fn ef_sqrt(m: Ef) -> Ef {
+    let hi = m.upper();
+    let lo = m.lower().max(0.0);
+    let s = m.v.max(0.0).sqrt();
+    let up = hi.sqrt() * (1.0 + 4.0 * U) - s;
+    let down = s - lo.sqrt() * (1.0 - 4.0 * U);
+    Ef {
+        v: s,
+        e: up.max(down).max(0.0) + 4.0 * U * s,
+    }
+}
+
+/// A double-double value `hi + lo` with a rigorous bound `e` on its distance to the exact
+/// value: the second filter, for near-ties (rounded regular polygons put event times
+/// within an ulp of each other). Relative error bounds of the double-word operations
+/// after Joldes, Muller and Popescu (2017), taken with margin: addition `3u^2`,
+/// multiplication `7u^2` (cross terms without fma), both bounded here by `8u^2`; one
+/// Newton step for `sqrt`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Dd {
+    hi: f64,
+    lo: f64,
+    e: f64,
+}
+
+const U2: f64 = U * U;
+/// Covers underflow of the double-word steps (a few subnormal roundings).
+const DD_TINY: f64 = f64::MIN_POSITIVE * 64.0;
+
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// `a b = p + e` exactly (barring overflow, which makes the filter decline): the fused
+/// multiply-add where the target has it, Dekker's product otherwise (a software `fma`
+/// call is much slower).
+#[inline]
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    #[cfg(target_feature = "fma")]
+    {
+        (p, a.mul_add(b, -p))
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        const SPLIT: f64 = 134_217_729.0; // 2^27 + 1
+        let split = |x: f64| {
+            let c = SPLIT * x;
+            let hi = c - (c - x);
+            (hi, x - hi)
+        };
+        let ((ah, al), (bh, bl)) = (split(a), split(b));
+        (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+    }
+}
+
+fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
+impl Dd {
+    fn exact(v: f64) -> Dd {
+        Dd {
+            hi: v,
+            lo: 0.0,
+            e: 0.0,
+        }
+    }
+
+    /// `a - b` of two floats, exactly.
+    fn diff(a: f64, b: f64) -> Dd {
+        let (hi, lo) = two_sum(a, -b);
+        Dd { hi, lo, e: 0.0 }
+    }
+
+    fn mag(&self) -> f64 {
+        self.hi.abs() * (1.0 + 4.0 * U)
+    }
+
+    fn sqrt(self) -> Dd {
+        let lower = self.hi - (self.lo.abs() + self.e) * (1.0 + 4.0 * U);
+        if !(lower > 0.0 && self.hi.is_finite()) {
+            return Dd {
+                hi: f64::NAN,
+                lo: 0.0,
+                e: f64::INFINITY,
+            };
+        }
+        let s0 = self.hi.sqrt();
+        let (p, pe) = two_prod(s0, s0);
+        if self.is_exact_float() && p == self.hi && pe == 0.0 {
+            // A perfect square.
+            return Dd::exact(s0);
+        }
+        let r = ((self.hi - p) - pe) + self.lo;
+        let (hi, lo) = fast_two_sum(s0, r / (2.0 * s0));
+        // Propagated: |sqrt(x) - sqrt(y)| <= |x - y| / (2 sqrt(min)).
+        let prop = self.e / (2.0 * (lower * (1.0 - 4.0 * U)).sqrt()) * (1.0 + 8.0 * U);
+        Dd {
+            hi,
+            lo,
+            e: prop + 16.0 * U2 * hi.abs() + DD_TINY,
+        }
+    }
+
+    /// The certified sign, or `None`.
+    fn sign(&self) -> Option<Ordering> {
+        if !(self.hi.is_finite() && self.lo.is_finite() && self.e.is_finite()) {
+            return None;
+        }
+        let margin = (self.lo.abs() + self.e) * (1.0 + 4.0 * U);
+        if self.hi > 0.0 && self.hi - margin > 0.0 {
+            Some(Ordering::Greater)
+        } else if self.hi < 0.0 && self.hi + margin < 0.0 {
+            Some(Ordering::Less)
+        } else if self.hi == 0.0 && self.lo == 0.0 && self.e == 0.0 {
+            Some(Ordering::Equal)
+        } else {
+            None
+        }
+    }
+}
+
+impl Dd {
+    /// A single float known exactly: double-word operations on two of these are exact
+    /// (two_sum, two_prod), which lets integer inputs reach exact ties.
+    fn is_exact_float(&self) -> bool {
+        self.lo == 0.0 && self.e == 0.0
+    }
+}
+
+impl Num for Dd {
+    fn add(&self, o: &Self) -> Self {
+        if self.is_exact_float() && o.is_exact_float() {
+            let (hi, lo) = two_sum(self.hi, o.hi);
+            if hi.is_finite() {
+                return Dd { hi, lo, e: 0.0 };
+            }
+        }
+        let (s, e1) = two_sum(self.hi, o.hi);
+        let (t, e2) = two_sum(self.lo, o.lo);
+        let (s, e1) = fast_two_sum(s, e1 + t);
+        let (hi, lo) = fast_two_sum(s, e1 + e2);
+        Dd {
+            hi,
+            lo,
+            e: self.e + o.e + 8.0 * U2 * (self.mag() + o.mag()) + DD_TINY,
+        }
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self.add(&o.neg())
+    }
+    fn mul(&self, o: &Self) -> Self {
+        if self.is_exact_float() && o.is_exact_float() {
+            let (hi, lo) = two_prod(self.hi, o.hi);
+            // Exact unless the product underflows (or overflows).
+            let zero = self.hi == 0.0 || o.hi == 0.0;
+            if hi.is_finite() && (zero || hi.abs() > f64::MIN_POSITIVE * 2f64.powi(54)) {
+                return Dd { hi, lo, e: 0.0 };
+            }
+        }
+        let (ch, cl1) = two_prod(self.hi, o.hi);
+        let tl = self.hi * o.lo + self.lo * o.hi;
+        let (hi, lo) = fast_two_sum(ch, cl1 + tl);
+        let (ma, mb) = (self.mag(), o.mag());
+        Dd {
+            hi,
+            lo,
+            e: ma * o.e + mb * self.e + self.e * o.e + 8.0 * U2 * ma * mb + DD_TINY,
+        }
+    }
+    fn neg(&self) -> Self {
+        Dd {
+            hi: -self.hi,
+            lo: -self.lo,
+            e: self.e,
+        }
+    }
+}
+
+/// The radicands of one skeleton: the distinct, non-square `D_i . D_i`.
+#[derive(Debug, Default)]
+pub(crate) struct Radicands {
+    m: Vec<Int>,
+    root: Vec<Ef>,
+}
+
+/// An exact element of `Z[sqrt m_0, sqrt m_1, ...]`: terms `c * prod_{r in set} sqrt m_r`,
+/// sorted by set, no zero coefficient, no repeated radical within a set.
+#[derive(Clone, Debug)]
+pub(crate) struct Alg<'a> {
+    rads: &'a Radicands,
+    terms: Vec<(Vec<u32>, Int)>,
+}
+
+impl<'a> Alg<'a> {
+    fn int(rads: &'a Radicands, c: Int) -> Self {
+        let terms = if c.is_zero() {
+            Vec::new()
+        } else {
+            vec![(Vec::new(), c)]
+        };
+        Alg { rads, terms }
+    }
+
+    fn root(rads: &'a Radicands, r: u32) -> Self {
+        Alg {
+            rads,
+            terms: vec![(vec![r], Int::from_f64_scaled(1.0, 0))],
+        }
+    }
+
+    fn normalized(rads: &'a Radicands, mut terms: Vec<(Vec<u32>, Int)>) -> Self {
+        terms.sort_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Vec<u32>, Int)> = Vec::with_capacity(terms.len());
+        for (set, c) in terms {
+            match out.last_mut() {
+                Some(last) if last.0 == set => last.1 = last.1.add(&c),
+                _ => out.push((set, c)),
+            }
+        }
+        out.retain(|t| !t.1.is_zero());
+        Alg { rads, terms: out }
+    }
+
+    /// The certified sign by the float filter, or `None`.
+    fn filtered(&self) -> Option<Ordering> {
+        let mut sum = Ef::exact(0.0);
+        for (set, c) in &self.terms {
+            let (v, e) = c.to_f64_bounded();
+            let mut t = Ef { v, e };
+            for &r in set {
+                t = t.mul(self.rads.root[r as usize]);
+            }
+            sum = sum.add(t);
+        }
+        sum.sign()
+    }
+
+    /// The exact sign.
+    pub(crate) fn sign(&self) -> Ordering {
+        match self.terms.len() {
+            0 => return Ordering::Equal,
+            // Radicals are positive.
+            1 => return self.terms[0].1.signum(),
+            _ => {}
+        }
+        if let Some(s) = self.filtered() {
+            return s;
+        }
+        let r = self
+            .terms
+            .iter()
+            .filter_map(|t| t.0.last().copied())
+            .max()
+            .expect("two distinct terms involve a radical");
+        let (mut p, mut q) = (Vec::new(), Vec::new());
+        for (set, c) in &self.terms {
+            if set.last() == Some(&r) {
+                q.push((set[..set.len() - 1].to_vec(), c.clone()));
+            } else {
+                p.push((set.clone(), c.clone()));
+            }
+        }
+        let p = Alg::normalized(self.rads, p);
+        let q = Alg::normalized(self.rads, q);
+        let (sp, sq) = (p.sign(), q.sign());
+        if sq == Ordering::Equal || sp == sq {
+            return sp;
+        }
+        if sp == Ordering::Equal {
+            return sq;
+        }
+        // Opposite signs: compare P^2 with Q^2 m.
+        let m = Alg::int(self.rads, self.rads.m[r as usize].clone());
+        match p.mul(&p).sub(&q.mul(&q).mul(&m)).sign() {
+            Ordering::Greater => sp,
+            Ordering::Less => sq,
+            Ordering::Equal => Ordering::Equal,
+        }
+    }
+}
+
+impl Num for Alg<'_> {
+    fn add(&self, o: &Self) -> Self {
+        let mut t = self.terms.clone();
+        t.extend(o.terms.iter().cloned());
+        Alg::normalized(self.rads, t)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self.add(&o.neg())
+    }
+    fn mul(&self, o: &Self) -> Self {
+        let mut out = Vec::with_capacity(self.terms.len() * o.terms.len());
+        for (sa, ca) in &self.terms {
+            for (sb, cb) in &o.terms {
+                let mut c = ca.mul(cb);
+                let mut set = Vec::with_capacity(sa.len() + sb.len());
+                let (mut i, mut j) = (0, 0);
+                while i < sa.len() || j < sb.len() {
+                    match (sa.get(i), sb.get(j)) {
+                        (Some(x), Some(y)) if x == y => {
+                            c = c.mul(&self.rads.m[*x as usize]);
+                            i += 1;
+                            j += 1;
+                        }
+                        (Some(x), Some(y)) if x < y => {
+                            set.push(*x);
+                            i += 1;
+                        }
+                        (Some(x), None) => {
+                            set.push(*x);
+                            i += 1;
+                        }
+                        (_, Some(y)) => {
+                            set.push(*y);
+                            j += 1;
+                        }
+                        (None, None) => unreachable!(),
+                    }
+                }
+                out.push((set, c));
+            }
+        }
+        Alg::normalized(self.rads, out)
+    }
+    fn neg(&self) -> Self {
+        Alg {
+            rads: self.rads,
+            terms: self
+                .terms
+                .iter()
+                .map(|(s, c)| (s.clone(), c.clone().negated()))
+                .collect(),
+        }
+    }
+}
+
+/// One offset line: `nx x + ny y = c + wl t`.
+#[derive(Clone, Debug)]
+struct Line<R> {
+    nx: R,
+    ny: R,
+    c: R,
+    wl: R,
+}
+
+fn cross<R: Num>(a: &Line<R>, b: &Line<R>) -> R {
+    a.nx.mul(&b.ny).sub(&a.ny.mul(&b.nx))
+}
+
+fn det3<R: Num>(m: [[&R; 3]; 3]) -> R {
+    let minor =
+        |a: usize, b: usize, i: usize, j: usize| m[a][i].mul(m[b][j]).sub(&m[a][j].mul(m[b][i]));
+    m[0][0]
+        .mul(&minor(1, 2, 1, 2))
+        .sub(&m[0][1].mul(&minor(1, 2, 0, 2)))
+        .add(&m[0][2].mul(&minor(1, 2, 0, 1)))
+}
+
+/// `(T, D)` of three lines: they meet at time `T / D`.
+fn time_of<R: Num>(l: [&Line<R>; 3]) -> (R, R) {
+    let (x12, x20, x01) = (cross(l[1], l[2]), cross(l[2], l[0]), cross(l[0], l[1]));
+    let t = l[0]
+        .c
+        .mul(&x12)
+        .add(&l[1].c.mul(&x20))
+        .add(&l[2].c.mul(&x01));
+    let d = l[0]
+        .wl
+        .mul(&x12)
+        .add(&l[1].wl.mul(&x20))
+        .add(&l[2].wl.mul(&x01))
+        .neg();
+    (t, d)
+}
+
+/// `D (n_4 . P - c_4 - wl_4 t)` at the point `P` and time `t` where the three lines meet:
+/// its sign times `sign(D)` says on which side of the fourth line the event lies
+/// (positive: ahead of it, on its inner side).
+fn side_of<R: Num>(l: [&Line<R>; 3], f: &Line<R>) -> R {
+    let (t, d) = time_of(l);
+    let m: Vec<R> = l.iter().map(|x| x.wl.neg()).collect();
+    let xn = det3([
+        [&l[0].c, &l[0].ny, &m[0]],
+        [&l[1].c, &l[1].ny, &m[1]],
+        [&l[2].c, &l[2].ny, &m[2]],
+    ]);
+    let yn = det3([
+        [&l[0].nx, &l[0].c, &m[0]],
+        [&l[1].nx, &l[1].c, &m[1]],
+        [&l[2].nx, &l[2].c, &m[2]],
+    ]);
+    f.nx.mul(&xn)
+        .add(&f.ny.mul(&yn))
+        .sub(&f.wl.mul(&t))
+        .sub(&f.c.mul(&d))
+}
+
+/// How the length of an edge is represented exactly.
+#[derive(Clone, Debug)]
+enum Length {
+    /// An integer (axis-parallel edges, Pythagorean lengths).
+    Int(Int),
+    /// `sqrt(m_r)`.
+    Root(u32),
+}
+
+/// What an event time is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum KeyDef {
+    /// Time zero: the input polygon.
+    Zero,
+    /// The time three offset lines meet (edge indices in the order `D` was taken).
+    Triple([u32; 3]),
+    /// A float time: events of vertices between parallel edges (see `straight.rs`).
+    Float,
+}
+
+/// An event time: its exact definition, the float filter values of `T` and `D`, the
+/// exact sign of `D` and a float approximation (a construction).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Key {
+    pub(crate) def: KeyDef,
+    t: Ef,
+    d: Ef,
+    dsign: Ordering,
+    /// The time as a float construction.
+    pub(crate) approx: f64,
+    /// Taken over from another event at the same time: the triple gives the time but not
+    /// the position.
+    pub(crate) borrowed: bool,
+}
+
+impl Key {
+    pub(crate) fn zero() -> Key {
+        Key {
+            def: KeyDef::Zero,
+            t: Ef::exact(0.0),
+            d: Ef::exact(1.0),
+            dsign: Ordering::Greater,
+            approx: 0.0,
+            borrowed: false,
+        }
+    }
+
+    pub(crate) fn float(t: f64) -> Key {
+        Key {
+            def: KeyDef::Float,
+            t: Ef::exact(t),
+            d: Ef::exact(1.0),
+            dsign: Ordering::Greater,
+            approx: t,
+            borrowed: false,
+        }
+    }
+
+    /// The same exact time with another float construction of its value.
+    pub(crate) fn with_approx(mut self, t: f64) -> Key {
+        if self.def != KeyDef::Zero {
+            self.approx = t;
+        }
+        self
+    }
+
+    /// This time for another event at the same instant, at another place.
+    pub(crate) fn borrowed_at(mut self, t: f64) -> Key {
+        self = self.with_approx(t);
+        self.borrowed = true;
+        self
+    }
+
+    /// The exact sign of the denominator `D` of a triple key.
+    pub(crate) fn dsign(&self) -> Ordering {
+        self.dsign
+    }
+}
+
+type TriplePair = ([u32; 3], [u32; 3]);
+
+/// Exact event predicates of one skeleton's input (edges in global numbering).
+#[derive(Debug)]
+pub(crate) struct EventKernel {
+    ef: Vec<Line<Ef>>,
+    dd: Vec<Line<Dd>>,
+    pts: Vec<Point2>,
+    next: Vec<usize>,
+    weights: Vec<f64>,
+    /// The integer data, built on the first undecided filter only.
+    exact: OnceCell<ExactData>,
+    /// Results of the exact path, which the event scan asks for again and again (it
+    /// rescans every candidate at every event): comparisons by sorted triple pairs,
+    /// side tests by sorted triple and edge.
+    cmp_memo: RefCell<HashMap<TriplePair, Ordering>>,
+    side_memo: RefCell<HashMap<([u32; 3], u32), Ordering>>,
+    /// Exact signs of `(D, T)` by ordered triple (parallel edges give `D = 0`, which no
+    /// filter can certify).
+    td_memo: RefCell<HashMap<[u32; 3], (Ordering, Ordering)>>,
+    /// Double-double `(T, D)` by ordered triple.
+    dd_memo: RefCell<HashMap<[u32; 3], (Dd, Dd)>>,
+    /// Exact turns that needed the integer path, by edge pair.
+    turn_memo: RefCell<HashMap<(u32, u32), Ordering>>,
+}
+
+/// The scaled integers of every edge and the radicands.
+#[derive(Debug)]
+struct ExactData {
+    nx: Vec<Int>,
+    ny: Vec<Int>,
+    c: Vec<Int>,
+    w: Vec<Int>,
+    len: Vec<Length>,
+    rads: Radicands,
+}
+
+/// One common power-of-two shift making every value an integer.
+fn shift_of(vals: impl Iterator<Item = f64>) -> i32 {
+    vals.filter(|v| *v != 0.0)
+        .map(|v| -decompose(v).1)
+        .max()
+        .unwrap_or(0)
+}
+
+fn mul_sign(a: Ordering, b: Ordering) -> Ordering {
+    match (a, b) {
+        (Ordering::Equal, _) | (_, Ordering::Equal) => Ordering::Equal,
+        (x, y) if x == y => Ordering::Greater,
+        _ => Ordering::Less,
+    }
+}
+
+impl EventKernel {
+    /// `pts`: the global vertex list; edge `i` runs from `pts[i]` to `pts[next[i]]`.
+    pub(crate) fn new(pts: &[Point2], next: &[usize], weights: &[f64]) -> EventKernel {
+        let mut k = EventKernel {
+            ef: Vec::with_capacity(pts.len()),
+            dd: Vec::with_capacity(pts.len()),
+            pts: pts.to_vec(),
+            next: next.to_vec(),
+            weights: weights.to_vec(),
+            exact: OnceCell::new(),
+            cmp_memo: RefCell::new(HashMap::new()),
+            side_memo: RefCell::new(HashMap::new()),
+            td_memo: RefCell::new(HashMap::new()),
+            dd_memo: RefCell::new(HashMap::new()),
+            turn_memo: RefCell::new(HashMap::new()),
+        };
+        for (i, p) in pts.iter().enumerate() {
+            let q = pts[next[i]];
+            // Float filter values, from the unscaled inputs.
+            let e = Ef::exact;
+            let fdx = e(q.x).sub(e(p.x));
+            let fdy = e(q.y).sub(e(p.y));
+            let fnx = Num::neg(&fdy);
+            let fny = fdx;
+            let fl = ef_sqrt(fdx.mul(fdx).add(fdy.mul(fdy)));
+            k.ef.push(Line {
+                nx: fnx,
+                ny: fny,
+                c: fnx.mul(e(p.x)).add(fny.mul(e(p.y))),
+                wl: e(weights[i]).mul(fl),
+            });
+            let (ddx, ddy) = (Dd::diff(q.x, p.x), Dd::diff(q.y, p.y));
+            let dnx = ddy.neg();
+            let dl = ddx.mul(&ddx).add(&ddy.mul(&ddy)).sqrt();
+            k.dd.push(Line {
+                nx: dnx,
+                ny: ddx,
+                c: dnx.mul(&Dd::exact(p.x)).add(&ddx.mul(&Dd::exact(p.y))),
+                wl: Dd::exact(weights[i]).mul(&dl),
+            });
+        }
+        k
+    }
+
+    fn exact(&self) -> &ExactData {
+        self.exact
+            .get_or_init(|| ExactData::new(&self.pts, &self.next, &self.weights))
+    }
+
+    fn alg_line(&self, i: usize) -> Line<Alg<'_>> {
+        let x = self.exact();
+        let r = &x.rads;
+        let len = match &x.len[i] {
+            Length::Int(v) => Alg::int(r, v.clone()),
+            Length::Root(id) => Alg::root(r, *id),
+        };
+        Line {
+            nx: Alg::int(r, x.nx[i].clone()),
+            ny: Alg::int(r, x.ny[i].clone()),
+            c: Alg::int(r, x.c[i].clone()),
+            wl: Alg::int(r, x.w[i].clone()).mul(&len),
+        }
+    }
+
+    /// Exact sign of `cross(D_a, D_b)`: positive when edge `b` turns left from `a`.
+    pub(crate) fn turn(&self, a: usize, b: usize) -> Ordering {
+        if let Some(s) = cross(&self.ef[a], &self.ef[b]).sign() {
+            return s;
+        }
+        let key = (a as u32, b as u32);
+        if let Some(r) = self.turn_memo.borrow().get(&key) {
+            return *r;
+        }
+        let x = self.exact();
+        let r = x.nx[a].mul(&x.ny[b]).sub(&x.ny[a].mul(&x.nx[b])).signum();
+        self.turn_memo.borrow_mut().insert(key, r);
+        r
+    }
+
+    /// Whether edges `a` and `b` are exactly antiparallel (their offset lines approach
+    /// each other and coincide at one time).
+    pub(crate) fn antiparallel(&self, a: usize, b: usize) -> bool {
+        if self.turn(a, b) != Ordering::Equal {
+            return false;
+        }
+        let (x, y) = (&self.ef[a], &self.ef[b]);
+        match x.nx.mul(y.nx).add(x.ny.mul(y.ny)).sign() {
+            Some(s) => s == Ordering::Less,
+            None => {
+                let x = self.exact();
+                x.nx[a].mul(&x.nx[b]).add(&x.ny[a].mul(&x.ny[b])).signum() == Ordering::Less
+            }
+        }
+    }
+
+    /// The time the offset lines of edges `a`, `b`, `c` meet, or `None` when they never
+    /// meet at a single time (`D = 0` exactly: parallel edges, or a repeated edge).
+    pub(crate) fn triple(&self, a: usize, b: usize, c: usize) -> Option<Key> {
+        self.triple_impl(a, b, c, false).ok()
+    }
+
+    /// As [`EventKernel::triple`], with `Err(true)` when the lines meet at all times
+    /// (`D = T = 0`) and `Err(false)` when never.
+    pub(crate) fn triple_or_always(&self, a: usize, b: usize, c: usize) -> Result<Key, bool> {
+        self.triple_impl(a, b, c, true)
+    }
+
+    fn triple_impl(&self, a: usize, b: usize, c: usize, need_t: bool) -> Result<Key, bool> {
+        // In the caller's order: the sign of `D` (and `T`) depends on it.
+        let s = [a as u32, b as u32, c as u32];
+        let (t, d) = time_of([
+            &self.ef[s[0] as usize],
+            &self.ef[s[1] as usize],
+            &self.ef[s[2] as usize],
+        ]);
+        let exact = || {
+            if let Some(r) = self.td_memo.borrow().get(&s) {
+                if r.0 != Ordering::Equal || !need_t || r.1 != Ordering::Equal {
+                    return *r;
+                }
+            }
+            // `D = 0` without the radicals: two edges of the same direction and weight,
+            // or all three parallel (then `D` is a multiple of a zero cross product).
+            let [a, b, c] = s.map(|i| i as usize);
+            let par = |i: usize, j: usize| i == j || self.turn(i, j) == Ordering::Equal;
+            let same = |i: usize, j: usize| {
+                i == j
+                    || (par(i, j) && !self.antiparallel(i, j) && self.weights[i] == self.weights[j])
+            };
+            let d_zero =
+                (par(a, b) && par(b, c) && par(a, c)) || same(a, b) || same(b, c) || same(a, c);
+            let dsign = if d_zero {
+                Ordering::Equal
+            } else {
+                self.exact_td(&s).1.sign()
+            };
+            // `T` matters only when `D = 0`, and only to edge events.
+            let tsign = if dsign == Ordering::Equal && need_t {
+                self.exact_td(&s).0.sign()
+            } else {
+                Ordering::Equal
+            };
+            let r = (dsign, tsign);
+            self.td_memo.borrow_mut().insert(s, r);
+            r
+        };
+        let dsign = match d.sign().or_else(|| self.dd_td(&s).1.sign()) {
+            Some(x) => x,
+            None => exact().0,
+        };
+        if dsign == Ordering::Equal {
+            if !need_t {
+                return Err(false);
+            }
+            let tsign = match t.sign().or_else(|| self.dd_td(&s).0.sign()) {
+                Some(x) => x,
+                None => exact().1,
+            };
+            return Err(tsign == Ordering::Equal);
+        }
+        Ok(Key {
+            def: KeyDef::Triple(s),
+            t,
+            d,
+            dsign,
+            approx: t.v / d.v,
+            borrowed: false,
+        })
+    }
+
+    fn dd_td(&self, s: &[u32; 3]) -> (Dd, Dd) {
+        if let Some(r) = self.dd_memo.borrow().get(s) {
+            return *r;
+        }
+        let r = time_of(s.map(|i| &self.dd[i as usize]));
+        self.dd_memo.borrow_mut().insert(*s, r);
+        r
+    }
+
+    fn dd_key(&self, k: &Key) -> (Dd, Dd) {
+        match k.def {
+            KeyDef::Triple(s) => self.dd_td(&s),
+            _ => (Dd::exact(k.t.v), Dd::exact(k.d.v)),
+        }
+    }
+
+    fn exact_td(&self, s: &[u32; 3]) -> (Alg<'_>, Alg<'_>) {
+        let l = s.map(|i| self.alg_line(i as usize));
+        time_of([&l[0], &l[1], &l[2]])
+    }
+
+    fn exact_key(&self, k: &Key) -> (Alg<'_>, Alg<'_>) {
+        let one = Int::from_f64_scaled(1.0, 0);
+        match k.def {
+            KeyDef::Triple(s) => self.exact_td(&s),
+            _ => {
+                let r = &self.exact().rads;
+                (Alg::int(r, Int::zero()), Alg::int(r, one))
+            }
+        }
+    }
+
+    /// Exact comparison of two event times. `Float` keys (and only they) compare by
+    /// their float values.
+    pub(crate) fn cmp(&self, a: &Key, b: &Key) -> Ordering {
+        match (a.def, b.def) {
+            (KeyDef::Float, _) | (_, KeyDef::Float) => return a.approx.total_cmp(&b.approx),
+            (KeyDef::Zero, KeyDef::Zero) => return Ordering::Equal,
+            (KeyDef::Triple(mut x), KeyDef::Triple(mut y)) => {
+                x.sort_unstable();
+                y.sort_unstable();
+                if x == y {
+                    return Ordering::Equal;
+                }
+            }
+            _ => {}
+        }
+        let s = mul_sign(a.dsign, b.dsign);
+        // sign(T_a / D_a - T_b / D_b) = sign(T_a D_b - T_b D_a) sign(D_a D_b).
+        if let Some(v) = a.t.mul(b.d).sub(b.t.mul(a.d)).sign() {
+            return mul_sign(v, s);
+        }
+        let ((ta, da), (tb, db)) = (self.dd_key(a), self.dd_key(b));
+        if let Some(v) = ta.mul(&db).sub(&tb.mul(&da)).sign() {
+            return mul_sign(v, s);
+        }
+        let sorted = |k: &Key| match k.def {
+            KeyDef::Triple(mut x) => {
+                x.sort_unstable();
+                x
+            }
+            _ => [u32::MAX; 3],
+        };
+        let memo = (sorted(a), sorted(b));
+        if let Some(r) = self.cmp_memo.borrow().get(&memo) {
+            return *r;
+        }
+        let (ta, da) = self.exact_key(a);
+        let (tb, db) = self.exact_key(b);
+        let r = mul_sign(ta.mul(&db).sub(&tb.mul(&da)).sign(), s);
+        let mut m = self.cmp_memo.borrow_mut();
+        m.insert(memo, r);
+        m.insert((memo.1, memo.0), r.reverse());
+        r
+    }
+
+    /// [`EventKernel::cmp`] by the exact evaluation alone (the independent check of
+    /// the filters in tests).
+    #[cfg(test)]
+    fn cmp_exact(&self, a: &Key, b: &Key) -> Ordering {
+        let (ta, da) = self.exact_key(a);
+        let (tb, db) = self.exact_key(b);
+        mul_sign(
+            ta.mul(&db).sub(&tb.mul(&da)).sign(),
+            mul_sign(da.sign(), db.sign()),
+        )
+    }
+
+    /// [`EventKernel::side`] by the exact evaluation alone.
+    #[cfg(test)]
+    fn side_exact(&self, k: &Key, f: usize) -> Ordering {
+        let KeyDef::Triple(s) = k.def else { panic!() };
+        let l = s.map(|i| self.alg_line(i as usize));
+        let (_, d) = self.exact_td(&s);
+        mul_sign(
+            side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign(),
+            d.sign(),
+        )
+    }
+
+    /// Whether the event of a (not borrowed) triple key lies on the offset line of
+    /// edge `f` at its time, exactly.
+    pub(crate) fn on_line(&self, k: &Key, f: usize) -> Option<bool> {
+        match k.def {
+            KeyDef::Triple(_) if !k.borrowed => Some(self.side(k, f) == Ordering::Equal),
+            _ => None,
+        }
+    }
+
+    /// For a triple key, on which side of the offset line of edge `f` the event lies at
+    /// its time: `Greater` ahead of it (inside), `Equal` on it.
+    pub(crate) fn side(&self, k: &Key, f: usize) -> Ordering {
+        let KeyDef::Triple(s) = k.def else {
+            panic!("side() needs a triple key; this is a bug")
+        };
+        if s.contains(&(f as u32)) {
+            return Ordering::Equal;
+        }
+        let v = side_of(
+            [
+                &self.ef[s[0] as usize],
+                &self.ef[s[1] as usize],
+                &self.ef[s[2] as usize],
+            ],
+            &self.ef[f],
+        );
+        let dd = || {
+            let l = s.map(|i| &self.dd[i as usize]);
+            side_of(l, &self.dd[f]).sign()
+        };
+        if let Some(sv) = v.sign().or_else(dd) {
+            return mul_sign(sv, k.dsign);
+        }
+        let mut sorted = s;
+        sorted.sort_unstable();
+        if let Some(r) = self.side_memo.borrow().get(&(sorted, f as u32)) {
+            return *r;
+        }
+        let l = s.map(|i| self.alg_line(i as usize));
+        let r = mul_sign(
+            side_of([&l[0], &l[1], &l[2]], &self.alg_line(f)).sign(),
+            k.dsign,
+        );
+        self.side_memo.borrow_mut().insert((sorted, f as u32), r);
+        r
+    }
+}
+
+impl ExactData {
+    fn new(pts: &[Point2], next: &[usize], weights: &[f64]) -> ExactData {
+        let cs = shift_of(pts.iter().flat_map(|p| [p.x, p.y]));
+        let ws = shift_of(weights.iter().copied());
+        let int = |v: f64, s: i32| Int::from_f64_scaled(v, s);
+        let mut k = ExactData {
+            nx: Vec::new(),
+            ny: Vec::new(),
+            c: Vec::new(),
+            w: Vec::new(),
+            len: Vec::new(),
+            rads: Radicands::default(),
+        };
+        let mut seen: HashMap<Int, u32> = HashMap::new();
+        for (i, p) in pts.iter().enumerate() {
+            let q = pts[next[i]];
+            // Exact integers.
+            let (px, py) = (int(p.x, cs), int(p.y, cs));
+            let dx = int(q.x, cs).sub(&px);
+            let dy = int(q.y, cs).sub(&py);
+            let nx = dy.clone().negated();
+            let ny = dx.clone();
+            let c = nx.mul(&px).add(&ny.mul(&py));
+            let m = dx.mul(&dx).add(&dy.mul(&dy));
+            let abs = |v: &Int| {
+                if v.signum() == Ordering::Less {
+                    v.clone().negated()
+                } else {
+                    v.clone()
+                }
+            };
+            let len = if dx.is_zero() {
+                Length::Int(abs(&dy))
+            } else if dy.is_zero() {
+                Length::Int(abs(&dx))
+            } else {
+                let (mv, me) = m.to_f64_bounded();
+                let s = mv.sqrt().round();
+                let square = (me == 0.0 || mv < 2f64.powi(100))
+                    && s < 2f64.powi(52)
+                    && int(s, 0).mul(&int(s, 0)) == m;
+                if square {
+                    Length::Int(int(s, 0))
+                } else {
+                    let next_id = k.rads.m.len() as u32;
+                    let id = *seen.entry(m.clone()).or_insert(next_id);
+                    if id == next_id {
+                        let (v, e) = m.to_f64_bounded();
+                        k.rads.root.push(ef_sqrt(Ef { v, e }));
+                        k.rads.m.push(m);
+                    }
+                    Length::Root(id)
+                }
+            };
+            k.nx.push(nx);
+            k.ny.push(ny);
+            k.c.push(c);
+            k.w.push(int(weights[i], ws));
+            k.len.push(len);
+        }
+        k
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring(v: &[(f64, f64)]) -> (Vec<Point2>, Vec<usize>) {
+        let pts: Vec<Point2> = v.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+        let n = pts.len();
+        (pts, (0..n).map(|i| (i + 1) % n).collect())
+    }
+
+    #[test]
+    fn radical_sign_by_elimination() {
+        let mut rads = Radicands::default();
+        for m in [2.0, 3.0, 8.0] {
+            let m = Int::from_f64_scaled(m, 0);
+            let (v, e) = m.to_f64_bounded();
+            rads.root.push(ef_sqrt(Ef { v, e }));
+            rads.m.push(m);
+        }
+        let i = |v: f64| Alg::int(&rads, Int::from_f64_scaled(v, 0));
+        let r = |k: u32| Alg::root(&rads, k);
+        // 2 sqrt 2 - sqrt 8 = 0, exactly, although the filter cannot see it.
+        assert_eq!(i(2.0).mul(&r(0)).sub(&r(2)).sign(), Ordering::Equal);
+        // sqrt 2 + sqrt 3 vs sqrt(5 + 2 sqrt 6) = sqrt 2 + sqrt 3: (sqrt2 + sqrt3)^2 = 5 + 2 sqrt 6.
+        let s = r(0).add(&r(1));
+        let sq = s.mul(&s);
+        assert_eq!(
+            sq.sub(&i(5.0)).sub(&i(2.0).mul(&r(0)).mul(&r(1))).sign(),
+            Ordering::Equal
+        );
+        // 1351/780 > sqrt 3 by about 2.5e-7; 2 sqrt 2 > sqrt 8 - 1e-30 style ties.
+        assert_eq!(
+            i(1351.0).sub(&i(780.0).mul(&r(1))).sign(),
+            Ordering::Greater
+        );
+        assert_eq!(i(1350.0).sub(&i(780.0).mul(&r(1))).sign(), Ordering::Less);
+        // (3 - 2 sqrt 2)^30 = x - y sqrt 2 ~ 1e-23 with x, y ~ 1e22: a near-tie far below
+        // the float resolution, decided exactly (and its conjugate product is 1).
+        let (mut a, mut b) = (i(1.0), i(1.0));
+        for _ in 0..30 {
+            a = a.mul(&i(3.0).sub(&i(2.0).mul(&r(0))));
+            b = b.mul(&i(3.0).add(&i(2.0).mul(&r(0))));
+        }
+        assert!(a.filtered().is_none());
+        assert_eq!(a.sign(), Ordering::Greater);
+        assert_eq!(a.neg().sign(), Ordering::Less);
+        assert_eq!(a.mul(&b).sub(&i(1.0)).sign(), Ordering::Equal);
+    }
+
+    #[test]
+    fn square_events_tie_exactly() {
+        let (pts, next) = ring(&[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]);
+        let k = EventKernel::new(&pts, &next, &[1.0; 4]);
+        let a = k.triple(3, 0, 1).unwrap();
+        let b = k.triple(0, 1, 2).unwrap();
+        assert_eq!(k.cmp(&a, &b), Ordering::Equal);
+        assert!((a.approx - 1.0).abs() < 1e-15);
+        assert_eq!(k.cmp(&Key::zero(), &a), Ordering::Less);
+        // Opposite sides never meet at one time with the third.
+        assert!(k.triple(0, 2, 0).is_none());
+        // The centre is on every line at t = 1.
+        for f in 0..4 {
+            assert_eq!(k.side(&a, f), Ordering::Equal);
+        }
+    }
+
+    #[test]
+    fn rhombus_with_irrational_lengths_ties() {
+        // All four sides have length sqrt 5 and distance 2 / sqrt 5 from the origin.
+        let (pts, next) = ring(&[(2.0, 0.0), (0.0, 1.0), (-2.0, 0.0), (0.0, -1.0)]);
+        let k = EventKernel::new(&pts, &next, &[1.0; 4]);
+        let a = k.triple(0, 1, 2).unwrap();
+        let b = k.triple(1, 2, 3).unwrap();
+        let c = k.triple(2, 3, 0).unwrap();
+        assert_eq!(k.cmp(&a, &b), Ordering::Equal);
+        assert_eq!(k.cmp(&b, &c), Ordering::Equal);
+        assert!((a.approx - 2.0 / 5f64.sqrt()).abs() < 1e-15);
+        // Opposite sides are parallel: every triple holds one such pair and its time is
+        // when that pair's lines coincide. A weight 1 + 2^-40 on side 1 makes the pair
+        // (1, 3) meet earlier, by about 1e-12, and leaves the pair (0, 2) alone.
+        let k = EventKernel::new(&pts, &next, &[1.0, 1.0 + 2f64.powi(-40), 1.0, 1.0]);
+        let a = k.triple(0, 1, 2).unwrap();
+        let c = k.triple(2, 3, 0).unwrap();
+        let b = k.triple(1, 2, 3).unwrap();
+        assert_eq!(k.cmp(&a, &c), Ordering::Equal);
+        assert_eq!(k.cmp(&b, &a), Ordering::Less);
+    }
+
+    #[test]
+    fn tiny_time_differences_are_decided() {
+        // Two triangles whose incircle radii differ far below the float resolution of
+        // their T / D: the filter declines and the exact path decides.
+        let (pts, next) = ring(&[(0.0, 0.0), (3.0, 0.0), (0.0, 4.0)]);
+        let k = EventKernel::new(&pts, &next, &[1.0; 3]);
+        let t = k.triple(0, 1, 2).unwrap();
+        assert!((t.approx - 1.0).abs() < 1e-15);
+        let eps = 2f64.powi(-50);
+        let (pts2, _) = ring(&[(0.0, 0.0), (3.0, 0.0), (0.0, 4.0 + eps)]);
+        let mut all = pts.clone();
+        all.extend(pts2);
+        let next2: Vec<usize> = (0..6)
+            .map(|i| if i % 3 == 2 { i - 2 } else { i + 1 })
+            .collect();
+        let k = EventKernel::new(&all, &next2, &[1.0; 6]);
+        let a = k.triple(0, 1, 2).unwrap();
+        let b = k.triple(3, 4, 5).unwrap();
+        assert_eq!(k.cmp(&a, &b), Ordering::Less);
+        assert_eq!(k.cmp(&b, &a), Ordering::Greater);
+        assert_eq!(k.cmp(&a, &a), Ordering::Equal);
+    }
+
+    #[test]
+    fn filters_agree_with_the_exact_signs() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(17);
+        let mut decided_late = 0;
+        for trial in 0..24 {
+            // Rounded regular polygons (near-ties at the ulp level), some with random
+            // weights, and random star-shaped rings.
+            let n = rng.gen_range(3..24);
+            let pts: Vec<Point2> = (0..n)
+                .map(|i| {
+                    let a = 0.1 * trial as f64 + i as f64 * std::f64::consts::TAU / n as f64;
+                    let r = if trial % 4 == 3 {
+                        rng.gen_range(0.5..1.0)
+                    } else {
+                        5.0
+                    };
+                    Point2::new(1e3 + r * a.cos(), -3.0 + r * a.sin())
+                })
+                .collect();
+            let next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+            let w: Vec<f64> = (0..n)
+                .map(|_| {
+                    if trial % 4 == 2 {
+                        rng.gen_range(0.5..2.0)
+                    } else {
+                        1.0
+                    }
+                })
+                .collect();
+            let k = EventKernel::new(&pts, &next, &w);
+            let mut keys = Vec::new();
+            for _ in 0..30 {
+                let (a, b, c) = (
+                    rng.gen_range(0..n),
+                    rng.gen_range(0..n),
+                    rng.gen_range(0..n),
+                );
+                if let Some(key) = k.triple(a, b, c) {
+                    keys.push(key);
+                }
+            }
+            for e in 0..n {
+                if let Some(key) = k.triple((e + n - 1) % n, e, (e + 1) % n) {
+                    keys.push(key);
+                }
+            }
+            for a in &keys {
+                for b in &keys {
+                    let exact = k.cmp_exact(a, b);
+                    assert_eq!(k.cmp(a, b), exact, "trial {trial}");
+                    if a.t.mul(b.d).sub(b.t.mul(a.d)).sign().is_none() {
+                        decided_late += 1;
+                    }
+                }
+                for f in 0..n {
+                    assert_eq!(k.side(a, f), k.side_exact(a, f), "trial {trial}");
+                }
+            }
+        }
+        assert!(
+            decided_late > 1000,
+            "the near-tie paths were exercised: {decided_late}"
+        );
+    }
+}
