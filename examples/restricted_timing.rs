@@ -38,9 +38,12 @@ fn main() {
             let t0 = Instant::now();
             let t = RegularTriangulation::new(&sites).unwrap();
             tri = tri.min(t0.elapsed().as_secs_f64());
+            // Free the last run's cells before the clock starts.
+            drop(d.take());
             let t1 = Instant::now();
-            d = Some(t.restricted_to(&domain));
+            let cells = t.restricted_to(&domain);
             res = res.min(t1.elapsed().as_secs_f64());
+            d = Some(cells);
         }
         let d = d.expect("five runs");
         println!(

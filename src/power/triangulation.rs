@@ -697,7 +697,10 @@ impl RegularTriangulation {
         let v = self.vid(i as u32);
         let mut bounded = true;
         let mut out = Vec::with_capacity(8);
-        for f in self.star(v) {
+        // The walk of `star`, reading each face once.
+        let start = self.hull.vertex_face(v);
+        let mut f = start;
+        loop {
             let w = self.hull.face(f);
             let k = w.iter().position(|&x| x == v).expect("star face holds v");
             let next = w[(k + 1) % 3];
@@ -706,8 +709,11 @@ impl RegularTriangulation {
             } else {
                 out.push(self.idx(next));
             }
+            f = self.hull.neighbours(f)[(k + 1) % 3];
+            if f == start {
+                return (out, bounded);
+            }
         }
-        (out, bounded)
     }
 
     /// The faces around vertex `v`, counterclockwise.
