@@ -552,6 +552,19 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
         "diagram" => Start::Diagram,
         other => return Err(CliError::Start(other.to_string())),
     };
+    if method == Method::Ours && start == Start::Front {
+        for (given, flag) in [
+            (a.iterations.is_some(), "--iterations"),
+            (a.initial.is_some(), "--initial"),
+        ] {
+            if given {
+                eprintln!(
+                    "powerpack sample: note: {flag} applies to --start diagram (and --method \
+                     paper); the default front start ignores it"
+                );
+            }
+        }
+    }
     let mut options = SampleOptions::default()
         .with_method(method)
         .with_start(start)

@@ -88,6 +88,8 @@ fn cli_writes_every_file_or_none() {
         "{}",
         String::from_utf8_lossy(&ok.stderr)
     );
+    // --iterations means nothing to the default front start: the user is told so.
+    assert!(String::from_utf8_lossy(&ok.stderr).contains("--iterations applies to --start diagram"));
     for f in [
         "particles.csv",
         "summary.json",
