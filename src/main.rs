@@ -1095,7 +1095,7 @@ fn table(
         powerpack::baselines::table::worker_count()
     );
     let t0 = Instant::now();
-    let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
+    let records = t::run_jobs(&domains, &psd, seed, &jobs, true, progress_line)?;
     let wall = t0.elapsed().as_secs_f64();
     let md = t::table_markdown(&records, &psd, wall, &machine_context(t0));
     let json: Vec<serde_json::Value> = records
@@ -1157,7 +1157,7 @@ fn pareto(
         powerpack::baselines::table::worker_count()
     );
     let t0 = Instant::now();
-    let records = t::run_jobs(&domains, &psd, seed, &jobs, progress_line)?;
+    let records = t::run_jobs(&domains, &psd, seed, &jobs, false, progress_line)?;
     let wall = t0.elapsed().as_secs_f64();
     let md = t::pareto_markdown(&records, &psd, wall, &machine_context(t0));
     let mut csv =

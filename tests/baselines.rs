@@ -197,8 +197,11 @@ fn table_runner_and_markdown() {
     let methods = ["poisson", "front"].map(|m| TableMethod::from_name(m).unwrap());
     let jobs = table::table_jobs(1, &methods);
     let psd = paper_psd();
-    let records = table::run_jobs(&domains, &psd, 1, &jobs, |_, _, _| {}).unwrap();
+    let records = table::run_jobs(&domains, &psd, 1, &jobs, true, |_, _, _| {}).unwrap();
     assert_eq!(records.len(), 2);
+    assert!(records
+        .iter()
+        .all(|r| r.depth.is_some_and(|d| d.bulk < d.band)));
     assert_eq!(records[0].method.name(), "poisson");
     let md = table::table_markdown(&records, &psd, 1.0, "");
     // The paper's Table 1 figure for Poisson on the teapot sits beside ours.
@@ -299,8 +302,9 @@ fn table_runs_ours_jobs_side_by_side() {
     let domains = vec![square.clone(), square];
     let ours = TableMethod::from_name("ours").unwrap();
     let jobs: Vec<table::Job> = (0..4).map(|k| (k % 2, ours, Some(10))).collect();
-    let records = table::run_jobs(&domains, &paper_psd(), 1, &jobs, |_, _, _| {}).unwrap();
+    let records = table::run_jobs(&domains, &paper_psd(), 1, &jobs, false, |_, _, _| {}).unwrap();
     assert_eq!(records.len(), 4);
+    assert!(records.iter().all(|r| r.depth.is_none()));
     for (r, d) in records.iter().zip(domains.iter().cycle()) {
         r.packing.validate(d).unwrap();
     }

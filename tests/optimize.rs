@@ -905,3 +905,31 @@ fn svgs_are_balanced_and_draw_one_circle_per_particle() {
         )
     );
 }
+
+/// One disc in the middle of a square: the band (within 20 of the edges) is empty and
+/// the bulk is the inner 60 x 60 square holding the whole disc.
+#[test]
+fn porosity_by_depth_splits_band_and_bulk() {
+    let p = |x: f64, y: f64| Point2::new(x, y);
+    let square = Domain::new(
+        vec![p(0.0, 0.0), p(100.0, 0.0), p(100.0, 100.0), p(0.0, 100.0)],
+        vec![],
+    )
+    .unwrap();
+    let disc = Particle {
+        x: 50.0,
+        y: 50.0,
+        r: 10.0,
+        target_r: 10.0,
+    };
+    let packing = Packing {
+        particles: vec![disc],
+    };
+    let d = powerpack::optimize::porosity_by_depth_estimate(&packing, &square, 20.0, 200_000);
+    // A grid estimate: the inner square's edge (length 240) shifts by up to a grid step
+    // (0.22), 0.5 % of the area.
+    assert!((d.band_fraction - 0.64).abs() < 5e-3, "{d:?}");
+    assert_eq!(d.band, 1.0, "{d:?}");
+    let bulk = 1.0 - std::f64::consts::PI * 100.0 / 3600.0;
+    assert!((d.bulk - bulk).abs() < 2e-3, "{d:?}");
+}

@@ -87,8 +87,8 @@ pub struct RunRecord {
     pub max_relative_overlap_before_fix: f64,
     pub seconds: f64,
     /// Porosity of the band within one smallest diameter of the boundary and of the bulk
-    /// beyond it (not part of `seconds`).
-    pub depth: DepthPorosity,
+    /// beyond it (not part of `seconds`); `table` asks for it, `pareto` does not.
+    pub depth: Option<DepthPorosity>,
     pub packing: Packing,
 }
 
@@ -155,7 +155,7 @@ pub fn run_one(
                 overlaps_before_fix: 0,
                 max_relative_overlap_before_fix: 0.0,
                 seconds: t0.elapsed().as_secs_f64(),
-                depth: depth_of(&r.packing, domain, psd),
+                depth: None,
                 packing: r.packing,
             })
         }
@@ -175,7 +175,7 @@ pub fn run_one(
                 overlaps_before_fix: r.overlaps_before_fix,
                 max_relative_overlap_before_fix: r.max_relative_overlap_before_fix,
                 seconds: t0.elapsed().as_secs_f64(),
-                depth: depth_of(&r.packing, domain, psd),
+                depth: None,
                 packing: r.packing,
             })
         }
@@ -193,7 +193,8 @@ pub type Job = (usize, TableMethod, Option<usize>);
 
 /// Runs `jobs` in parallel ([`worker_count`] threads), the slowest kinds first so the batch ends together,
 /// and returns the records in job order. `progress(done, total, record)` is called as
-/// each job ends.
+/// each job ends. With `depth`, each record also gets its band / bulk porosity (about
+/// 0.2-0.4 s a packing, in the job's thread).
 ///
 /// # Errors
 /// The first failed job (in job order).
@@ -202,6 +203,7 @@ pub fn run_jobs(
     psd: &Psd,
     seed: u64,
     jobs: &[Job],
+    depth: bool,
     progress: impl Fn(usize, usize, &RunRecord) + Sync,
 ) -> Result<Vec<RunRecord>, TableError> {
     // Expected cost: the paper's method by far, then ours; baselines are quick.
@@ -229,7 +231,12 @@ pub fn run_jobs(
                 let q = next.fetch_add(1, Ordering::SeqCst);
                 let Some(&k) = order.get(q) else { break };
                 let (d, m, it) = jobs[k];
-                let r = run_one(&domains[d], psd, m, seed, it);
+                let r = run_one(&domains[d], psd, m, seed, it).map(|mut rec| {
+                    if depth {
+                        rec.depth = Some(depth_of(&rec.packing, &domains[d], psd));
+                    }
+                    rec
+                });
                 if let Ok(rec) = &r {
                     progress(done.fetch_add(1, Ordering::SeqCst) + 1, jobs.len(), rec);
                 }
@@ -307,8 +314,8 @@ pub fn table_markdown(
             r.shape,
             r.method.name(),
             m.porosity,
-            r.depth.band,
-            r.depth.bulk,
+            r.depth.map_or(f64::NAN, |d| d.band),
+            r.depth.map_or(f64::NAN, |d| d.bulk),
             fmt_opt(published(r.method, &r.shape)),
             m.rmspe,
             m.bin_rmspe,
@@ -350,8 +357,8 @@ pub fn table_markdown(
             "| {} | {:.3} | {:.3} / {:.3} | {} | {} | {:.3} | {:.3} | {:.0} | {:.1} | {:.2} |",
             method.name(),
             mean(&|r| r.metrics.porosity),
-            mean(&|r| r.depth.band),
-            mean(&|r| r.depth.bulk),
+            mean(&|r| r.depth.map_or(f64::NAN, |d| d.band)),
+            mean(&|r| r.depth.map_or(f64::NAN, |d| d.bulk)),
             fmt_opt(pub_mean),
             fmt_opt(pub_all),
             mean(&|r| r.metrics.rmspe),

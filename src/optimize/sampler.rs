@@ -485,13 +485,13 @@ fn front_stage(
         e => SampleError::Option(e.to_string()),
     })?;
     let mut particles = raw.fixed;
-    let mut order: Vec<usize> = (0..particles.len()).collect();
-    order.sort_by(|&a, &b| particles[a].r.total_cmp(&particles[b].r).then(a.cmp(&b)));
-    let mut targets = stratified_targets(psd, particles.len(), rng);
-    targets.sort_by(f64::total_cmp);
-    for (&i, &t) in order.iter().zip(&targets) {
-        particles[i].target_r = t;
-        particles[i].r = particles[i].r.min(t);
+    let targets = stratified_targets(psd, particles.len(), rng);
+    for (p, t) in particles.iter_mut().zip(targets) {
+        p.target_r = t;
+    }
+    reassign_by_rank(&mut particles);
+    for p in &mut particles {
+        p.r = p.r.min(p.target_r);
     }
     Ok(Stage {
         particles,
