@@ -84,7 +84,7 @@ pub struct SampleOptions {
     /// For [`Start::Front`]: the radii the front draws ahead and tries largest first
     /// (`FrontOptions::pool`). Default: 48 (mean porosity over the table's shapes and
     /// seeds 1-3: 0.145 at 16, 0.142 at 32, 0.141 at 48, 0.140 at 64 with larger size
-    /// errors, 0.165 at 128).
+    /// errors; 0.165 at 128 with seed 1).
     pub front_pool: usize,
     /// Maximum number of iterations of the diagram stage (`ours` with [`Start::Diagram`],
     /// or `paper`). Default: 60.
