@@ -8,26 +8,9 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
-fn parse_poly(text: &str) -> (Vec<Point2>, Vec<Vec<Point2>>) {
-    let mut rings: Vec<Vec<Point2>> = vec![Vec::new()];
-    for line in text.lines() {
-        let line = line.split('#').next().unwrap().trim();
-        if line.is_empty() {
-            continue;
-        }
-        if line == "hole" {
-            rings.push(Vec::new());
-            continue;
-        }
-        let v: Vec<f64> = line
-            .split_whitespace()
-            .map(|t| t.parse().unwrap())
-            .collect();
-        rings.last_mut().unwrap().push(Point2::new(v[0], v[1]));
-    }
-    let outer = rings.remove(0);
-    (outer, rings)
-}
+#[path = "../tests/support/poly_case.rs"]
+mod poly_case;
+use poly_case::parse_poly;
 
 fn time_us(outer: &[Point2], holes: &[Vec<Point2>]) -> f64 {
     // Batches of about 20 ms each.

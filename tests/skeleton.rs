@@ -580,26 +580,9 @@ fn clusters(nodes: &[(f64, f64, f64)], tol: f64) -> Vec<(f64, f64, f64)> {
     out
 }
 
-fn parse_poly(text: &str) -> (Vec<Point2>, Vec<Vec<Point2>>) {
-    let mut rings: Vec<Vec<Point2>> = vec![Vec::new()];
-    for line in text.lines() {
-        let line = line.split('#').next().unwrap().trim();
-        if line.is_empty() {
-            continue;
-        }
-        if line == "hole" {
-            rings.push(Vec::new());
-            continue;
-        }
-        let v: Vec<f64> = line
-            .split_whitespace()
-            .map(|t| t.parse().unwrap())
-            .collect();
-        rings.last_mut().unwrap().push(Point2::new(v[0], v[1]));
-    }
-    let outer = rings.remove(0);
-    (outer, rings)
-}
+#[path = "support/poly_case.rs"]
+mod poly_case;
+use poly_case::parse_poly;
 
 #[test]
 fn skeleton_matches_cgal_reference_cases() {
