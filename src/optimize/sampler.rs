@@ -130,11 +130,15 @@ pub struct SampleOptions {
     /// Default: 2.
     pub insert_rounds: usize,
     /// Independent attempts (seeds derived from `seed`; for the diagram start, site counts
-    /// spread from `fill` to `fill_max`), run in parallel; the best packing is kept, scored by porosity plus a
-    /// penalty for size errors beyond 8 % per particle or 4 % per bin. 0 (the default)
-    /// picks the count from the problem size: about 600 sites over all attempts, at most
-    /// 8, since small problems vary more from seed to seed and cost little, and a large
-    /// one (over 1 200 sites) runs once.
+    /// spread from `fill` to `fill_max`), run in parallel; the best packing is kept, scored
+    /// by porosity plus a penalty for size errors beyond 8 % per particle or 4 % per bin.
+    /// 0 (the default) picks the count from the problem size: 960 sites over all attempts,
+    /// rounded down, at most 8, since small problems vary more from seed to seed and cost
+    /// little; a problem over 480 sites (the default bunny has about 500) runs once, which
+    /// keeps `sample bunny` on one core within its time goal. On the table's shapes this
+    /// gave mean porosities 0.1279 / 0.1296 / 0.1299 over seeds 1-3, against
+    /// 0.1279 / 0.1307 / 0.1299 with 600 rounded (1 000 rounded: 0.1274 / 0.1296 / 0.1291,
+    /// but two attempts on the bunny, 2.4 s of CPU for the slower one).
     pub attempts: usize,
     /// The largest `fill` tried by the attempts. Default: 0.90.
     pub fill_max: f64,
@@ -353,7 +357,7 @@ pub fn sample_reporting(
         );
     }
     let k = match options.attempts {
-        0 => (AUTO_ATTEMPT_SITES / n as f64).round().clamp(1.0, 8.0) as usize,
+        0 => (AUTO_ATTEMPT_SITES / n as f64).floor().clamp(1.0, 8.0) as usize,
         k => k,
     };
     if k == 1 {
@@ -417,7 +421,7 @@ pub fn sample_reporting(
 }
 
 /// Sites over all attempts when their count is chosen automatically.
-const AUTO_ATTEMPT_SITES: f64 = 600.0;
+const AUTO_ATTEMPT_SITES: f64 = 960.0;
 
 /// Particles times rounds of [`SampleOptions::swaps`] when their count is automatic.
 const AUTO_SWAP_BUDGET: f64 = 40_000.0;
