@@ -126,6 +126,39 @@ fn cli_writes_every_file_or_none() {
     assert!(!bad.exists());
 }
 
+/// `--thorough` turns the local relaxation off and lengthens the stall window, and still
+/// writes a valid packing.
+#[test]
+fn cli_thorough_relaxes_every_disc_longer() {
+    let bin = env!("CARGO_BIN_EXE_powerpack");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("teapot");
+    let ok = Command::new(bin)
+        .args([
+            "sample",
+            "teapot",
+            "--thorough",
+            "--attempts",
+            "1",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["options"]["stall_window"], 100);
+    assert_eq!(summary["options"]["local_below"], 0);
+    assert_eq!(summary["metrics"]["overlaps"], 0);
+    assert!(summary["metrics"]["porosity"].as_f64().unwrap() < 0.16);
+}
+
 /// The default run on the bunny: the quality the README reports, as a floor.
 #[test]
 fn default_bunny_is_dense_and_faithful() {

@@ -30,6 +30,11 @@ pub struct JamOptions {
     /// jammed. Default: 100. Short windows give up sooner: cheaper levels that suit
     /// packings already near jamming (the sampler, which starts from one, uses 25).
     pub stall_window: usize,
+    /// A level of [`compress`] relaxes only the growing discs and those within two
+    /// contacts of them when fewer than one disc in this many still grows; 0: every level
+    /// relaxes every disc. Default: 4. Local levels are much cheaper on large packings
+    /// and cost some density there (see `SampleOptions::local_below`).
+    pub local_below: usize,
 }
 
 impl Default for JamOptions {
@@ -42,6 +47,7 @@ impl Default for JamOptions {
             level_steps: 800,
             total_steps: 60_000,
             stall_window: 100,
+            local_below: 4,
         }
     }
 }
@@ -618,10 +624,6 @@ fn relax(
     (false, max_steps)
 }
 
-/// A level of [`compress`] relaxes only around the growing discs when fewer than one in
-/// this many grow.
-const LOCAL_BELOW: usize = 4;
-
 /// Contacts away from a growing disc that a local level still moves.
 const MOBILE_HOPS: usize = 2;
 
@@ -802,7 +804,7 @@ pub fn compress(
             r[i] = trial[i] * particles[i].target_r;
         }
         // When few discs grow, only their neighbourhood needs relaxing.
-        let local = growing.len() * LOCAL_BELOW < n;
+        let local = growing.len() * options.local_below < n;
         let around;
         let mobile = if local {
             around = Mobile::around(&growing, MOBILE_HOPS, &pos, &r, &mut cells, skin(&r));

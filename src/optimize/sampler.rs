@@ -25,6 +25,12 @@
 //!   Its discs are the MICs, with radius `min(MIC radius, target)`: inside their cells,
 //!   hence inside the domain and apart.
 //!
+//!   Every cell and MIC is recomputed in every iteration, because every site moves and
+//!   changes weight in every iteration. Measured on the bunny (499 sites, 60 iterations):
+//!   even with sites frozen once their area was within 3 % of its share and their MIC
+//!   centre within 3 % of their target radius, no site ever had itself and all its
+//!   neighbours unchanged, so a cache of unchanged neighbourhoods would skip nothing.
+//!
 //! Then a compression (`jamming.rs`) inflates the discs towards their targets while a
 //! FIRE relaxation removes the overlaps between discs and with the boundary: first with
 //! one common scale, then each disc at its own pace, so one crowded spot does not hold
@@ -114,6 +120,16 @@ pub struct SampleOptions {
     /// pace) while relaxing overlaps between discs and with the boundary. 0 turns the
     /// compression off. Default: 60 000.
     pub jam_steps: usize,
+    /// A compression's relaxation that has not cut its largest overlap by 1 % in this many
+    /// FIRE steps counts as jammed (`JamOptions::stall_window`). Default: 25, since every
+    /// compression here starts near jamming: on the table's shapes (seed 1) as dense as
+    /// 100 (0.129 against 0.130) for about two thirds of the CPU.
+    pub stall_window: usize,
+    /// A compression level relaxes only around the growing discs when fewer than one in
+    /// this many grow (`JamOptions::local_below`); 0: never. Default: 4. On the bunny
+    /// scaled to 12 400 particles the defaults gave porosity 0.116 in 19 s, and a stall
+    /// window of 100 with `local_below` 0 gave 0.110 in 62 s (`--thorough`).
+    pub local_below: usize,
     /// Rounds of handing the targets out again by the room each disc has after a
     /// compression, each followed by another compression; the best state is kept, and
     /// the rounds stop after half their number without a gain in disc area. 0 (the
@@ -172,6 +188,8 @@ impl Default for SampleOptions {
             patience: 60,
             reassign_every: 10,
             jam_steps: 60_000,
+            stall_window: 25,
+            local_below: 4,
             swaps: 0,
             insert_rounds: 2,
             oversize: 0.10,
@@ -651,11 +669,10 @@ fn jamming_stage(
     progress: &mut dyn FnMut(Progress),
 ) {
     if options.jam_steps > 0 {
-        // Both starts are near jamming: a short stall window gave packings as dense in
-        // about two thirds of the CPU time (table, seed 1).
         let jam = super::jamming::JamOptions {
             total_steps: options.jam_steps,
-            stall_window: 25,
+            stall_window: options.stall_window,
+            local_below: options.local_below,
             ..Default::default()
         };
         let start =
