@@ -107,3 +107,23 @@ fn short_stall_window_still_jams_a_near_jammed_start() {
     let fraction = covered / (side * side);
     assert!(fraction > 0.78, "covered {fraction}");
 }
+
+#[test]
+fn local_below_zero_relaxes_every_disc_at_every_level() {
+    let side = 600.0;
+    let mut start = seeds(400, side, 3);
+    compress_common(&mut start, &square(side), 0.01, &JamOptions::default());
+    let caps: Vec<f64> = start.iter().map(|p| 1.05 * p.target_r).collect();
+    let mut local = start.clone();
+    let report = compress(&mut local, &square(side), &caps, &JamOptions::default());
+    assert!(report.local_levels > 0, "{report:?}");
+    let global = JamOptions {
+        local_below: 0,
+        ..JamOptions::default()
+    };
+    let mut ps = start;
+    let report = compress(&mut ps, &square(side), &caps, &global);
+    assert_eq!(report.local_levels, 0, "{report:?}");
+    assert!(report.levels > 0);
+    assert!(worst_overlap(&ps, side) <= global.tolerance);
+}

@@ -61,6 +61,8 @@ pub struct JamReport {
     pub steps: usize,
     /// Levels tried.
     pub levels: usize,
+    /// Of those, levels that relaxed only around the growing discs.
+    pub local_levels: usize,
 }
 
 /// Boundary edges with inward normals, their vertices' pseudo-normals (the sum of the
@@ -665,6 +667,7 @@ pub fn compress_common(
         scale: 0.0,
         steps: 0,
         levels: 0,
+        local_levels: 0,
     };
     if n == 0 {
         return report;
@@ -752,6 +755,7 @@ pub fn compress(
         scale: 0.0,
         steps: 0,
         levels: 0,
+        local_levels: 0,
     };
     if n == 0 {
         return report;
@@ -804,7 +808,8 @@ pub fn compress(
             r[i] = trial[i] * particles[i].target_r;
         }
         // When few discs grow, only their neighbourhood needs relaxing.
-        let local = growing.len() * options.local_below < n;
+        let local = options.local_below > 0 && growing.len() * options.local_below < n;
+        report.local_levels += local as usize;
         let around;
         let mobile = if local {
             around = Mobile::around(&growing, MOBILE_HOPS, &pos, &r, &mut cells, skin(&r));
