@@ -58,8 +58,8 @@ enum Command {
         attempts: Option<usize>,
         /// Slower and denser on large packings (ours only): every compression level
         /// relaxes every disc, and a relaxation gets 100 steps, not 25, to cut its worst
-        /// overlap by 1 %. The bunny scaled to 12 400 particles: porosity 0.110 in 62 s,
-        /// against 0.116 in 19 s by default.
+        /// overlap by 1 %. The bunny scaled to 12 400 particles: porosity 0.111 in 57 s of
+        /// CPU, against 0.116 in 14 s by default.
         #[arg(long)]
         thorough: bool,
         /// Output folder (default: powerpack-out/NAME).

@@ -127,8 +127,8 @@ pub struct SampleOptions {
     pub stall_window: usize,
     /// A compression level relaxes only around the growing discs when fewer than one in
     /// this many grow (`JamOptions::local_below`); 0: never. Default: 4. On the bunny
-    /// scaled to 12 400 particles the defaults gave porosity 0.116 in 19 s, and a stall
-    /// window of 100 with `local_below` 0 gave 0.110 in 62 s (`--thorough`).
+    /// scaled to 12 400 particles the defaults gave porosity 0.116 in 14 s of CPU, and a
+    /// stall window of 100 with `local_below` 0 (`sample --thorough`) 0.111 in 57 s.
     pub local_below: usize,
     /// Rounds of handing the targets out again by the room each disc has after a
     /// compression, each followed by another compression; the best state is kept, and
