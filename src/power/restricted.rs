@@ -283,7 +283,11 @@ impl RegularTriangulation {
             Clipper::<K>::new(&sites, i).clip_all(ring, stars.neighbours(i), s)
         };
         // Cells the domain boundary touches: trace every domain edge through the
-        // diagram, from the cell holding its start to the neighbours it also meets.
+        // diagram, from the cell holding its start. The edge's share of a touched cell
+        // ends where it leaves through a bisector, into the cell across it (a crossing
+        // vertex names that cell). Other cells can touch the share only where one of its
+        // points lies exactly on a bisector (a corner, or the edge along a bisector): the
+        // clipper's side tests then found a zero, and every neighbour is tested instead.
         let mut on_boundary = vec![false; n];
         let mut stack = Vec::new();
         let mut seen = Vec::new();
@@ -301,6 +305,19 @@ impl RegularTriangulation {
             stack.push(c);
             while let Some(i) = stack.pop() {
                 on_boundary[i] = true;
+                scratch.degenerate = false;
+                clip_ring(i, &edge, &mut scratch);
+                if !scratch.degenerate {
+                    for &(v, _) in &scratch.cur {
+                        if let Vertex::Crossing { j, .. } = v {
+                            if !seen.contains(&j) {
+                                seen.push(j);
+                                stack.push(j);
+                            }
+                        }
+                    }
+                    continue;
+                }
                 for j in stars.neighbours(i) {
                     if !seen.contains(&j) {
                         seen.push(j);
