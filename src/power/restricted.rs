@@ -59,37 +59,86 @@ pub struct RestrictedDiagram {
     pub clipped_cells: usize,
 }
 
-/// A vertex of a clipped ring, relative to the cell's site `i`.
+/// A vertex of a clipped ring, relative to the cell's site `i`. Domain vertices and
+/// edges are indices into [`DomainTable`], sites are input indices: ring entries stay
+/// small (20 bytes with their support), and the clipper copies them all the time.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Vertex {
     /// An input vertex of the domain.
-    Domain(Point2),
-    /// Where the domain edge `q0 q1` crosses the bisector of `i` and `j`.
-    Crossing { q0: Point2, q1: Point2, j: usize },
+    Domain(u32),
+    /// Where domain edge `e` crosses the bisector of `i` and `j`.
+    Crossing { e: u32, j: u32 },
     /// Where the bisectors of `i, j` and `i, k` meet: the power centre of `i, j, k`.
-    Center { j: usize, k: usize },
+    Center { j: u32, k: u32 },
 }
 
-/// The line an edge of a clipped ring lies on.
+/// The line an edge of a clipped ring lies on: a domain edge (by index) or a bisector.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Support {
-    DomainEdge(Point2, Point2),
-    Bisector(usize),
+    DomainEdge(u32),
+    Bisector(u32),
+}
+
+/// Every ring's vertices in one table, rings in [`Domain::rings`] order: edge `e` runs
+/// from vertex `e` to vertex `next[e]` (stored orientation).
+pub(super) struct DomainTable {
+    pts: Vec<Point2>,
+    next: Vec<u32>,
+    /// Ring `r` is `start[r]..start[r + 1]`.
+    start: Vec<u32>,
+}
+
+impl DomainTable {
+    fn new(domain: &Domain) -> Self {
+        let (mut pts, mut next, mut start) = (Vec::new(), Vec::new(), vec![0u32]);
+        for r in domain.rings() {
+            let base = pts.len() as u32;
+            pts.extend_from_slice(r);
+            next.extend((1..r.len() as u32).map(|m| base + m));
+            next.push(base);
+            start.push(pts.len() as u32);
+        }
+        DomainTable { pts, next, start }
+    }
+
+    /// Ring `r` as clipper entries: each vertex with the edge leaving it.
+    fn ring(&self, r: usize) -> impl Iterator<Item = (Vertex, Support)> {
+        (self.start[r]..self.start[r + 1]).map(|d| (Vertex::Domain(d), Support::DomainEdge(d)))
+    }
+
+    fn rings(&self) -> usize {
+        self.start.len() - 1
+    }
 }
 
 pub(super) struct Clipper<'a, K> {
     pub(super) sites: &'a [WeightedPoint],
+    domain: &'a DomainTable,
     pub(super) i: usize,
     kernel: PhantomData<K>,
 }
 
 impl<'a, K: Kernel> Clipper<'a, K> {
-    fn new(sites: &'a [WeightedPoint], i: usize) -> Self {
+    fn new(sites: &'a [WeightedPoint], domain: &'a DomainTable, i: usize) -> Self {
         Clipper {
             sites,
+            domain,
             i,
             kernel: PhantomData,
         }
+    }
+
+    /// Domain vertex `d`.
+    #[inline]
+    pub(super) fn vertex(&self, d: u32) -> Point2 {
+        self.domain.pts[d as usize]
+    }
+
+    /// The ends of domain edge `e`, in stored order.
+    #[inline]
+    pub(super) fn edge(&self, e: u32) -> (Point2, Point2) {
+        let t = self.domain;
+        (t.pts[e as usize], t.pts[t.next[e as usize] as usize])
     }
 
     /// Side of `v` with respect to the bisector of `i` and `k`: `Negative` inside (nearer
@@ -97,15 +146,17 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     pub(super) fn side(&self, v: &Vertex, k: usize) -> Sign {
         let (si, sk) = (&self.sites[self.i], &self.sites[k]);
         match *v {
-            Vertex::Domain(q) => K::power_compare(&q, si, sk),
-            Vertex::Crossing { q0, q1, j } => {
-                if j == k {
+            Vertex::Domain(d) => K::power_compare(&self.vertex(d), si, sk),
+            Vertex::Crossing { e, j } => {
+                if j as usize == k {
                     Sign::Zero
                 } else {
-                    K::power_compare_at_crossing(&q0, &q1, si, &self.sites[j], sk)
+                    let (q0, q1) = self.edge(e);
+                    K::power_compare_at_crossing(&q0, &q1, si, &self.sites[j as usize], sk)
                 }
             }
             Vertex::Center { j, k: l } => {
+                let (j, l) = (j as usize, l as usize);
                 if j == k || l == k {
                     return Sign::Zero;
                 }
@@ -121,8 +172,9 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     fn point(&self, v: &Vertex) -> Point2 {
         let si = &self.sites[self.i];
         match *v {
-            Vertex::Domain(q) => q,
-            Vertex::Crossing { q0, q1, j } => {
+            Vertex::Domain(d) => self.vertex(d),
+            Vertex::Crossing { e, j } => {
+                let ((q0, q1), j) = (self.edge(e), j as usize);
                 // Ordered by index, so that both cells of a bisector build the same point.
                 let (si, sj) = if self.i < j {
                     (si, &self.sites[j])
@@ -173,7 +225,9 @@ impl<'a, K: Kernel> Clipper<'a, K> {
                 };
                 Point2::new(q0.x + t * (q1.x - q0.x), q0.y + t * (q1.y - q0.y))
             }
-            Vertex::Center { j, k } => power_center_approx(si, &self.sites[j], &self.sites[k]),
+            Vertex::Center { j, k } => {
+                power_center_approx(si, &self.sites[j as usize], &self.sites[k as usize])
+            }
         }
     }
 
@@ -201,7 +255,6 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     /// untouched) when no vertex lies outside.
     fn clip(&self, k: usize, s: &mut Scratch) -> bool {
         let ring = &s.cur;
-        let n = ring.len();
         s.sides.clear();
         s.sides.extend(ring.iter().map(|(v, _)| self.side(v, k)));
         s.degenerate |= s.sides.iter().any(|s| s.is_zero());
@@ -210,10 +263,13 @@ impl<'a, K: Kernel> Clipper<'a, K> {
         }
         let out = &mut s.next;
         out.clear();
-        for (m, &(a, support)) in ring.iter().enumerate() {
-            let (sa, sb) = (s.sides[m], s.sides[(m + 1) % n]);
+        let k = k as u32;
+        // The side of the next vertex without a `%` per vertex (a division, which
+        // showed in profiles).
+        let next_sides = s.sides[1..].iter().chain(&s.sides[..1]);
+        for ((&(a, support), &sa), &sb) in ring.iter().zip(&s.sides).zip(next_sides) {
             let crossing = |s: Support| match s {
-                Support::DomainEdge(q0, q1) => Vertex::Crossing { q0, q1, j: k },
+                Support::DomainEdge(e) => Vertex::Crossing { e, j: k },
                 Support::Bisector(j) => Vertex::Center { j, k },
             };
             if !sa.is_positive() {
@@ -264,23 +320,14 @@ impl RegularTriangulation {
         let n = sites.len();
         // Neighbours counterclockwise, boundedness and power centres, in flat arrays.
         let stars = self.stars();
-        let rings: Vec<Vec<(Vertex, Support)>> = domain
-            .rings()
-            .map(|r| {
-                (0..r.len())
-                    .map(|m| {
-                        (
-                            Vertex::Domain(r[m]),
-                            Support::DomainEdge(r[m], r[(m + 1) % r.len()]),
-                        )
-                    })
-                    .collect()
-            })
+        let table = DomainTable::new(domain);
+        let rings: Vec<Vec<(Vertex, Support)>> = (0..table.rings())
+            .map(|r| table.ring(r).collect())
             .collect();
         let mut scratch = Scratch::default();
         // Leaves cell i ∩ ring in `scratch.cur`.
         let clip_ring = |i: usize, ring: &[(Vertex, Support)], s: &mut Scratch| {
-            Clipper::<K>::new(&sites, i).clip_all(ring, stars.neighbours(i), s)
+            Clipper::<K>::new(&sites, &table, i).clip_all(ring, stars.neighbours(i), s)
         };
         // Cells the domain boundary touches: trace every domain edge through the
         // diagram, from the cell holding its start. The edge's share of a touched cell
@@ -292,13 +339,18 @@ impl RegularTriangulation {
         let mut stack = Vec::new();
         let mut seen = Vec::new();
         let mut start = (0..n).find(|&i| self.is_vertex(i));
-        for (_, _, q0, q1) in domain.edges() {
+        for e in 0..table.pts.len() as u32 {
             let Some(s0) = start else { break };
-            let c = self.nearest_site::<K>(&q0, s0, &stars);
+            let c = self.nearest_site::<K>(&table.pts[e as usize], s0, &stars);
             start = Some(c);
+            // Out along the edge and back: a crossing on the way back is the same point
+            // as on the way out, and only which cells hold some point matters here.
             let edge = [
-                (Vertex::Domain(q0), Support::DomainEdge(q0, q1)),
-                (Vertex::Domain(q1), Support::DomainEdge(q1, q0)),
+                (Vertex::Domain(e), Support::DomainEdge(e)),
+                (
+                    Vertex::Domain(table.next[e as usize]),
+                    Support::DomainEdge(e),
+                ),
             ];
             seen.clear();
             seen.push(c);
@@ -310,6 +362,7 @@ impl RegularTriangulation {
                 if !scratch.degenerate {
                     for &(v, _) in &scratch.cur {
                         if let Vertex::Crossing { j, .. } = v {
+                            let j = j as usize;
                             if !seen.contains(&j) {
                                 seen.push(j);
                                 stack.push(j);
@@ -393,7 +446,7 @@ impl RegularTriangulation {
                         origins.push(r);
                     }
                 }
-                let clipper = Clipper::<K>::new(&sites, i);
+                let clipper = Clipper::<K>::new(&sites, &table, i);
                 match split_pieces(&clipper, &pieces, &origins, scratch.degenerate) {
                     Some((split, outer)) => summarize(&clipper, i, &split, outer),
                     None => {
@@ -481,7 +534,7 @@ fn summarize<K: Kernel>(
         let pts: Vec<Point2> = piece.iter().map(|(v, _)| clipper.point(v)).collect();
         let sites = clipper.sites;
         acc.add_ring(pts, |m| match piece[m].1 {
-            Support::Bisector(j) => Edge::Shared(j, &sites[site], &sites[j]),
+            Support::Bisector(j) => Edge::Shared(j as usize, &sites[site], &sites[j as usize]),
             Support::DomainEdge(..) => Edge::OnDomain,
         });
     }

@@ -35,7 +35,7 @@ pub(super) fn split_pieces<K: Kernel>(
         .iter()
         .flatten()
         .filter_map(|e| match e.1 {
-            Support::Bisector(k) => Some(k),
+            Support::Bisector(k) => Some(k as usize),
             Support::DomainEdge(..) => None,
         })
         .collect();
@@ -67,7 +67,7 @@ pub(super) fn split_pieces<K: Kernel>(
     let line_of: Vec<Option<usize>> = edges
         .iter()
         .map(|&(a, b, s, _)| match s {
-            Support::Bisector(k) => Some(k),
+            Support::Bisector(k) => Some(k as usize),
             Support::DomainEdge(..) if degenerate => lines.iter().copied().find(|&k| {
                 clipper.side(&vertex[a], k).is_zero() && clipper.side(&vertex[b], k).is_zero()
             }),
@@ -154,7 +154,7 @@ pub(super) fn split_pieces<K: Kernel>(
                     });
                     out_edges.push(match domain {
                         Some((.., s, o)) => (reps[g], reps[g + 1], s, o),
-                        None => (reps[g], reps[g + 1], Support::Bisector(k), origin),
+                        None => (reps[g], reps[g + 1], Support::Bisector(k as u32), origin),
                     });
                 }
                 // Not a winding number of a partition: leave the rings as they are.
@@ -272,7 +272,8 @@ pub(super) fn order_on_bisector<K: Kernel>(
         return Some(ordering(s).reverse());
     }
     match (p, q) {
-        (Vertex::Domain(a), Vertex::Domain(b)) => {
+        (&Vertex::Domain(a), &Vertex::Domain(b)) => {
+            let (a, b) = (clipper.vertex(a), clipper.vertex(b));
             // d = (-(ky - iy), kx - ix): order by x when d.x != 0, else by y.
             let (si, sk) = (&clipper.sites[clipper.i], &clipper.sites[k]);
             let by = |u: f64, v: f64| u.partial_cmp(&v).expect("finite");
@@ -308,8 +309,8 @@ fn after_by_bisector<K: Kernel>(
     let si = clipper.sites[clipper.i].position();
     let sk = clipper.sites[k].position();
     let through: [Option<usize>; 2] = match *q {
-        Vertex::Center { j, k: l } => [Some(j), Some(l)],
-        Vertex::Crossing { j, .. } => [Some(j), None],
+        Vertex::Center { j, k: l } => [Some(j as usize), Some(l as usize)],
+        Vertex::Crossing { j, .. } => [Some(j as usize), None],
         Vertex::Domain(_) => [None, None],
     };
     through.into_iter().flatten().find_map(|m| {
@@ -331,18 +332,20 @@ fn after_by_edge_line<K: Kernel>(
     p: &Vertex,
     q: &Vertex,
 ) -> Option<Sign> {
-    let Vertex::Crossing { q0, q1, j } = *q else {
+    let Vertex::Crossing { e, j } = *q else {
         return None;
     };
-    if j != k {
+    if j as usize != k {
         return None;
     }
+    let (q0, q1) = clipper.edge(e);
     let (si, sk) = (&clipper.sites[clipper.i], &clipper.sites[k]);
     let rate = K::power_compare(&q1, si, sk);
     let side = match *p {
-        Vertex::Domain(a) => K::orient2d(&q0, &q1, &a),
+        Vertex::Domain(a) => K::orient2d(&q0, &q1, &clipper.vertex(a)),
         // A point of the segment a b is on the side both ends share (if they do).
-        Vertex::Crossing { q0: a, q1: b, .. } => {
+        Vertex::Crossing { e: f, .. } => {
+            let (a, b) = clipper.edge(f);
             let (ga, gb) = (K::orient2d(&q0, &q1, &a), K::orient2d(&q0, &q1, &b));
             if ga.times(gb).is_negative() {
                 return None;
