@@ -447,3 +447,66 @@ proptest::proptest! {
         }
     }
 }
+
+/// The domain of the pinch tests: a square with a V notch cut down from the top, its tip
+/// exactly on the bottom edge y = 0 of the unit cell of [`unit_cell_sites`].
+fn notch_to_cell_bottom() -> Domain {
+    Domain::new(
+        vec![
+            p(-1., -1.),
+            p(2., -1.),
+            p(2., 2.),
+            p(0.75, 2.),
+            p(0.5, 0.),
+            p(0.25, 2.),
+            p(-1., 2.),
+        ],
+        vec![],
+    )
+    .unwrap()
+}
+
+#[test]
+fn pieces_meeting_at_a_single_point_are_two_pieces() {
+    // The notch's tip touches the bisector y = 0: the cell minus the notch is two pieces
+    // meeting only at (0.5, 0). `pieces` counts components of the interior, so two,
+    // each with its own counterclockwise ring of area (1 - 1/8) / 2.
+    let domain = notch_to_cell_bottom();
+    let sites = unit_cell_sites();
+    let d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let c = d.cells[0].as_ref().unwrap();
+    assert_eq!(c.pieces, 2, "{:?}", c.rings_approx);
+    assert_eq!(c.rings_approx.len(), 2, "{:?}", c.rings_approx);
+    for r in &c.rings_approx {
+        let a = signed_area(r);
+        assert!((a - 0.4375).abs() < 1e-12, "piece area {a}: {r:?}");
+        assert!(r.contains(&p(0.5, 0.)), "{r:?}");
+    }
+    assert!((c.area - 0.875).abs() < 1e-12);
+    // The cell below has the tip on its boundary too, but the notch lies outside it.
+    let below = d.cells[2].as_ref().unwrap();
+    assert_eq!(below.pieces, 1, "{:?}", below.rings_approx);
+    check_partition(&domain, &sites);
+}
+
+#[test]
+fn a_hole_touching_the_cell_boundary_at_a_point_leaves_one_piece() {
+    // The same local picture as the notch, but the wedge is a hole inside the cell: the
+    // interior stays connected around it.
+    let domain = Domain::new(
+        vec![p(-1., -1.), p(2., -1.), p(2., 2.), p(-1., 2.)],
+        vec![vec![p(0.5, 0.), p(0.4, 0.5), p(0.6, 0.5)]],
+    )
+    .unwrap();
+    let sites = unit_cell_sites();
+    let d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let c = d.cells[0].as_ref().unwrap();
+    assert_eq!(c.pieces, 1, "{:?}", c.rings_approx);
+    assert_eq!(c.rings_approx.len(), 2, "{:?}", c.rings_approx);
+    assert!((c.area - 0.95).abs() < 1e-12);
+    check_partition(&domain, &sites);
+}

@@ -11,7 +11,7 @@
 //! piece of a split cell is its own ring.
 
 use super::cells::power_center_approx;
-use super::split::split_pieces;
+use super::split::{split_pieces, split_pinches};
 use super::triangulation::{RegularTriangulation, Stars};
 use crate::hull3d::naive_lifted::NAIVE_WALK_CAP_MESSAGE;
 use crate::polygon::Domain;
@@ -38,8 +38,10 @@ pub struct RestrictedCell {
     /// domain holes lying inside the cell clockwise. A cell that the domain splits has one
     /// outer ring per piece (no zero-width bridges between them).
     pub rings_approx: Vec<Vec<Point2>>,
-    /// How many connected pieces the cell has: its outer rings in `rings_approx`
-    /// (decided combinatorially; pieces touching at a single point may count as two).
+    /// How many pieces the cell has: the connected components of its interior, each
+    /// with its own outer ring in `rings_approx`. Two pieces that meet at a single point
+    /// are two pieces with two rings (decided by exact predicates: see
+    /// `split_pinches` in `power/split.rs`).
     pub pieces: usize,
     /// Sites whose restricted cells share boundary with this one, with the shared length.
     /// Both come from constructions, so a neighbour whose shared length is at rounding
@@ -84,21 +86,30 @@ pub(super) enum Support {
 pub(super) struct DomainTable {
     pts: Vec<Point2>,
     next: Vec<u32>,
+    prev: Vec<u32>,
     /// Ring `r` is `start[r]..start[r + 1]`.
     start: Vec<u32>,
 }
 
 impl DomainTable {
     fn new(domain: &Domain) -> Self {
-        let (mut pts, mut next, mut start) = (Vec::new(), Vec::new(), vec![0u32]);
+        let (mut pts, mut next, mut prev) = (Vec::new(), Vec::new(), Vec::new());
+        let mut start = vec![0u32];
         for r in domain.rings() {
-            let base = pts.len() as u32;
+            let (base, n) = (pts.len() as u32, r.len() as u32);
             pts.extend_from_slice(r);
-            next.extend((1..r.len() as u32).map(|m| base + m));
+            next.extend((1..n).map(|m| base + m));
             next.push(base);
+            prev.push(base + n - 1);
+            prev.extend((0..n - 1).map(|m| base + m));
             start.push(pts.len() as u32);
         }
-        DomainTable { pts, next, start }
+        DomainTable {
+            pts,
+            next,
+            prev,
+            start,
+        }
     }
 
     /// Ring `r` as clipper entries: each vertex with the edge leaving it.
@@ -132,6 +143,13 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     #[inline]
     pub(super) fn vertex(&self, d: u32) -> Point2 {
         self.domain.pts[d as usize]
+    }
+
+    /// The domain vertices before and after domain vertex `d` on its ring.
+    #[inline]
+    pub(super) fn around(&self, d: u32) -> (u32, u32) {
+        let t = self.domain;
+        (t.prev[d as usize], t.next[d as usize])
     }
 
     /// The ends of domain edge `e`, in stored order.
@@ -447,20 +465,27 @@ impl RegularTriangulation {
                     }
                 }
                 let clipper = Clipper::<K>::new(&sites, &table, i);
-                match split_pieces(&clipper, &pieces, &origins, scratch.degenerate) {
-                    Some((split, outer)) => summarize(&clipper, i, &split, outer),
-                    None => {
-                        // A hole piece with no bisector edge is a hole inside the cell.
-                        let outer = pieces
-                            .iter()
-                            .zip(&origins)
-                            .filter(|(p, &r)| {
-                                r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_)))
-                            })
-                            .count();
-                        summarize(&clipper, i, &pieces, outer)
-                    }
+                let (mut rings, mut outer) =
+                    match split_pieces(&clipper, &pieces, &origins, scratch.degenerate) {
+                        Some(split) => split,
+                        None => {
+                            // A hole piece with no bisector edge is a hole inside the cell.
+                            let outer = pieces
+                                .iter()
+                                .zip(&origins)
+                                .filter(|(p, &r)| {
+                                    r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_)))
+                                })
+                                .count();
+                            (pieces, outer)
+                        }
+                    };
+                // Pieces meeting at a point need a vertex exactly on a bisector.
+                if scratch.degenerate {
+                    let ks: Vec<usize> = stars.neighbours(i).collect();
+                    outer += split_pinches(&clipper, &ks, &mut rings);
                 }
+                summarize(&clipper, i, &rings, outer)
             })
             .collect();
         let clipped_cells = clipped.iter().flatten().count();

@@ -226,6 +226,126 @@ pub(super) fn split_pieces<K: Kernel>(
     Some((rings, outer))
 }
 
+/// Cuts every ring of a cell that touches itself at a single point into two rings
+/// there, so that two pieces of the cell's interior that meet at a point are two outer
+/// rings; `ks` are the cell's neighbours. Returns how many rings were added (each an
+/// outer one: both halves run along a bisector).
+///
+/// The interior can pinch only at a domain vertex `d` on the cell boundary whose two
+/// domain edges both leave into the open cell, with the domain reflex at `d`: the notch
+/// between the edges then lies in the cell and cuts it locally in two. (Domain rings do
+/// not touch; a cell corner or bisector point on a domain edge, or a convex domain
+/// vertex, leaves the intersection locally convex.) The cell boundary near `d` lies in
+/// the domain, so some ring runs along it through `d`. When that is the ring through `d`
+/// itself, the two sides of the notch are two pieces, joined at `d` in one ring; when it
+/// is another ring (a hole touching the cell boundary from inside, or pieces already
+/// apart), nothing is cut. Every test is exact: sides of domain vertices, the
+/// orientation of three domain vertices, and orders along a bisector.
+pub(super) fn split_pinches<K: Kernel>(
+    clipper: &Clipper<'_, K>,
+    ks: &[usize],
+    rings: &mut Vec<Ring>,
+) -> usize {
+    let mut added = 0;
+    // A cut makes two rings that may pinch again elsewhere: look again from the start.
+    'again: loop {
+        for r in 0..rings.len() {
+            for a in 0..rings[r].len() {
+                let Vertex::Domain(d) = rings[r][a].0 else {
+                    continue;
+                };
+                let on: Vec<usize> = ks
+                    .iter()
+                    .copied()
+                    .filter(|&k| clipper.side(&Vertex::Domain(d), k).is_zero())
+                    .collect();
+                if on.is_empty() {
+                    continue;
+                }
+                let (before, after) = clipper.around(d);
+                let reflex = K::orient2d(
+                    &clipper.vertex(before),
+                    &clipper.vertex(d),
+                    &clipper.vertex(after),
+                )
+                .is_negative();
+                let into_cell = |k: usize| {
+                    clipper.side(&Vertex::Domain(before), k).is_negative()
+                        && clipper.side(&Vertex::Domain(after), k).is_negative()
+                };
+                if !reflex || !on.iter().all(|&k| into_cell(k)) {
+                    continue;
+                }
+                if let Some((b, at)) = passage(clipper, &on, &rings[r], a) {
+                    let (first, second) = cut_at(&rings[r], a, b, at);
+                    if first.len() < 3 || second.len() < 3 {
+                        continue;
+                    }
+                    rings[r] = first;
+                    rings.push(second);
+                    added += 1;
+                    continue 'again;
+                }
+            }
+        }
+        return added;
+    }
+}
+
+/// Where `ring` runs along a bisector in `on` through the point of its entry `a`: the
+/// entry `b` whose edge holds it, and where on that edge (`Less`: inside, `Equal`: at
+/// its start, `Greater`: at its end).
+fn passage<K: Kernel>(
+    clipper: &Clipper<'_, K>,
+    on: &[usize],
+    ring: &Ring,
+    a: usize,
+) -> Option<(usize, Ordering)> {
+    let n = ring.len();
+    let d = &ring[a].0;
+    (0..n).find_map(|b| {
+        let Support::Bisector(k) = ring[b].1 else {
+            return None;
+        };
+        let (k, c) = (k as usize, (b + 1) % n);
+        if !on.contains(&k) || b == a || c == a {
+            return None;
+        }
+        let (u, w) = (&ring[b].0, &ring[c].0);
+        let from = order_on_bisector(clipper, k, u, d)?;
+        let to = order_on_bisector(clipper, k, d, w)?;
+        match (from, to) {
+            (Ordering::Less, Ordering::Less) => Some((b, Ordering::Less)),
+            (Ordering::Equal, Ordering::Less) => Some((b, Ordering::Equal)),
+            (Ordering::Less, Ordering::Equal) => Some((b, Ordering::Greater)),
+            _ => None,
+        }
+    })
+}
+
+/// `ring` cut in two at the point of entry `a`, which edge `b` passes through (`at` as
+/// from [`passage`]): from `a` round to that point, and from it round to `a`.
+fn cut_at(ring: &Ring, a: usize, b: usize, at: Ordering) -> (Ring, Ring) {
+    let n = ring.len();
+    // Entries from `x` to `y` inclusive, cyclically.
+    let span =
+        |x: usize, y: usize| -> Ring { (0..=(y + n - x) % n).map(|m| ring[(x + m) % n]).collect() };
+    let before = |x: usize| (x + n - 1) % n;
+    match at {
+        // Edge b ends at a's point: a..=b closes along it, b + 1.. is the rest.
+        Ordering::Greater => (span(a, b), span((b + 1) % n, before(a))),
+        // Edge b starts at a's point: a..b - 1 ends there, b.. is the rest.
+        Ordering::Equal => (span(a, before(b)), span(b, before(a))),
+        // Inside edge b: a..=b closes on it at a's point; the rest starts at that
+        // point, leaving along edge b's bisector.
+        Ordering::Less => {
+            let mut rest = vec![(ring[a].0, ring[b].1)];
+            rest.extend(span((b + 1) % n, before(a)));
+            (span(a, b), rest)
+        }
+    }
+}
+
 fn is_bisector(s: Support) -> bool {
     matches!(s, Support::Bisector(_))
 }
