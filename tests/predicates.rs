@@ -249,6 +249,48 @@ mod against_oracle {
         Point3::new(p.x, p.y, z)
     }
 
+    /// The crossing filter on near-degenerate inputs: the third site's weight is set so
+    /// that its bisector with `a` passes (up to rounding) through the float crossing, at
+    /// scales from 1e-100 to 1e100. Whenever the filter decides, GMP agrees.
+    #[test]
+    fn crossing_filter_matches_oracle_near_degeneracy() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+        let (mut decided, mut total) = (0, 0);
+        for n in 0..200_000 {
+            let scale = 10f64.powi(rng.gen_range(-100..=100));
+            let mut pt = || Point2::new(rng.gen::<f64>() * scale, rng.gen::<f64>() * scale);
+            let (q0, q1, pa, pb, pc) = (pt(), pt(), pt(), pt(), pt());
+            let a = WeightedPoint::new(pa.x, pa.y, 0.0);
+            let b = WeightedPoint::new(pb.x, pb.y, 0.0);
+            let pow =
+                |p: &Point2, s: &WeightedPoint| (p.x - s.x).powi(2) + (p.y - s.y).powi(2) - s.w;
+            let (f0, f1) = (pow(&q0, &a) - pow(&q0, &b), pow(&q1, &a) - pow(&q1, &b));
+            if f0.signum() == f1.signum() {
+                continue;
+            }
+            let t = f0 / (f0 - f1);
+            let x = Point2::new(q0.x + t * (q1.x - q0.x), q0.y + t * (q1.y - q0.y));
+            // pow_c(x) = pow_a(x): w_c = |x - c|^2 - pow_a(x), nudged by a few ulps.
+            let w = (x.x - pc.x).powi(2) + (x.y - pc.y).powi(2) - pow(&x, &a);
+            let w = w * (1.0 + f64::EPSILON * (n % 7) as f64 - 3.0 * f64::EPSILON);
+            let c = WeightedPoint::new(pc.x, pc.y, w);
+            if oracle::power_compare(&q0, &a, &b) == oracle::power_compare(&q1, &a, &b) {
+                continue;
+            }
+            total += 1;
+            if let Some(s) = filter::power_compare_at_crossing(&q0, &q1, &a, &b, &c) {
+                decided += 1;
+                assert_eq!(
+                    s,
+                    oracle::power_compare_at_crossing(&q0, &q1, &a, &b, &c),
+                    "{q0:?} {q1:?} {a:?} {b:?} {c:?}"
+                );
+            }
+        }
+        assert!(total > 50_000 && decided > 0, "{decided} of {total}");
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(
             std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(3000)

@@ -190,7 +190,28 @@ fn power_difference(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Approx 
     pow(a).sub(pow(b))
 }
 
-/// The filter of [`super::power_compare_at_crossing`], by running error bounds.
+/// `pow_a(q) - pow_b(q)` in plain floats with a bound on its error, as in
+/// [`power_compare`] (six roundings per term, covered by 7 u times the magnitudes);
+/// `None` where underflow or overflow could break the bound.
+#[inline]
+fn power_difference_bounded(
+    q: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> Option<(f64, f64)> {
+    let (dax, day) = (q.x - a.x, q.y - a.y);
+    let (dbx, dby) = (q.x - b.x, q.y - b.y);
+    let (sa, sb) = (dax * dax + day * day, dbx * dbx + dby * dby);
+    let dw = a.w - b.w;
+    let magnitude = sa + sb + dw.abs();
+    let bound = 7.0 * U * magnitude;
+    (bound.is_finite() && magnitude >= 1e-290).then_some(((sa - sb) - dw, bound))
+}
+
+/// The filter of [`super::power_compare_at_crossing`]: first in plain floats with a
+/// bound built from the four power differences' bounds (about a third of the cost of
+/// running bounds, which the crossing tests of the restricted diagram showed), then by
+/// running error bounds.
 pub fn power_compare_at_crossing(
     q0: &Point2,
     q1: &Point2,
@@ -198,11 +219,59 @@ pub fn power_compare_at_crossing(
     b: &WeightedPoint,
     c: &WeightedPoint,
 ) -> Option<Sign> {
+    if let Some(s) = power_compare_at_crossing_plain(q0, q1, a, b, c) {
+        return Some(s);
+    }
     let (fab0, fab1) = (power_difference(q0, a, b), power_difference(q1, a, b));
     let (fac0, fac1) = (power_difference(q0, a, c), power_difference(q1, a, c));
     let denom = fab0.sub(fab1);
     let num = fac0.mul(denom).add(fab0.mul(fac1.sub(fac0)));
     Some(num.sign()?.times(denom.sign()?))
+}
+
+/// The sign of `fab0 fac1 - fab1 fac0` times that of `fab0 - fab1` (the expression of
+/// the running-bound filter, expanded), from float values `x` with error bounds `e`.
+/// Each product `x y` is off from the exact one by at most `|x| e_y + (|y| + e_y) e_x`
+/// before rounding, and by `u |xy|` more after; the difference adds `u` of the sum of
+/// the products. The bounds are summed with a relative margin of 1e-3 (far above the
+/// rounding of the sum itself) and 1e-300 absolute (any underflow in the products).
+#[inline]
+fn power_compare_at_crossing_plain(
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+    c: &WeightedPoint,
+) -> Option<Sign> {
+    let (b0, eb0) = power_difference_bounded(q0, a, b)?;
+    let (b1, eb1) = power_difference_bounded(q1, a, b)?;
+    let (c0, ec0) = power_difference_bounded(q0, a, c)?;
+    let (c1, ec1) = power_difference_bounded(q1, a, c)?;
+    let (p, q) = (b0 * c1, b1 * c0);
+    let num = p - q;
+    let products = p.abs() + q.abs();
+    let num_bound = (b0.abs() * ec1
+        + (c1.abs() + ec1) * eb0
+        + b1.abs() * ec0
+        + (c0.abs() + ec0) * eb1
+        + 3.0 * U * products)
+        * (1.0 + 1e-3)
+        + 1e-300;
+    let denom = b0 - b1;
+    let denom_bound = (eb0 + eb1 + 2.0 * U * denom.abs()) * (1.0 + 1e-3) + 1e-300;
+    if !num_bound.is_finite() || !denom_bound.is_finite() {
+        return None;
+    }
+    let sign = |v: f64, e: f64| {
+        if v > e {
+            Some(Sign::Positive)
+        } else if -v > e {
+            Some(Sign::Negative)
+        } else {
+            None
+        }
+    };
+    Some(sign(num, num_bound)?.times(sign(denom, denom_bound)?))
 }
 
 /// The power determinant in plain floats (no bound), for static filters whose caller
