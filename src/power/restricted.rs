@@ -274,9 +274,21 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     fn clip(&self, k: usize, s: &mut Scratch) -> bool {
         let ring = &s.cur;
         s.sides.clear();
-        s.sides.extend(ring.iter().map(|(v, _)| self.side(v, k)));
-        s.degenerate |= s.sides.iter().any(|s| s.is_zero());
-        if s.sides.iter().all(|s| !s.is_positive()) {
+        // One pass; domain vertices (most of the tests) inline rather than through a
+        // call to `side`, which showed in profiles.
+        let (si, sk) = (&self.sites[self.i], &self.sites[k]);
+        let (mut outside, mut zero) = (false, false);
+        for (v, _) in ring {
+            let side = match *v {
+                Vertex::Domain(d) => K::power_compare(&self.vertex(d), si, sk),
+                _ => self.side(v, k),
+            };
+            outside |= side.is_positive();
+            zero |= side.is_zero();
+            s.sides.push(side);
+        }
+        s.degenerate |= zero;
+        if !outside {
             return false;
         }
         let out = &mut s.next;
