@@ -1,7 +1,8 @@
 //! Restricted power diagram against the triangulation alone, for 1e3, 1e4 and 1e5 random
 //! weighted sites in the bunny scaled up to keep the site density fixed. The diagram is
 //! timed on one thread and on rayon's pool (`RAYON_NUM_THREADS`, else one per core); the
-//! triangulation is sequential either way.
+//! triangulation is sequential either way. Each figure is the fastest of
+//! `RESTRICTED_TIMING_REPS` runs (default 5); a noisy machine wants more.
 //! `cargo run --release --example restricted_timing`
 
 use powerpack::polygon::{Containment, Domain};
@@ -17,6 +18,10 @@ fn main() {
         .build()
         .unwrap();
     let threads = rayon::current_num_threads();
+    let reps: usize = std::env::var("RESTRICTED_TIMING_REPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
     println!(
         "| sites | triangulation s | restricted s, 1 thread | ratio | restricted s, {threads} threads | ratio | clipped cells |"
     );
@@ -40,10 +45,10 @@ fn main() {
                 sites.push(WeightedPoint::new(q.x, q.y, r * r));
             }
         }
-        // The fastest of five runs of each, since the machine is shared.
+        // The fastest of several runs of each, since the machine is shared.
         let (mut tri, mut res1, mut res) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut d = None;
-        for _ in 0..5 {
+        for _ in 0..reps.max(1) {
             let t0 = Instant::now();
             let t = RegularTriangulation::new(&sites).unwrap();
             tri = tri.min(t0.elapsed().as_secs_f64());
@@ -58,7 +63,7 @@ fn main() {
             res = res.min(t2.elapsed().as_secs_f64());
             d = Some(cells);
         }
-        let d = d.expect("five runs");
+        let d = d.expect("one run or more");
         println!(
             "| {n} | {tri:.4} | {res1:.4} | {:.2} | {res:.4} | {:.2} | {} |",
             res1 / tri,
