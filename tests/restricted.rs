@@ -492,6 +492,41 @@ fn pieces_meeting_at_a_single_point_are_two_pieces() {
 }
 
 #[test]
+fn pieces_meeting_at_a_cell_corner_are_two_pieces() {
+    // The notch's tip on the unit cell's corner (0, 0), both its edges inside the
+    // corner's wedge: a piece below the notch (area 5/8) and one left of it (1/8).
+    let domain = Domain::new(
+        vec![
+            p(-1., -1.),
+            p(2., -1.),
+            p(2., 2.),
+            p(1.5, 2.),
+            p(0., 0.),
+            p(0.5, 2.),
+            p(-1., 2.),
+        ],
+        vec![],
+    )
+    .unwrap();
+    let sites = unit_cell_sites();
+    let d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let c = d.cells[0].as_ref().unwrap();
+    assert_eq!(c.pieces, 2, "{:?}", c.rings_approx);
+    let mut areas: Vec<f64> = c.rings_approx.iter().map(|r| signed_area(r)).collect();
+    areas.sort_by(f64::total_cmp);
+    assert_eq!(areas.len(), 2, "{:?}", c.rings_approx);
+    assert!((areas[0] - 0.125).abs() < 1e-12 && (areas[1] - 0.625).abs() < 1e-12);
+    // The other cells at the corner have it on their boundary, the notch outside them.
+    for site in [1, 2, 4] {
+        let other = d.cells[site].as_ref().unwrap();
+        assert_eq!(other.pieces, 1, "site {site}: {:?}", other.rings_approx);
+    }
+    check_partition(&domain, &sites);
+}
+
+#[test]
 fn a_hole_touching_the_cell_boundary_at_a_point_leaves_one_piece() {
     // The same local picture as the notch, but the wedge is a hole inside the cell: the
     // interior stays connected around it.
