@@ -257,23 +257,44 @@ impl<'a, K: Kernel> Clipper<'a, K> {
         ks: impl Iterator<Item = usize>,
         s: &mut Scratch,
     ) {
-        s.cur.clear();
-        s.cur.extend_from_slice(ring);
+        // Clipping reads `ring` itself until a clip changes it (no copy of a whole
+        // domain ring per cell).
+        let mut copied = false;
         for k in ks {
-            if self.clip(k, s) {
+            let Scratch {
+                cur,
+                next,
+                sides,
+                degenerate,
+                ..
+            } = s;
+            let input = if copied { &cur[..] } else { ring };
+            if self.clip(k, input, sides, next, degenerate) {
                 std::mem::swap(&mut s.cur, &mut s.next);
+                copied = true;
                 if s.cur.is_empty() {
                     return;
                 }
             }
         }
+        if !copied {
+            s.cur.clear();
+            s.cur.extend_from_slice(ring);
+        }
     }
 
-    /// Clips `s.cur` by the bisector with `k` into `s.next`; false (and `s.next`
-    /// untouched) when no vertex lies outside.
-    fn clip(&self, k: usize, s: &mut Scratch) -> bool {
-        let ring = &s.cur;
-        s.sides.clear();
+    /// Clips `ring` by the bisector with `k` into `out`; false (and `out` untouched)
+    /// when no vertex lies outside. `sides` is scratch; `degenerate` is set when some
+    /// vertex lies exactly on the bisector.
+    fn clip(
+        &self,
+        k: usize,
+        ring: &[(Vertex, Support)],
+        sides: &mut Vec<Sign>,
+        out: &mut Vec<(Vertex, Support)>,
+        degenerate: &mut bool,
+    ) -> bool {
+        sides.clear();
         // One pass; domain vertices (most of the tests) inline rather than through a
         // call to `side`, which showed in profiles.
         let (si, sk) = (&self.sites[self.i], &self.sites[k]);
@@ -285,19 +306,18 @@ impl<'a, K: Kernel> Clipper<'a, K> {
             };
             outside |= side.is_positive();
             zero |= side.is_zero();
-            s.sides.push(side);
+            sides.push(side);
         }
-        s.degenerate |= zero;
+        *degenerate |= zero;
         if !outside {
             return false;
         }
-        let out = &mut s.next;
         out.clear();
         let k = k as u32;
         // The side of the next vertex without a `%` per vertex (a division, which
         // showed in profiles).
-        let next_sides = s.sides[1..].iter().chain(&s.sides[..1]);
-        for ((&(a, support), &sa), &sb) in ring.iter().zip(&s.sides).zip(next_sides) {
+        let next_sides = sides[1..].iter().chain(&sides[..1]);
+        for ((&(a, support), &sa), &sb) in ring.iter().zip(sides.iter()).zip(next_sides) {
             let crossing = |s: Support| match s {
                 Support::DomainEdge(e) => Vertex::Crossing { e, j: k },
                 Support::Bisector(j) => Vertex::Center { j, k },
@@ -326,6 +346,9 @@ struct Scratch {
     cur: Vec<(Vertex, Support)>,
     next: Vec<(Vertex, Support)>,
     sides: Vec<Sign>,
+    /// A clipped cell's pieces (the first few in use) and the domain ring of each.
+    pieces: Vec<Vec<(Vertex, Support)>>,
+    origins: Vec<usize>,
     /// Some side test since the last reset found a vertex exactly on a bisector.
     degenerate: bool,
 }
@@ -467,37 +490,46 @@ impl RegularTriangulation {
             .par_iter()
             .with_min_len(CLIPPED_CHUNK)
             .map_init(Scratch::default, |scratch, &i| {
-                let (mut pieces, mut origins) = (Vec::new(), Vec::new());
+                // The pieces go into buffers kept from cell to cell.
+                let mut count = 0;
+                scratch.origins.clear();
                 scratch.degenerate = false;
                 for (r, ring) in rings.iter().enumerate() {
                     clip_ring(i, ring, scratch);
                     if !scratch.cur.is_empty() {
-                        pieces.push(scratch.cur.clone());
-                        origins.push(r);
+                        if scratch.pieces.len() == count {
+                            scratch.pieces.push(Vec::new());
+                        }
+                        scratch.pieces[count].clear();
+                        scratch.pieces[count].extend_from_slice(&scratch.cur);
+                        scratch.origins.push(r);
+                        count += 1;
                     }
                 }
+                let (pieces, origins) = (&scratch.pieces[..count], &scratch.origins[..]);
                 let clipper = Clipper::<K>::new(&sites, &table, i);
-                let (mut rings, mut outer) =
-                    match split_pieces(&clipper, &pieces, &origins, scratch.degenerate) {
-                        Some(split) => split,
+                let (mut split, mut outer) =
+                    match split_pieces(&clipper, pieces, origins, scratch.degenerate) {
+                        Some((split, outer)) => (Some(split), outer),
                         None => {
                             // A hole piece with no bisector edge is a hole inside the cell.
                             let outer = pieces
                                 .iter()
-                                .zip(&origins)
+                                .zip(origins)
                                 .filter(|(p, &r)| {
                                     r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_)))
                                 })
                                 .count();
-                            (pieces, outer)
+                            (None, outer)
                         }
                     };
                 // Pieces meeting at a point need a vertex exactly on a bisector.
                 if scratch.degenerate {
                     let ks: Vec<usize> = stars.neighbours(i).collect();
-                    outer += split_pinches(&clipper, &ks, &mut rings);
+                    let rings = split.get_or_insert_with(|| pieces.to_vec());
+                    outer += split_pinches(&clipper, &ks, rings);
                 }
-                summarize(&clipper, i, &rings, outer)
+                summarize(&clipper, i, split.as_deref().unwrap_or(pieces), outer)
             })
             .collect();
         let clipped_cells = clipped.iter().flatten().count();

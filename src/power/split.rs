@@ -30,7 +30,27 @@ pub(super) fn split_pieces<K: Kernel>(
     degenerate: bool,
 ) -> Option<(Vec<Ring>, usize)> {
     // A bisector walked backwards has a forward edge over it too: only bisectors with
-    // two or more edges need looking at (most cells have none, and pay only this scan).
+    // two or more edges need looking at (most cells have none, and pay only this scan,
+    // which allocates nothing). A domain edge can also lie on a bisector, but only if
+    // some vertex was exactly on one (`degenerate`, from the clipper's side tests).
+    if !degenerate {
+        // The bisectors seen so far, on the stack; past 32 the full look below decides.
+        let (mut seen, mut count) = ([0u32; 32], 0);
+        let mut look = false;
+        for e in pieces.iter().flatten() {
+            if let Support::Bisector(k) = e.1 {
+                if count == seen.len() || seen[..count].contains(&k) {
+                    look = true;
+                    break;
+                }
+                seen[count] = k;
+                count += 1;
+            }
+        }
+        if !look {
+            return None;
+        }
+    }
     let mut lines: Vec<usize> = pieces
         .iter()
         .flatten()
@@ -45,8 +65,6 @@ pub(super) fn split_pieces<K: Kernel>(
         .filter(|w| w[0] == w[1])
         .map(|w| w[0])
         .collect();
-    // A domain edge can also lie on a bisector, but only if some vertex was exactly on
-    // one (`degenerate`, from the clipper's side tests).
     if repeated.is_empty() && !degenerate {
         return None;
     }
