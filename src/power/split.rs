@@ -189,7 +189,8 @@ pub(super) fn split_pieces<K: Kernel>(
             .map(|e| edges[e]),
     );
     // Relink: from each unused edge, follow an unused edge leaving its end, until back at
-    // the start. Where pieces touch at a point either continuation is a valid ring.
+    // the start. Where pieces touch at a point either continuation is a valid ring (a
+    // ring pinched there is cut in two by `split_pinches` afterwards).
     let node = |parent: &mut Vec<usize>, v: usize| find(parent, v);
     // An edge between two instances of one point (a cell corner reached twice) has no
     // length: drop it.
