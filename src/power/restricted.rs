@@ -11,7 +11,7 @@
 //! piece of a split cell is its own ring.
 
 use super::cells::power_center_approx;
-use super::split::split_pieces;
+use super::split::{split_pieces, split_pinches};
 use super::triangulation::{RegularTriangulation, Stars};
 use crate::hull3d::naive_lifted::NAIVE_WALK_CAP_MESSAGE;
 use crate::polygon::Domain;
@@ -38,8 +38,10 @@ pub struct RestrictedCell {
     /// domain holes lying inside the cell clockwise. A cell that the domain splits has one
     /// outer ring per piece (no zero-width bridges between them).
     pub rings_approx: Vec<Vec<Point2>>,
-    /// How many connected pieces the cell has: its outer rings in `rings_approx`
-    /// (decided combinatorially; pieces touching at a single point may count as two).
+    /// How many pieces the cell has: the connected components of its interior, each
+    /// with its own outer ring in `rings_approx`. Two pieces that meet at a single point
+    /// are two pieces with two rings (decided by exact predicates: see
+    /// `split_pinches` in `power/split.rs`).
     pub pieces: usize,
     /// Sites whose restricted cells share boundary with this one, with the shared length.
     /// Both come from constructions, so a neighbour whose shared length is at rounding
@@ -59,37 +61,102 @@ pub struct RestrictedDiagram {
     pub clipped_cells: usize,
 }
 
-/// A vertex of a clipped ring, relative to the cell's site `i`.
+/// A vertex of a clipped ring, relative to the cell's site `i`. Domain vertices and
+/// edges are indices into [`DomainTable`], sites are input indices: ring entries stay
+/// small (20 bytes with their support), and the clipper copies them all the time.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Vertex {
     /// An input vertex of the domain.
-    Domain(Point2),
-    /// Where the domain edge `q0 q1` crosses the bisector of `i` and `j`.
-    Crossing { q0: Point2, q1: Point2, j: usize },
+    Domain(u32),
+    /// Where domain edge `e` crosses the bisector of `i` and `j`.
+    Crossing { e: u32, j: u32 },
     /// Where the bisectors of `i, j` and `i, k` meet: the power centre of `i, j, k`.
-    Center { j: usize, k: usize },
+    Center { j: u32, k: u32 },
 }
 
-/// The line an edge of a clipped ring lies on.
+/// The line an edge of a clipped ring lies on: a domain edge (by index) or a bisector.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Support {
-    DomainEdge(Point2, Point2),
-    Bisector(usize),
+    DomainEdge(u32),
+    Bisector(u32),
+}
+
+/// Every ring's vertices in one table, rings in [`Domain::rings`] order: edge `e` runs
+/// from vertex `e` to vertex `next[e]` (stored orientation).
+pub(super) struct DomainTable {
+    pts: Vec<Point2>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+    /// Ring `r` is `start[r]..start[r + 1]`.
+    start: Vec<u32>,
+}
+
+impl DomainTable {
+    fn new(domain: &Domain) -> Self {
+        let (mut pts, mut next, mut prev) = (Vec::new(), Vec::new(), Vec::new());
+        let mut start = vec![0u32];
+        for r in domain.rings() {
+            let (base, n) = (pts.len() as u32, r.len() as u32);
+            pts.extend_from_slice(r);
+            next.extend((1..n).map(|m| base + m));
+            next.push(base);
+            prev.push(base + n - 1);
+            prev.extend((0..n - 1).map(|m| base + m));
+            start.push(pts.len() as u32);
+        }
+        DomainTable {
+            pts,
+            next,
+            prev,
+            start,
+        }
+    }
+
+    /// Ring `r` as clipper entries: each vertex with the edge leaving it.
+    fn ring(&self, r: usize) -> impl Iterator<Item = (Vertex, Support)> {
+        (self.start[r]..self.start[r + 1]).map(|d| (Vertex::Domain(d), Support::DomainEdge(d)))
+    }
+
+    fn rings(&self) -> usize {
+        self.start.len() - 1
+    }
 }
 
 pub(super) struct Clipper<'a, K> {
     pub(super) sites: &'a [WeightedPoint],
+    domain: &'a DomainTable,
     pub(super) i: usize,
     kernel: PhantomData<K>,
 }
 
 impl<'a, K: Kernel> Clipper<'a, K> {
-    fn new(sites: &'a [WeightedPoint], i: usize) -> Self {
+    fn new(sites: &'a [WeightedPoint], domain: &'a DomainTable, i: usize) -> Self {
         Clipper {
             sites,
+            domain,
             i,
             kernel: PhantomData,
         }
+    }
+
+    /// Domain vertex `d`.
+    #[inline]
+    pub(super) fn vertex(&self, d: u32) -> Point2 {
+        self.domain.pts[d as usize]
+    }
+
+    /// The domain vertices before and after domain vertex `d` on its ring.
+    #[inline]
+    pub(super) fn around(&self, d: u32) -> (u32, u32) {
+        let t = self.domain;
+        (t.prev[d as usize], t.next[d as usize])
+    }
+
+    /// The ends of domain edge `e`, in stored order.
+    #[inline]
+    pub(super) fn edge(&self, e: u32) -> (Point2, Point2) {
+        let t = self.domain;
+        (t.pts[e as usize], t.pts[t.next[e as usize] as usize])
     }
 
     /// Side of `v` with respect to the bisector of `i` and `k`: `Negative` inside (nearer
@@ -97,15 +164,17 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     pub(super) fn side(&self, v: &Vertex, k: usize) -> Sign {
         let (si, sk) = (&self.sites[self.i], &self.sites[k]);
         match *v {
-            Vertex::Domain(q) => K::power_compare(&q, si, sk),
-            Vertex::Crossing { q0, q1, j } => {
-                if j == k {
+            Vertex::Domain(d) => K::power_compare(&self.vertex(d), si, sk),
+            Vertex::Crossing { e, j } => {
+                if j as usize == k {
                     Sign::Zero
                 } else {
-                    K::power_compare_at_crossing(&q0, &q1, si, &self.sites[j], sk)
+                    let (q0, q1) = self.edge(e);
+                    K::power_compare_at_crossing(&q0, &q1, si, &self.sites[j as usize], sk)
                 }
             }
             Vertex::Center { j, k: l } => {
+                let (j, l) = (j as usize, l as usize);
                 if j == k || l == k {
                     return Sign::Zero;
                 }
@@ -121,8 +190,9 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     fn point(&self, v: &Vertex) -> Point2 {
         let si = &self.sites[self.i];
         match *v {
-            Vertex::Domain(q) => q,
-            Vertex::Crossing { q0, q1, j } => {
+            Vertex::Domain(d) => self.vertex(d),
+            Vertex::Crossing { e, j } => {
+                let ((q0, q1), j) = (self.edge(e), j as usize);
                 // Ordered by index, so that both cells of a bisector build the same point.
                 let (si, sj) = if self.i < j {
                     (si, &self.sites[j])
@@ -173,7 +243,9 @@ impl<'a, K: Kernel> Clipper<'a, K> {
                 };
                 Point2::new(q0.x + t * (q1.x - q0.x), q0.y + t * (q1.y - q0.y))
             }
-            Vertex::Center { j, k } => power_center_approx(si, &self.sites[j], &self.sites[k]),
+            Vertex::Center { j, k } => {
+                power_center_approx(si, &self.sites[j as usize], &self.sites[k as usize])
+            }
         }
     }
 
@@ -185,35 +257,69 @@ impl<'a, K: Kernel> Clipper<'a, K> {
         ks: impl Iterator<Item = usize>,
         s: &mut Scratch,
     ) {
-        s.cur.clear();
-        s.cur.extend_from_slice(ring);
+        // Clipping reads `ring` itself until a clip changes it (no copy of a whole
+        // domain ring per cell).
+        let mut copied = false;
         for k in ks {
-            if self.clip(k, s) {
+            let Scratch {
+                cur,
+                next,
+                sides,
+                degenerate,
+                ..
+            } = s;
+            let input = if copied { &cur[..] } else { ring };
+            if self.clip(k, input, sides, next, degenerate) {
                 std::mem::swap(&mut s.cur, &mut s.next);
+                copied = true;
                 if s.cur.is_empty() {
                     return;
                 }
             }
         }
+        if !copied {
+            s.cur.clear();
+            s.cur.extend_from_slice(ring);
+        }
     }
 
-    /// Clips `s.cur` by the bisector with `k` into `s.next`; false (and `s.next`
-    /// untouched) when no vertex lies outside.
-    fn clip(&self, k: usize, s: &mut Scratch) -> bool {
-        let ring = &s.cur;
-        let n = ring.len();
-        s.sides.clear();
-        s.sides.extend(ring.iter().map(|(v, _)| self.side(v, k)));
-        s.degenerate |= s.sides.iter().any(|s| s.is_zero());
-        if s.sides.iter().all(|s| !s.is_positive()) {
+    /// Clips `ring` by the bisector with `k` into `out`; false (and `out` untouched)
+    /// when no vertex lies outside. `sides` is scratch; `degenerate` is set when some
+    /// vertex lies exactly on the bisector.
+    fn clip(
+        &self,
+        k: usize,
+        ring: &[(Vertex, Support)],
+        sides: &mut Vec<Sign>,
+        out: &mut Vec<(Vertex, Support)>,
+        degenerate: &mut bool,
+    ) -> bool {
+        sides.clear();
+        // One pass; domain vertices (most of the tests) inline rather than through a
+        // call to `side`, which showed in profiles.
+        let (si, sk) = (&self.sites[self.i], &self.sites[k]);
+        let (mut outside, mut zero) = (false, false);
+        for (v, _) in ring {
+            let side = match *v {
+                Vertex::Domain(d) => K::power_compare(&self.vertex(d), si, sk),
+                _ => self.side(v, k),
+            };
+            outside |= side.is_positive();
+            zero |= side.is_zero();
+            sides.push(side);
+        }
+        *degenerate |= zero;
+        if !outside {
             return false;
         }
-        let out = &mut s.next;
         out.clear();
-        for (m, &(a, support)) in ring.iter().enumerate() {
-            let (sa, sb) = (s.sides[m], s.sides[(m + 1) % n]);
+        let k = k as u32;
+        // The side of the next vertex without a `%` per vertex (a division, which
+        // showed in profiles).
+        let next_sides = sides[1..].iter().chain(&sides[..1]);
+        for ((&(a, support), &sa), &sb) in ring.iter().zip(sides.iter()).zip(next_sides) {
             let crossing = |s: Support| match s {
-                Support::DomainEdge(q0, q1) => Vertex::Crossing { q0, q1, j: k },
+                Support::DomainEdge(e) => Vertex::Crossing { e, j: k },
                 Support::Bisector(j) => Vertex::Center { j, k },
             };
             if !sa.is_positive() {
@@ -240,6 +346,9 @@ struct Scratch {
     cur: Vec<(Vertex, Support)>,
     next: Vec<(Vertex, Support)>,
     sides: Vec<Sign>,
+    /// A clipped cell's pieces (the first few in use) and the domain ring of each.
+    pieces: Vec<Vec<(Vertex, Support)>>,
+    origins: Vec<usize>,
     /// Some side test since the last reset found a vertex exactly on a bisector.
     degenerate: bool,
 }
@@ -264,43 +373,57 @@ impl RegularTriangulation {
         let n = sites.len();
         // Neighbours counterclockwise, boundedness and power centres, in flat arrays.
         let stars = self.stars();
-        let rings: Vec<Vec<(Vertex, Support)>> = domain
-            .rings()
-            .map(|r| {
-                (0..r.len())
-                    .map(|m| {
-                        (
-                            Vertex::Domain(r[m]),
-                            Support::DomainEdge(r[m], r[(m + 1) % r.len()]),
-                        )
-                    })
-                    .collect()
-            })
+        let table = DomainTable::new(domain);
+        let rings: Vec<Vec<(Vertex, Support)>> = (0..table.rings())
+            .map(|r| table.ring(r).collect())
             .collect();
         let mut scratch = Scratch::default();
         // Leaves cell i ∩ ring in `scratch.cur`.
         let clip_ring = |i: usize, ring: &[(Vertex, Support)], s: &mut Scratch| {
-            Clipper::<K>::new(&sites, i).clip_all(ring, stars.neighbours(i), s)
+            Clipper::<K>::new(&sites, &table, i).clip_all(ring, stars.neighbours(i), s)
         };
         // Cells the domain boundary touches: trace every domain edge through the
-        // diagram, from the cell holding its start to the neighbours it also meets.
+        // diagram, from the cell holding its start. The edge's share of a touched cell
+        // ends where it leaves through a bisector, into the cell across it (a crossing
+        // vertex names that cell). Other cells can touch the share only where one of its
+        // points lies exactly on a bisector (a corner, or the edge along a bisector): the
+        // clipper's side tests then found a zero, and every neighbour is tested instead.
         let mut on_boundary = vec![false; n];
         let mut stack = Vec::new();
         let mut seen = Vec::new();
         let mut start = (0..n).find(|&i| self.is_vertex(i));
-        for (_, _, q0, q1) in domain.edges() {
+        for e in 0..table.pts.len() as u32 {
             let Some(s0) = start else { break };
-            let c = self.nearest_site::<K>(&q0, s0, &stars);
+            let c = self.nearest_site::<K>(&table.pts[e as usize], s0, &stars);
             start = Some(c);
+            // Out along the edge and back: a crossing on the way back is the same point
+            // as on the way out, and only which cells hold some point matters here.
             let edge = [
-                (Vertex::Domain(q0), Support::DomainEdge(q0, q1)),
-                (Vertex::Domain(q1), Support::DomainEdge(q1, q0)),
+                (Vertex::Domain(e), Support::DomainEdge(e)),
+                (
+                    Vertex::Domain(table.next[e as usize]),
+                    Support::DomainEdge(e),
+                ),
             ];
             seen.clear();
             seen.push(c);
             stack.push(c);
             while let Some(i) = stack.pop() {
                 on_boundary[i] = true;
+                scratch.degenerate = false;
+                clip_ring(i, &edge, &mut scratch);
+                if !scratch.degenerate {
+                    for &(v, _) in &scratch.cur {
+                        if let Vertex::Crossing { j, .. } = v {
+                            let j = j as usize;
+                            if !seen.contains(&j) {
+                                seen.push(j);
+                                stack.push(j);
+                            }
+                        }
+                    }
+                    continue;
+                }
                 for j in stars.neighbours(i) {
                     if !seen.contains(&j) {
                         seen.push(j);
@@ -367,30 +490,46 @@ impl RegularTriangulation {
             .par_iter()
             .with_min_len(CLIPPED_CHUNK)
             .map_init(Scratch::default, |scratch, &i| {
-                let (mut pieces, mut origins) = (Vec::new(), Vec::new());
+                // The pieces go into buffers kept from cell to cell.
+                let mut count = 0;
+                scratch.origins.clear();
                 scratch.degenerate = false;
                 for (r, ring) in rings.iter().enumerate() {
                     clip_ring(i, ring, scratch);
                     if !scratch.cur.is_empty() {
-                        pieces.push(scratch.cur.clone());
-                        origins.push(r);
+                        if scratch.pieces.len() == count {
+                            scratch.pieces.push(Vec::new());
+                        }
+                        scratch.pieces[count].clear();
+                        scratch.pieces[count].extend_from_slice(&scratch.cur);
+                        scratch.origins.push(r);
+                        count += 1;
                     }
                 }
-                let clipper = Clipper::<K>::new(&sites, i);
-                match split_pieces(&clipper, &pieces, &origins, scratch.degenerate) {
-                    Some((split, outer)) => summarize(&clipper, i, &split, outer),
-                    None => {
-                        // A hole piece with no bisector edge is a hole inside the cell.
-                        let outer = pieces
-                            .iter()
-                            .zip(&origins)
-                            .filter(|(p, &r)| {
-                                r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_)))
-                            })
-                            .count();
-                        summarize(&clipper, i, &pieces, outer)
-                    }
+                let (pieces, origins) = (&scratch.pieces[..count], &scratch.origins[..]);
+                let clipper = Clipper::<K>::new(&sites, &table, i);
+                let (mut split, mut outer) =
+                    match split_pieces(&clipper, pieces, origins, scratch.degenerate) {
+                        Some((split, outer)) => (Some(split), outer),
+                        None => {
+                            // A hole piece with no bisector edge is a hole inside the cell.
+                            let outer = pieces
+                                .iter()
+                                .zip(origins)
+                                .filter(|(p, &r)| {
+                                    r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_)))
+                                })
+                                .count();
+                            (None, outer)
+                        }
+                    };
+                // Pieces meeting at a point need a vertex exactly on a bisector.
+                if scratch.degenerate {
+                    let ks: Vec<usize> = stars.neighbours(i).collect();
+                    let rings = split.get_or_insert_with(|| pieces.to_vec());
+                    outer += split_pinches(&clipper, &ks, rings);
                 }
+                summarize(&clipper, i, split.as_deref().unwrap_or(pieces), outer)
             })
             .collect();
         let clipped_cells = clipped.iter().flatten().count();
@@ -464,7 +603,7 @@ fn summarize<K: Kernel>(
         let pts: Vec<Point2> = piece.iter().map(|(v, _)| clipper.point(v)).collect();
         let sites = clipper.sites;
         acc.add_ring(pts, |m| match piece[m].1 {
-            Support::Bisector(j) => Edge::Shared(j, &sites[site], &sites[j]),
+            Support::Bisector(j) => Edge::Shared(j as usize, &sites[site], &sites[j as usize]),
             Support::DomainEdge(..) => Edge::OnDomain,
         });
     }

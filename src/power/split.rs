@@ -30,12 +30,32 @@ pub(super) fn split_pieces<K: Kernel>(
     degenerate: bool,
 ) -> Option<(Vec<Ring>, usize)> {
     // A bisector walked backwards has a forward edge over it too: only bisectors with
-    // two or more edges need looking at (most cells have none, and pay only this scan).
+    // two or more edges need looking at (most cells have none, and pay only this scan,
+    // which allocates nothing). A domain edge can also lie on a bisector, but only if
+    // some vertex was exactly on one (`degenerate`, from the clipper's side tests).
+    if !degenerate {
+        // The bisectors seen so far, on the stack; past 32 the full look below decides.
+        let (mut seen, mut count) = ([0u32; 32], 0);
+        let mut look = false;
+        for e in pieces.iter().flatten() {
+            if let Support::Bisector(k) = e.1 {
+                if count == seen.len() || seen[..count].contains(&k) {
+                    look = true;
+                    break;
+                }
+                seen[count] = k;
+                count += 1;
+            }
+        }
+        if !look {
+            return None;
+        }
+    }
     let mut lines: Vec<usize> = pieces
         .iter()
         .flatten()
         .filter_map(|e| match e.1 {
-            Support::Bisector(k) => Some(k),
+            Support::Bisector(k) => Some(k as usize),
             Support::DomainEdge(..) => None,
         })
         .collect();
@@ -45,8 +65,6 @@ pub(super) fn split_pieces<K: Kernel>(
         .filter(|w| w[0] == w[1])
         .map(|w| w[0])
         .collect();
-    // A domain edge can also lie on a bisector, but only if some vertex was exactly on
-    // one (`degenerate`, from the clipper's side tests).
     if repeated.is_empty() && !degenerate {
         return None;
     }
@@ -67,7 +85,7 @@ pub(super) fn split_pieces<K: Kernel>(
     let line_of: Vec<Option<usize>> = edges
         .iter()
         .map(|&(a, b, s, _)| match s {
-            Support::Bisector(k) => Some(k),
+            Support::Bisector(k) => Some(k as usize),
             Support::DomainEdge(..) if degenerate => lines.iter().copied().find(|&k| {
                 clipper.side(&vertex[a], k).is_zero() && clipper.side(&vertex[b], k).is_zero()
             }),
@@ -154,7 +172,7 @@ pub(super) fn split_pieces<K: Kernel>(
                     });
                     out_edges.push(match domain {
                         Some((.., s, o)) => (reps[g], reps[g + 1], s, o),
-                        None => (reps[g], reps[g + 1], Support::Bisector(k), origin),
+                        None => (reps[g], reps[g + 1], Support::Bisector(k as u32), origin),
                     });
                 }
                 // Not a winding number of a partition: leave the rings as they are.
@@ -171,7 +189,8 @@ pub(super) fn split_pieces<K: Kernel>(
             .map(|e| edges[e]),
     );
     // Relink: from each unused edge, follow an unused edge leaving its end, until back at
-    // the start. Where pieces touch at a point either continuation is a valid ring.
+    // the start. Where pieces touch at a point either continuation is a valid ring (a
+    // ring pinched there is cut in two by `split_pinches` afterwards).
     let node = |parent: &mut Vec<usize>, v: usize| find(parent, v);
     // An edge between two instances of one point (a cell corner reached twice) has no
     // length: drop it.
@@ -226,6 +245,126 @@ pub(super) fn split_pieces<K: Kernel>(
     Some((rings, outer))
 }
 
+/// Cuts every ring of a cell that touches itself at a single point into two rings
+/// there, so that two pieces of the cell's interior that meet at a point are two outer
+/// rings; `ks` are the cell's neighbours. Returns how many rings were added (each an
+/// outer one: both halves run along a bisector).
+///
+/// The interior can pinch only at a domain vertex `d` on the cell boundary whose two
+/// domain edges both leave into the open cell, with the domain reflex at `d`: the notch
+/// between the edges then lies in the cell and cuts it locally in two. (Domain rings do
+/// not touch; a cell corner or bisector point on a domain edge, or a convex domain
+/// vertex, leaves the intersection locally convex.) The cell boundary near `d` lies in
+/// the domain, so some ring runs along it through `d`. When that is the ring through `d`
+/// itself, the two sides of the notch are two pieces, joined at `d` in one ring; when it
+/// is another ring (a hole touching the cell boundary from inside, or pieces already
+/// apart), nothing is cut. Every test is exact: sides of domain vertices, the
+/// orientation of three domain vertices, and orders along a bisector.
+pub(super) fn split_pinches<K: Kernel>(
+    clipper: &Clipper<'_, K>,
+    ks: &[usize],
+    rings: &mut Vec<Ring>,
+) -> usize {
+    let mut added = 0;
+    // A cut makes two rings that may pinch again elsewhere: look again from the start.
+    'again: loop {
+        for r in 0..rings.len() {
+            for a in 0..rings[r].len() {
+                let Vertex::Domain(d) = rings[r][a].0 else {
+                    continue;
+                };
+                let on: Vec<usize> = ks
+                    .iter()
+                    .copied()
+                    .filter(|&k| clipper.side(&Vertex::Domain(d), k).is_zero())
+                    .collect();
+                if on.is_empty() {
+                    continue;
+                }
+                let (before, after) = clipper.around(d);
+                let reflex = K::orient2d(
+                    &clipper.vertex(before),
+                    &clipper.vertex(d),
+                    &clipper.vertex(after),
+                )
+                .is_negative();
+                let into_cell = |k: usize| {
+                    clipper.side(&Vertex::Domain(before), k).is_negative()
+                        && clipper.side(&Vertex::Domain(after), k).is_negative()
+                };
+                if !reflex || !on.iter().all(|&k| into_cell(k)) {
+                    continue;
+                }
+                if let Some((b, at)) = passage(clipper, &on, &rings[r], a) {
+                    let (first, second) = cut_at(&rings[r], a, b, at);
+                    if first.len() < 3 || second.len() < 3 {
+                        continue;
+                    }
+                    rings[r] = first;
+                    rings.push(second);
+                    added += 1;
+                    continue 'again;
+                }
+            }
+        }
+        return added;
+    }
+}
+
+/// Where `ring` runs along a bisector in `on` through the point of its entry `a`: the
+/// entry `b` whose edge holds it, and where on that edge (`Less`: inside, `Equal`: at
+/// its start, `Greater`: at its end).
+fn passage<K: Kernel>(
+    clipper: &Clipper<'_, K>,
+    on: &[usize],
+    ring: &Ring,
+    a: usize,
+) -> Option<(usize, Ordering)> {
+    let n = ring.len();
+    let d = &ring[a].0;
+    (0..n).find_map(|b| {
+        let Support::Bisector(k) = ring[b].1 else {
+            return None;
+        };
+        let (k, c) = (k as usize, (b + 1) % n);
+        if !on.contains(&k) || b == a || c == a {
+            return None;
+        }
+        let (u, w) = (&ring[b].0, &ring[c].0);
+        let from = order_on_bisector(clipper, k, u, d)?;
+        let to = order_on_bisector(clipper, k, d, w)?;
+        match (from, to) {
+            (Ordering::Less, Ordering::Less) => Some((b, Ordering::Less)),
+            (Ordering::Equal, Ordering::Less) => Some((b, Ordering::Equal)),
+            (Ordering::Less, Ordering::Equal) => Some((b, Ordering::Greater)),
+            _ => None,
+        }
+    })
+}
+
+/// `ring` cut in two at the point of entry `a`, which edge `b` passes through (`at` as
+/// from [`passage`]): from `a` round to that point, and from it round to `a`.
+fn cut_at(ring: &Ring, a: usize, b: usize, at: Ordering) -> (Ring, Ring) {
+    let n = ring.len();
+    // Entries from `x` to `y` inclusive, cyclically.
+    let span =
+        |x: usize, y: usize| -> Ring { (0..=(y + n - x) % n).map(|m| ring[(x + m) % n]).collect() };
+    let before = |x: usize| (x + n - 1) % n;
+    match at {
+        // Edge b ends at a's point: a..=b closes along it, b + 1.. is the rest.
+        Ordering::Greater => (span(a, b), span((b + 1) % n, before(a))),
+        // Edge b starts at a's point: a..b - 1 ends there, b.. is the rest.
+        Ordering::Equal => (span(a, before(b)), span(b, before(a))),
+        // Inside edge b: a..=b closes on it at a's point; the rest starts at that
+        // point, leaving along edge b's bisector.
+        Ordering::Less => {
+            let mut rest = vec![(ring[a].0, ring[b].1)];
+            rest.extend(span((b + 1) % n, before(a)));
+            (span(a, b), rest)
+        }
+    }
+}
+
 fn is_bisector(s: Support) -> bool {
     matches!(s, Support::Bisector(_))
 }
@@ -272,7 +411,8 @@ pub(super) fn order_on_bisector<K: Kernel>(
         return Some(ordering(s).reverse());
     }
     match (p, q) {
-        (Vertex::Domain(a), Vertex::Domain(b)) => {
+        (&Vertex::Domain(a), &Vertex::Domain(b)) => {
+            let (a, b) = (clipper.vertex(a), clipper.vertex(b));
             // d = (-(ky - iy), kx - ix): order by x when d.x != 0, else by y.
             let (si, sk) = (&clipper.sites[clipper.i], &clipper.sites[k]);
             let by = |u: f64, v: f64| u.partial_cmp(&v).expect("finite");
@@ -308,8 +448,8 @@ fn after_by_bisector<K: Kernel>(
     let si = clipper.sites[clipper.i].position();
     let sk = clipper.sites[k].position();
     let through: [Option<usize>; 2] = match *q {
-        Vertex::Center { j, k: l } => [Some(j), Some(l)],
-        Vertex::Crossing { j, .. } => [Some(j), None],
+        Vertex::Center { j, k: l } => [Some(j as usize), Some(l as usize)],
+        Vertex::Crossing { j, .. } => [Some(j as usize), None],
         Vertex::Domain(_) => [None, None],
     };
     through.into_iter().flatten().find_map(|m| {
@@ -331,18 +471,20 @@ fn after_by_edge_line<K: Kernel>(
     p: &Vertex,
     q: &Vertex,
 ) -> Option<Sign> {
-    let Vertex::Crossing { q0, q1, j } = *q else {
+    let Vertex::Crossing { e, j } = *q else {
         return None;
     };
-    if j != k {
+    if j as usize != k {
         return None;
     }
+    let (q0, q1) = clipper.edge(e);
     let (si, sk) = (&clipper.sites[clipper.i], &clipper.sites[k]);
     let rate = K::power_compare(&q1, si, sk);
     let side = match *p {
-        Vertex::Domain(a) => K::orient2d(&q0, &q1, &a),
+        Vertex::Domain(a) => K::orient2d(&q0, &q1, &clipper.vertex(a)),
         // A point of the segment a b is on the side both ends share (if they do).
-        Vertex::Crossing { q0: a, q1: b, .. } => {
+        Vertex::Crossing { e: f, .. } => {
+            let (a, b) = clipper.edge(f);
             let (ga, gb) = (K::orient2d(&q0, &q1, &a), K::orient2d(&q0, &q1, &b));
             if ga.times(gb).is_negative() {
                 return None;
