@@ -23,7 +23,7 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
     println!(
-        "| sites | triangulation s | restricted s, 1 thread | ratio | restricted s, {threads} threads | ratio | clipped cells |"
+        "| sites | triangulation ms | restricted ms, 1 thread | ratio | restricted ms, {threads} threads | ratio | clipped cells |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|");
     for n in [1_000usize, 10_000, 100_000] {
@@ -65,8 +65,11 @@ fn main() {
         }
         let d = d.expect("one run or more");
         println!(
-            "| {n} | {tri:.4} | {res1:.4} | {:.2} | {res:.4} | {:.2} | {} |",
+            "| {n} | {:.3} | {:.3} | {:.2} | {:.3} | {:.2} | {} |",
+            tri * 1e3,
+            res1 * 1e3,
             res1 / tri,
+            res * 1e3,
             res / tri,
             d.clipped_cells
         );
