@@ -763,6 +763,105 @@ fn skeleton_exact_ties_merge_into_one_node() {
     }
 }
 
+/// Mirror-symmetric tips (stress trials 9643, 10946 and 18658): the two edges at the tip
+/// collapse at one instant, where four offset lines meet. Processing one edge event
+/// leaves the other edge with zero length but growing; it must still go (the wavefront
+/// polygon has no zero-length edge), so the arcs of the tip and of both its neighbours
+/// end at one node. Kept, the edge grew again and its neighbour's arc ran through that
+/// node, which the planar check saw as a crossing. CGAL agrees (reference cases
+/// `grid_regress_tip_collapse_*`).
+#[test]
+fn skeleton_tip_whose_two_edges_collapse_at_once() {
+    let cases: [(usize, &[(f64, f64)]); 3] = [
+        (
+            7,
+            &[
+                (24.0, 0.0),
+                (18.0, 9.0),
+                (12.0, 12.0),
+                (3.0, 12.0),
+                (-3.0, 15.0),
+                (-9.0, 18.0),
+                (-9.0, 6.0),
+                (-24.0, 6.0),
+                (-12.0, -3.0),
+                (-21.0, -15.0),
+                (-9.0, -15.0),
+                (-3.0, -18.0),
+                (6.0, -18.0),
+                (9.0, -12.0),
+                (21.0, -9.0),
+            ],
+        ),
+        (
+            0,
+            &[
+                (4.5, 0.0),
+                (2.0, 1.0),
+                (2.5, 3.5),
+                (0.5, 3.0),
+                (-1.0, 2.5),
+                (-2.0, 2.0),
+                (-2.5, 0.5),
+                (-2.5, -0.5),
+                (-2.0, -1.5),
+                (-1.5, -3.5),
+                (0.5, -3.0),
+                (2.5, -3.5),
+                (2.0, -1.0),
+            ],
+        ),
+        (
+            8,
+            &[
+                (12.0, 0.0),
+                (12.0, 6.0),
+                (9.0, 12.0),
+                (3.0, 12.0),
+                (-3.0, 21.0),
+                (-9.0, 18.0),
+                (-21.0, 15.0),
+                (-12.0, 3.0),
+                (-24.0, -6.0),
+                (-9.0, -6.0),
+                (-9.0, -12.0),
+                (-3.0, -18.0),
+                (6.0, -24.0),
+                (18.0, -21.0),
+                (24.0, -12.0),
+            ],
+        ),
+    ];
+    for (tip, v) in cases {
+        let ring = pts(v);
+        assert_valid_skeleton(&ring);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        let m = ring.len();
+        let end = |i: usize| {
+            let node = sk
+                .nodes
+                .iter()
+                .position(|n| n.input_vertex == Some(i))
+                .unwrap();
+            let arcs: Vec<_> = sk.arcs.iter().filter(|a| a.from == node).collect();
+            assert_eq!(arcs.len(), 1, "{ring:?}");
+            arcs[0].to
+        };
+        let at = end(tip);
+        assert_eq!(end((tip + m - 1) % m), at, "{ring:?}");
+        assert_eq!(end((tip + 1) % m), at, "{ring:?}");
+        // The tip's node: three arcs in, one out (the vertex of the two outer lines).
+        assert_eq!(
+            sk.arcs
+                .iter()
+                .filter(|a| a.from == at || a.to == at)
+                .count(),
+            4,
+            "{ring:?}"
+        );
+    }
+}
+
 #[test]
 fn skeleton_deepest_node_is_the_convex_mic() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(77);
@@ -1379,6 +1478,11 @@ fn stress_counts_integer_stars() {
                 if sk.validate().is_ok() && sk.validate_exact().is_ok() {
                     ok += 1;
                 } else {
+                    eprintln!(
+                        "trial {trial}: {:?} / {:?}: {ring:?} {w:?}",
+                        sk.validate(),
+                        sk.validate_exact()
+                    );
                     bad += 1;
                     bad_w += usize::from(weighted);
                 }

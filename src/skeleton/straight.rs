@@ -441,12 +441,19 @@ impl Wavefront {
                     (key.dsign(), va.tl == vb.tr),
                     (Ordering::Less, true) | (Ordering::Greater, false)
                 );
-                if !shrink {
+                let when = k.cmp(&key, now);
+                // An input edge of zero length now (its three lines meet now: four or
+                // more offset lines concurrent, e.g. two edges of a tip collapsing at
+                // once) is gone from the wavefront polygon even if it would grow again:
+                // the skeleton after `now` is that of the offset polygon, which has no
+                // such edge. A step wall (speed 0) born at a point grows from zero.
+                let gone_now = when == Ordering::Equal && self.edges[e].w > 0.0;
+                if !(shrink || gone_now) {
                     continue;
                 }
                 // The edge shrinks and is not shorter than zero now, so it collapses
                 // at or after now; an earlier exact time would be a bug: treat it as now.
-                let key = if k.cmp(&key, now) == Ordering::Greater {
+                let key = if when == Ordering::Greater {
                     let t = nowt + len.max(0.0) / closing;
                     key.with_approx(if t.is_finite() && closing > 0.0 {
                         t
