@@ -862,6 +862,49 @@ fn skeleton_tip_whose_two_edges_collapse_at_once() {
     }
 }
 
+/// A corridor of height 2 whose top wall steps up by `d` halfway: at t = 1 the bottom
+/// line meets the lower top piece (a zero-width spike), and the ring left is flat on
+/// the right but `d` thick on the left, which collapses at t = 1 + d / 2 (CGAL: nodes
+/// (1 + d/2, 1 + d/2), (4 - d/2, 1 + d/2), (4, 1), (9, 1)). The float flatness test
+/// (mean width below 1e-9 times the size) called that ring flat for d <= 1e-8 and ended
+/// the left room at t = 1; the exact test does not.
+#[test]
+fn skeleton_thin_ring_after_a_spike_is_not_flat() {
+    for d in [1e-3, 1e-8, 1e-10, 1e-12] {
+        let ring = pts(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 2.0),
+            (5.0, 2.0),
+            (5.0, 2.0 + d),
+            (0.0, 2.0 + d),
+        ]);
+        assert_valid_skeleton(&ring);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        let h = ((2.0 + d) - 2.0) / 2.0;
+        let deep = sk.deepest_node().unwrap();
+        assert!((deep.time - (1.0 + h)).abs() <= 1e-15, "d = {d}: {deep:?}");
+        assert!(deep.time > 1.0, "d = {d}: {deep:?}");
+        let inner: Vec<_> = sk.interior_nodes().collect();
+        assert_eq!(inner.len(), 4, "d = {d}: {inner:?}");
+        for (x, y, t) in [
+            (1.0 + h, 1.0 + h, 1.0 + h),
+            (4.0 - h, 1.0 + h, 1.0 + h),
+            (4.0, 1.0, 1.0),
+            (9.0, 1.0, 1.0),
+        ] {
+            assert!(
+                inner
+                    .iter()
+                    .any(|n| (n.position_approx.x - x).abs() <= 1e-14
+                        && (n.position_approx.y - y).abs() <= 1e-14
+                        && (n.time - t).abs() <= 1e-14),
+                "d = {d}: no node ({x}, {y}, {t}) in {inner:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn skeleton_deepest_node_is_the_convex_mic() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(77);

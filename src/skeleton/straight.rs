@@ -32,14 +32,16 @@
 //! lines, so it stays exact.
 //!
 //! Still float, with the tolerance [`MERGE_TOL`]: the collapse of a zero-width spike (a
-//! vertex between antiparallel edges, whose offset lines have just coincided): the
-//! flatness test and point clustering of the ring that contains it, and which front at
-//! its tip zips up first when a neighbour of the tip has no exact lines (else that is
-//! exact: `spike_zip_exact`); and events of vertices between parallel edges created at an
-//! event without an exact point of its own (a borrowed or float time; these get
-//! `Key::float` times), with the end tests of a split at such a vertex. Whether a ring
-//! can be flat at all, and which vertices are spikes, is exact. The MIC does not
-//! depend on this module: `mic.rs` is exact-certified on its own.
+//! vertex between antiparallel edges, whose offset lines have just coincided): the point
+//! clustering of the flat ring that contains it, its flatness test when a vertex of the
+//! ring has no exact lines or the time is a float one (else that is exact:
+//! `flat_exact`), and which front at its tip zips up first when a neighbour of the tip
+//! has no exact lines (else that is exact: `spike_zip_exact`); and events of vertices
+//! between parallel edges created at an event without an exact point of its own (a
+//! borrowed or float time; these get `Key::float` times), with the end tests of a split
+//! at such a vertex. Whether a ring can be flat at all, and which vertices are spikes,
+//! is exact. The MIC does not depend on this module: `mic.rs` is exact-certified on its
+//! own.
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
@@ -47,8 +49,9 @@ use crate::predicates::{orient2d, InputError, Point2, Sign};
 use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) of the float fallback only: the
-/// collapse of rings with a spike, and vertices between parallel edges that no wall
-/// describes (see the module documentation). Every other decision is exact.
+/// clustering of flat rings with a spike (and their flatness without exact lines), and
+/// vertices between parallel edges that no wall describes (see the module
+/// documentation). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
 
 /// A skeleton node: an input vertex (time 0) or an event.
@@ -632,6 +635,66 @@ impl Wavefront {
         })
     }
 
+    /// Whether a ring is flat now, decided exactly: every edge of it either has zero
+    /// length or lies on the offset line of an antiparallel edge of the ring, the two
+    /// lines coinciding now (the ring then covers each piece twice, once each way).
+    /// `None` when a vertex has no exact lines, `now` is a float time, or an edge has
+    /// spikes at both ends (no line to test the coincidence with).
+    fn flat_exact(&self, ring: &[usize], now: &Key) -> Option<bool> {
+        let k = &self.kernel;
+        if ring.len() <= 2 {
+            return Some(true);
+        }
+        let vs = |i: &usize| self.verts[*i].exact || self.verts[*i].spike;
+        if now.def == KeyDef::Float || !ring.iter().all(vs) {
+            return None;
+        }
+        for &i in ring {
+            let (v, w) = (&self.verts[i], &self.verts[self.verts[i].next]);
+            // A spike's two lines are antiparallel and coincide now (it lives for the
+            // instant of its event only): its two edges cover each other.
+            if v.spike || w.spike {
+                continue;
+            }
+            let e = v.right;
+            let zero = match k.triple_or_always(v.lo, e, w.ro) {
+                Ok(key) => k.cmp(&key, now) == Ordering::Equal,
+                Err(always) => always,
+            };
+            if zero {
+                continue;
+            }
+            // A line through the edge's end, not parallel to it: the antiparallel line
+            // coincides with `e` now iff it passes through that end now.
+            let a = if v.tl != Ordering::Equal {
+                v.lo
+            } else if w.tr != Ordering::Equal {
+                w.ro
+            } else {
+                return None;
+            };
+            let mut covered = false;
+            for &j in ring {
+                let f = self.verts[j].right;
+                if j == i || !k.antiparallel(e, f) {
+                    continue;
+                }
+                match k.triple(a, e, f) {
+                    Some(key) if k.cmp(&key, now) == Ordering::Equal => {
+                        covered = true;
+                        break;
+                    }
+                    Some(_) => {}
+                    None => return None,
+                }
+            }
+            if !covered {
+                return Some(false);
+            }
+        }
+        Some(true)
+    }
+
     fn ring(&self, start: usize) -> Vec<usize> {
         let mut out = vec![start];
         let mut v = self.verts[start].next;
@@ -648,7 +711,9 @@ impl Wavefront {
     ///
     /// Only rings of at most two vertices or with a vertex between antiparallel edges
     /// (exact test) can be flat: a ring turns back on itself only there. The flatness
-    /// test itself and the clustering are float, with tolerance [`MERGE_TOL`].
+    /// test is exact ([`Wavefront::flat_exact`]) unless a vertex of the ring has no
+    /// exact lines or `now` is a float time; then, and for the clustering, it is float
+    /// with tolerance [`MERGE_TOL`].
     fn collapse_if_flat(&mut self, v: usize, now: &Key) {
         if !self.verts[v].active {
             return;
@@ -664,23 +729,28 @@ impl Wavefront {
         }
         let pos: Vec<[f64; 2]> = ring.iter().map(|&k| self.verts[k].at(t)).collect();
         let m = ring.len();
-        let area: f64 = (0..m)
-            .map(|i| {
-                let (p, q) = (pos[i], pos[(i + 1) % m]);
-                (p[0] - pos[0][0]) * (q[1] - pos[0][1]) - (q[0] - pos[0][0]) * (p[1] - pos[0][1])
-            })
-            .sum::<f64>()
-            * 0.5;
         let tol = MERGE_TOL * self.scale;
-        // Flat: the mean width (area over perimeter) is below the tolerance. A ring that
-        // runs around a loop twice (outer and hole fronts meeting) is flat too.
-        let perimeter: f64 = (0..m)
-            .map(|i| {
-                let (p, q) = (pos[i], pos[(i + 1) % m]);
-                (q[0] - p[0]).hypot(q[1] - p[1])
-            })
-            .sum();
-        if m > 2 && area.abs() > tol * perimeter {
+        let flat = self.flat_exact(&ring, now).unwrap_or_else(|| {
+            // The float fallback: the mean width (area over perimeter) is below the
+            // tolerance. A ring that runs around a loop twice (outer and hole fronts
+            // meeting) is flat too.
+            let area: f64 = (0..m)
+                .map(|i| {
+                    let (p, q) = (pos[i], pos[(i + 1) % m]);
+                    (p[0] - pos[0][0]) * (q[1] - pos[0][1])
+                        - (q[0] - pos[0][0]) * (p[1] - pos[0][1])
+                })
+                .sum::<f64>()
+                * 0.5;
+            let perimeter: f64 = (0..m)
+                .map(|i| {
+                    let (p, q) = (pos[i], pos[(i + 1) % m]);
+                    (q[0] - p[0]).hypot(q[1] - p[1])
+                })
+                .sum();
+            m <= 2 || area.abs() <= tol * perimeter
+        });
+        if !flat {
             return;
         }
         // Clusters of coincident vertices, each with one node (an existing node of a
