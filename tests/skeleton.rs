@@ -905,6 +905,40 @@ fn skeleton_thin_ring_after_a_spike_is_not_flat() {
     }
 }
 
+/// A (2 + d) x 2 rectangle: its flat ring at t = 1 ends at two nodes, (1, 1) and
+/// (1 + d, 1), joined by the ridge. The float clustering (points within 1e-9 times the
+/// size are one) merged them for d <= 1e-10, a node then off the offset lines of the
+/// short edge; the exact one keeps them apart down to one ulp.
+#[test]
+fn skeleton_flat_ring_keeps_nodes_apart_by_a_hair() {
+    for d in [1e-3, 1e-10, 1e-12, 2.0 * f64::EPSILON] {
+        let w = 2.0 + d;
+        let h = (w - 2.0) / 2.0;
+        let ring = pts(&[(0.0, 0.0), (w, 0.0), (w, 2.0), (0.0, 2.0)]);
+        assert_valid_skeleton(&ring);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        let mut inner: Vec<(f64, f64, f64)> = sk
+            .interior_nodes()
+            .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
+            .collect();
+        inner.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(inner.len(), 2, "d = {d}: {inner:?}");
+        for &(x, y, t) in &inner {
+            assert!(
+                (y - 1.0).abs() <= 1e-15 && (t - 1.0).abs() <= 1e-15,
+                "d = {d}: {inner:?}"
+            );
+            assert!((x - 1.0).abs() <= 1e-15 || (x - 1.0 - 2.0 * h).abs() <= 1e-15);
+        }
+        let gap = inner[1].0 - inner[0].0;
+        assert!(
+            (gap - 2.0 * h).abs() <= 0.25 * 2.0 * h,
+            "d = {d}: {inner:?}"
+        );
+        assert_eq!(sk.arcs.len(), 5, "d = {d}");
+    }
+}
+
 #[test]
 fn skeleton_deepest_node_is_the_convex_mic() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(77);

@@ -32,16 +32,16 @@
 //! lines, so it stays exact.
 //!
 //! Still float, with the tolerance [`MERGE_TOL`]: the collapse of a zero-width spike (a
-//! vertex between antiparallel edges, whose offset lines have just coincided): the point
-//! clustering of the flat ring that contains it, its flatness test when a vertex of the
-//! ring has no exact lines or the time is a float one (else that is exact:
-//! `flat_exact`), and which front at its tip zips up first when a neighbour of the tip
-//! has no exact lines (else that is exact: `spike_zip_exact`); and events of vertices
-//! between parallel edges created at an event without an exact point of its own (a
-//! borrowed or float time; these get `Key::float` times), with the end tests of a split
-//! at such a vertex. Whether a ring can be flat at all, and which vertices are spikes,
-//! is exact. The MIC does not depend on this module: `mic.rs` is exact-certified on its
-//! own.
+//! vertex between antiparallel edges, whose offset lines have just coincided) when a
+//! vertex of the ring that contains it has no exact description or the time is a float
+//! one: the flatness test and point clustering of that ring (else both are exact:
+//! `flat_exact`, `exact_clusters`); which front at the spike's tip zips up first when a
+//! neighbour of the tip has no exact lines (else that is exact: `spike_zip_exact`); and
+//! events of vertices between parallel edges created at an event without an exact point
+//! of its own (a borrowed or float time; these get `Key::float` times), with the end
+//! tests of a split at such a vertex. Whether a ring can be flat at all, and which
+//! vertices are spikes, is exact. The MIC does not depend on this module: `mic.rs` is
+//! exact-certified on its own.
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
@@ -49,7 +49,7 @@ use crate::predicates::{orient2d, InputError, Point2, Sign};
 use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) of the float fallback only: the
-/// clustering of flat rings with a spike (and their flatness without exact lines), and
+/// flatness and clustering of rings with a spike whose vertices lack exact lines, and
 /// vertices between parallel edges that no wall describes (see the module
 /// documentation). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
@@ -223,6 +223,64 @@ fn orientation(ring: &[Point2]) -> Sign {
         })
         .unwrap_or(0);
     orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
+}
+
+/// An exact point of the wavefront now: the meeting point of two lines (with the sign
+/// of their turn), or the point of a triple event at its time.
+#[derive(Clone, Copy, Debug)]
+enum XPt {
+    Lines(usize, usize, Ordering),
+    At(Key),
+}
+
+/// The clusters of coincident vertices of a flat ring: the cluster of every vertex, a
+/// representative (ring position) of each, and per ring edge the chain of clusters it
+/// runs over, from its start to its end.
+struct Clusters {
+    of: Vec<usize>,
+    reps: Vec<usize>,
+    chains: Vec<Vec<usize>>,
+}
+
+/// [`Clusters`] by float positions, with tolerance `tol`: the fallback when a vertex
+/// has no exact description.
+fn float_clusters(pos: &[[f64; 2]], tol: f64) -> Clusters {
+    let m = pos.len();
+    let near = |p: &[f64; 2], q: &[f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) <= tol;
+    let mut reps: Vec<usize> = Vec::new();
+    let mut of = vec![0usize; m];
+    for i in 0..m {
+        of[i] = match reps.iter().position(|&r| near(&pos[r], &pos[i])) {
+            Some(c) => c,
+            None => {
+                reps.push(i);
+                reps.len() - 1
+            }
+        };
+    }
+    let chains = (0..m)
+        .map(|i| {
+            let (a, b) = (of[i], of[(i + 1) % m]);
+            if a == b {
+                return vec![a];
+            }
+            let (pa, pb) = (pos[reps[a]], pos[reps[b]]);
+            let d = [pb[0] - pa[0], pb[1] - pa[1]];
+            let len2 = dot(d, d);
+            let mut chain: Vec<(f64, usize)> = (0..reps.len())
+                .filter_map(|c| {
+                    let q = pos[reps[c]];
+                    let w = [q[0] - pa[0], q[1] - pa[1]];
+                    let s = dot(w, d) / len2;
+                    let off = cross(d, w).abs() / len2.sqrt();
+                    (c == a || c == b || (off <= tol && s > 0.0 && s < 1.0)).then_some((s, c))
+                })
+                .collect();
+            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+            chain.into_iter().map(|(_, c)| c).collect()
+        })
+        .collect();
+    Clusters { of, reps, chains }
 }
 
 struct Wavefront {
@@ -695,6 +753,137 @@ impl Wavefront {
         Some(true)
     }
 
+    /// The exact description of a ring vertex's position now: its two lines, or, for a
+    /// spike (whose lines coincide), the triple event it was born at, now. `None`
+    /// without one (a vertex between parallel edges, a spike of a borrowed time).
+    fn exact_point(&self, v: usize, now: &Key) -> Option<XPt> {
+        let vv = &self.verts[v];
+        if vv.spike {
+            let key = self.node_keys[vv.node];
+            let born_now = matches!(key.def, KeyDef::Triple(_))
+                && !key.borrowed
+                && self.kernel.cmp(&key, now) == Ordering::Equal;
+            return born_now.then_some(XPt::At(key));
+        }
+        vv.exact.then_some(XPt::Lines(vv.lo, vv.right, vv.tl))
+    }
+
+    /// The exact sign of the offset-line function of line `g` at point `p` now
+    /// (positive ahead of the line); see [`Wavefront::side_now`].
+    fn side_of(&self, p: &XPt, g: usize, now: &Key) -> Ordering {
+        let k = &self.kernel;
+        match *p {
+            XPt::Lines(a, b, _) if a == g || b == g => Ordering::Equal,
+            XPt::Lines(a, b, tab) => match k.triple(a, b, g) {
+                Some(key) => mul_sign(mul_sign(key.dsign(), k.cmp(now, &key)), tab),
+                None => mul_sign(k.t_sign(a, b, g).reverse(), tab),
+            },
+            XPt::At(key) => k.side(&key, g),
+        }
+    }
+
+    /// Whether two exact points coincide now: one lies on the lines that define the
+    /// other (two lines meeting at a point, or three lines meeting only there).
+    fn same_point(&self, p: &XPt, q: &XPt, now: &Key) -> bool {
+        let on = |x: &XPt, g: usize| self.side_of(x, g, now) == Ordering::Equal;
+        match *q {
+            XPt::Lines(c, d, _) => on(p, c) && on(p, d),
+            XPt::At(key) => match *p {
+                XPt::Lines(a, b, _) => on(q, a) && on(q, b),
+                XPt::At(_) => {
+                    let KeyDef::Triple(t) = key.def else {
+                        return false;
+                    };
+                    t.iter().all(|&g| on(p, g as usize))
+                }
+            },
+        }
+    }
+
+    /// A line through exact point `p` that is not parallel to line `e`.
+    fn across(&self, p: &XPt, e: usize) -> Option<usize> {
+        let lines: Vec<usize> = match *p {
+            XPt::Lines(a, b, _) => vec![a, b],
+            XPt::At(key) => match key.def {
+                KeyDef::Triple(t) => t.iter().map(|&g| g as usize).collect(),
+                _ => vec![],
+            },
+        };
+        lines
+            .into_iter()
+            .find(|&g| self.kernel.turn(g, e) != Ordering::Equal)
+    }
+
+    /// The exact clusters of a flat ring now: the cluster of every vertex, a
+    /// representative vertex of each, and for every ring edge the clusters on it from
+    /// its start to its end, in order. Points on the edge's line are ordered by the side
+    /// of a line across it through one of them. `None` when a vertex has no exact
+    /// description (then the float clustering decides).
+    fn exact_clusters(&self, ring: &[usize], now: &Key) -> Option<Clusters> {
+        if now.def == KeyDef::Float {
+            return None;
+        }
+        let pts: Vec<XPt> = ring
+            .iter()
+            .map(|&v| self.exact_point(v, now))
+            .collect::<Option<_>>()?;
+        let mut reps: Vec<usize> = Vec::new();
+        let mut of = vec![0usize; ring.len()];
+        for i in 0..ring.len() {
+            of[i] = match reps
+                .iter()
+                .position(|&r| self.same_point(&pts[r], &pts[i], now))
+            {
+                Some(c) => c,
+                None => {
+                    reps.push(i);
+                    reps.len() - 1
+                }
+            };
+        }
+        let m = ring.len();
+        let mut chains = Vec::with_capacity(m);
+        for i in 0..m {
+            let (a, b) = (of[i], of[(i + 1) % m]);
+            if a == b {
+                chains.push(vec![a]);
+                continue;
+            }
+            let e = self.verts[ring[i]].right;
+            let (pa, pb) = (&pts[reps[a]], &pts[reps[b]]);
+            let (ga, gb) = (self.across(pa, e)?, self.across(pb, e)?);
+            let (sb, sa) = (self.side_of(pb, ga, now), self.side_of(pa, gb, now));
+            let mut inner: Vec<usize> = Vec::new();
+            for c in 0..reps.len() {
+                let pc = &pts[reps[c]];
+                if c == a
+                    || c == b
+                    || self.side_of(pc, e, now) != Ordering::Equal
+                    || self.side_of(pc, ga, now) != sb
+                    || self.side_of(pc, gb, now) != sa
+                {
+                    continue;
+                }
+                // Insert by distance from `a`: `c` goes before `x` iff it lies on `a`'s
+                // side of the line across through `x`.
+                let mut at = inner.len();
+                for (k, &x) in inner.iter().enumerate() {
+                    let gx = self.across(&pts[reps[x]], e)?;
+                    if self.side_of(pc, gx, now) == self.side_of(pa, gx, now) {
+                        at = k;
+                        break;
+                    }
+                }
+                inner.insert(at, c);
+            }
+            let mut chain = vec![a];
+            chain.extend(inner);
+            chain.push(b);
+            chains.push(chain);
+        }
+        Some(Clusters { of, reps, chains })
+    }
+
     fn ring(&self, start: usize) -> Vec<usize> {
         let mut out = vec![start];
         let mut v = self.verts[start].next;
@@ -711,9 +900,10 @@ impl Wavefront {
     ///
     /// Only rings of at most two vertices or with a vertex between antiparallel edges
     /// (exact test) can be flat: a ring turns back on itself only there. The flatness
-    /// test is exact ([`Wavefront::flat_exact`]) unless a vertex of the ring has no
-    /// exact lines or `now` is a float time; then, and for the clustering, it is float
-    /// with tolerance [`MERGE_TOL`].
+    /// test and the clustering are exact ([`Wavefront::flat_exact`],
+    /// [`Wavefront::exact_clusters`]) unless a vertex of the ring has no exact
+    /// description or `now` is a float time; then they are float, with tolerance
+    /// [`MERGE_TOL`].
     fn collapse_if_flat(&mut self, v: usize, now: &Key) {
         if !self.verts[v].active {
             return;
@@ -754,29 +944,22 @@ impl Wavefront {
             return;
         }
         // Clusters of coincident vertices, each with one node (an existing node of a
-        // member when it is already there at time t).
-        let mut clusters: Vec<([f64; 2], usize)> = Vec::new();
-        let mut of = vec![0usize; m];
-        for i in 0..m {
-            let here = pos[i];
-            let near = |c: &[f64; 2]| (c[0] - here[0]).hypot(c[1] - here[1]) <= tol;
-            let c = match clusters.iter().position(|(c, _)| near(c)) {
-                Some(c) => c,
-                None => {
-                    let own = self.verts[ring[i]].node;
-                    let at = self.nodes[own];
-                    let node = if near(&[at.position_approx.x, at.position_approx.y])
-                        && self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal
-                    {
-                        own
-                    } else {
-                        self.add_node(here, &now.borrowed_at(t))
-                    };
-                    clusters.push((here, node));
-                    clusters.len() - 1
-                }
+        // member when it is already there at time t), and the clusters along every ring
+        // edge: exact when every vertex has an exact description, else float.
+        let Clusters { of, reps, chains } = self
+            .exact_clusters(&ring, now)
+            .unwrap_or_else(|| float_clusters(&pos, tol));
+        let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
+        for &r in &reps {
+            let here = pos[r];
+            let own = self.verts[ring[r]].node;
+            // A vertex whose node is of this time has not moved: it is at that node.
+            let node = if self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal {
+                own
+            } else {
+                self.add_node(here, &now.borrowed_at(t))
             };
-            of[i] = c;
+            clusters.push((here, node));
         }
         for i in 0..m {
             self.arc(ring[i], clusters[of[i]].1);
@@ -784,27 +967,10 @@ impl Wavefront {
         // Each ring edge runs over a chain of clusters; the zero-area ring covers every
         // piece twice (once each way), so each piece is one arc between two edges.
         let mut pieces: Vec<(usize, usize, usize, Option<usize>)> = Vec::new();
-        for i in 0..m {
-            let (a, b) = (of[i], of[(i + 1) % m]);
-            if a == b {
-                continue;
-            }
-            let (pa, pb) = (clusters[a].0, clusters[b].0);
-            let d = [pb[0] - pa[0], pb[1] - pa[1]];
-            let len2 = dot(d, d);
-            let mut chain: Vec<(f64, usize)> = (0..clusters.len())
-                .filter_map(|c| {
-                    let q = clusters[c].0;
-                    let w = [q[0] - pa[0], q[1] - pa[1]];
-                    let s = dot(w, d) / len2;
-                    let off = cross(d, w).abs() / len2.sqrt();
-                    (c == a || c == b || (off <= tol && s > 0.0 && s < 1.0)).then_some((s, c))
-                })
-                .collect();
-            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (i, chain) in chains.iter().enumerate() {
             let e = self.verts[ring[i]].right;
             for w in chain.windows(2) {
-                let (x, y) = (w[0].1, w[1].1);
+                let (x, y) = (w[0], w[1]);
                 match pieces
                     .iter_mut()
                     .find(|p| (p.0 == x && p.1 == y) || (p.0 == y && p.1 == x))
