@@ -734,7 +734,9 @@ impl Wavefront {
             let mut covered = false;
             for &j in ring {
                 let f = self.verts[j].right;
-                if j == i || !k.antiparallel(e, f) {
+                // Unit normals of antiparallel lines have dot product -1, up to a few
+                // ulps: far from it, the exact test is not needed.
+                if j == i || dot(self.edges[e].u, self.edges[f].u) > -0.5 || !k.antiparallel(e, f) {
                     continue;
                 }
                 match k.triple(a, e, f) {
@@ -782,19 +784,25 @@ impl Wavefront {
         }
     }
 
-    /// Whether two exact points coincide now: one lies on the lines that define the
-    /// other (two lines meeting at a point, or three lines meeting only there).
-    fn same_point(&self, p: &XPt, q: &XPt, now: &Key) -> bool {
-        let on = |x: &XPt, g: usize| self.side_of(x, g, now) == Ordering::Equal;
-        match *q {
-            XPt::Lines(c, d, _) => on(p, c) && on(p, d),
-            XPt::At(key) => match *p {
-                XPt::Lines(a, b, _) => on(q, a) && on(q, b),
+    /// Whether exact points `pts[i]` and `pts[j]` coincide now: one lies on the lines
+    /// that define the other (two lines meeting at a point, or three lines meeting only
+    /// there). `side(k, g)` is [`Wavefront::side_of`] of `pts[k]` (memoized).
+    fn same_point(
+        pts: &[XPt],
+        i: usize,
+        j: usize,
+        side: &impl Fn(usize, usize) -> Ordering,
+    ) -> bool {
+        let on = |x: usize, g: usize| side(x, g) == Ordering::Equal;
+        match pts[j] {
+            XPt::Lines(c, d, _) => on(i, c) && on(i, d),
+            XPt::At(key) => match pts[i] {
+                XPt::Lines(a, b, _) => on(j, a) && on(j, b),
                 XPt::At(_) => {
                     let KeyDef::Triple(t) = key.def else {
                         return false;
                     };
-                    t.iter().all(|&g| on(p, g as usize))
+                    t.iter().all(|&g| on(i, g as usize))
                 }
             },
         }
@@ -803,6 +811,10 @@ impl Wavefront {
     /// A line through exact point `p` that is not parallel to line `e`.
     fn across(&self, p: &XPt, e: usize) -> Option<usize> {
         let lines: Vec<usize> = match *p {
+            // Two lines that turn: the other one when one is `e` (no parallel test,
+            // which the filters cannot decide).
+            XPt::Lines(a, b, _) if b == e => return Some(a),
+            XPt::Lines(a, b, _) if a == e => return Some(b),
             XPt::Lines(a, b, _) => vec![a, b],
             XPt::At(key) => match key.def {
                 KeyDef::Triple(t) => t.iter().map(|&g| g as usize).collect(),
@@ -819,7 +831,7 @@ impl Wavefront {
     /// its start to its end, in order. Points on the edge's line are ordered by the side
     /// of a line across it through one of them. `None` when a vertex has no exact
     /// description (then the float clustering decides).
-    fn exact_clusters(&self, ring: &[usize], now: &Key) -> Option<Clusters> {
+    fn exact_clusters(&self, ring: &[usize], pos: &[[f64; 2]], now: &Key) -> Option<Clusters> {
         if now.def == KeyDef::Float {
             return None;
         }
@@ -827,13 +839,37 @@ impl Wavefront {
             .iter()
             .map(|&v| self.exact_point(v, now))
             .collect::<Option<_>>()?;
+        // The same side tests recur (points against the lines of other points).
+        let memo: std::cell::RefCell<Vec<((usize, usize), Ordering)>> = Default::default();
+        let side = |k: usize, g: usize| {
+            if let Some(&(_, r)) = memo.borrow().iter().find(|(x, _)| *x == (k, g)) {
+                return r;
+            }
+            let r = self.side_of(&pts[k], g, now);
+            memo.borrow_mut().push(((k, g), r));
+            r
+        };
+        // Vertices born now at one node are at that node (no kernel call needed).
+        let born_at = |i: usize| {
+            let n = self.verts[ring[i]].node;
+            (self.kernel.cmp(&self.node_keys[n], now) == Ordering::Equal).then_some(n)
+        };
+        let born: Vec<Option<usize>> = (0..ring.len()).map(born_at).collect();
         let mut reps: Vec<usize> = Vec::new();
         let mut of = vec![0usize; ring.len()];
         for i in 0..ring.len() {
-            of[i] = match reps
-                .iter()
-                .position(|&r| self.same_point(&pts[r], &pts[i], now))
-            {
+            let same = |r: usize| {
+                (born[i].is_some() && born[i] == born[r]) || Self::same_point(&pts, r, i, &side)
+            };
+            // The float positions only choose the order of the exact tests: nearest
+            // first, so that a match is usually the first test.
+            let mut order: Vec<usize> = (0..reps.len()).collect();
+            let d2 = |c: &usize| {
+                let (p, q) = (pos[reps[*c]], pos[i]);
+                (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)
+            };
+            order.sort_by(|x, y| d2(x).total_cmp(&d2(y)));
+            of[i] = match order.into_iter().find(|&c| same(reps[c])) {
                 Some(c) => c,
                 None => {
                     reps.push(i);
@@ -849,18 +885,25 @@ impl Wavefront {
                 chains.push(vec![a]);
                 continue;
             }
+            if reps.len() == 2 {
+                chains.push(vec![a, b]);
+                continue;
+            }
             let e = self.verts[ring[i]].right;
-            let (pa, pb) = (&pts[reps[a]], &pts[reps[b]]);
-            let (ga, gb) = (self.across(pa, e)?, self.across(pb, e)?);
-            let (sb, sa) = (self.side_of(pb, ga, now), self.side_of(pa, gb, now));
+            let (ra, rb) = (reps[a], reps[b]);
+            let (ga, gb) = (self.across(&pts[ra], e)?, self.across(&pts[rb], e)?);
+            let (sb, sa) = (side(rb, ga), side(ra, gb));
             let mut inner: Vec<usize> = Vec::new();
             for c in 0..reps.len() {
-                let pc = &pts[reps[c]];
+                let rc = reps[c];
+                // The order tests first: off the segment, one of them is a nonzero sign,
+                // which the filters decide; being on the line is a zero, which they
+                // cannot.
                 if c == a
                     || c == b
-                    || self.side_of(pc, e, now) != Ordering::Equal
-                    || self.side_of(pc, ga, now) != sb
-                    || self.side_of(pc, gb, now) != sa
+                    || side(rc, ga) != sb
+                    || side(rc, gb) != sa
+                    || side(rc, e) != Ordering::Equal
                 {
                     continue;
                 }
@@ -869,7 +912,7 @@ impl Wavefront {
                 let mut at = inner.len();
                 for (k, &x) in inner.iter().enumerate() {
                     let gx = self.across(&pts[reps[x]], e)?;
-                    if self.side_of(pc, gx, now) == self.side_of(pa, gx, now) {
+                    if side(rc, gx) == side(ra, gx) {
                         at = k;
                         break;
                     }
@@ -947,7 +990,7 @@ impl Wavefront {
         // member when it is already there at time t), and the clusters along every ring
         // edge: exact when every vertex has an exact description, else float.
         let Clusters { of, reps, chains } = self
-            .exact_clusters(&ring, now)
+            .exact_clusters(&ring, &pos, now)
             .unwrap_or_else(|| float_clusters(&pos, tol));
         let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
         for &r in &reps {
