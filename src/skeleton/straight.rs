@@ -367,6 +367,12 @@ impl Wavefront {
         node: usize,
     ) -> (usize, usize) {
         let t = key.approx;
+        // Still float (about 12 of the 20 000 stress builds): a borrowed key has the
+        // time of a triple but not its point (an edge whose three lines meet at all
+        // times, a spike zipping up, a flat collapse), and walls are built from a
+        // triple's point only (`EventKernel::add_wall_at`). An exact wall here would
+        // need a new kind of derived line, through the meeting point of two lines at
+        // another triple's time, in the kernel and in `validate_exact`.
         let point = matches!(key.def, KeyDef::Triple(_)) && !key.borrowed;
         if !(point
             && self.kernel.turn(left, right) == Ordering::Equal
@@ -545,6 +551,9 @@ impl Wavefront {
             }
         }
         if let Some((_, a)) = spike {
+            // The float choice only when no spike has two neighbours with exact lines
+            // (1 of the 20 000 stress builds): a neighbour is then a vertex between
+            // parallel edges without a wall (see `new_vertices`) or another spike.
             let a = self.spike_zip_exact(now).unwrap_or(a);
             return Some((now.borrowed_at(nowt), Event::Edge { a }));
         }
