@@ -763,6 +763,182 @@ fn skeleton_exact_ties_merge_into_one_node() {
     }
 }
 
+/// Mirror-symmetric tips (stress trials 9643, 10946 and 18658): the two edges at the tip
+/// collapse at one instant, where four offset lines meet. Processing one edge event
+/// leaves the other edge with zero length but growing; it must still go (the wavefront
+/// polygon has no zero-length edge), so the arcs of the tip and of both its neighbours
+/// end at one node. Kept, the edge grew again and its neighbour's arc ran through that
+/// node, which the planar check saw as a crossing. CGAL agrees (reference cases
+/// `grid_regress_tip_collapse_*`).
+#[test]
+fn skeleton_tip_whose_two_edges_collapse_at_once() {
+    let cases: [(usize, &[(f64, f64)]); 3] = [
+        (
+            7,
+            &[
+                (24.0, 0.0),
+                (18.0, 9.0),
+                (12.0, 12.0),
+                (3.0, 12.0),
+                (-3.0, 15.0),
+                (-9.0, 18.0),
+                (-9.0, 6.0),
+                (-24.0, 6.0),
+                (-12.0, -3.0),
+                (-21.0, -15.0),
+                (-9.0, -15.0),
+                (-3.0, -18.0),
+                (6.0, -18.0),
+                (9.0, -12.0),
+                (21.0, -9.0),
+            ],
+        ),
+        (
+            0,
+            &[
+                (4.5, 0.0),
+                (2.0, 1.0),
+                (2.5, 3.5),
+                (0.5, 3.0),
+                (-1.0, 2.5),
+                (-2.0, 2.0),
+                (-2.5, 0.5),
+                (-2.5, -0.5),
+                (-2.0, -1.5),
+                (-1.5, -3.5),
+                (0.5, -3.0),
+                (2.5, -3.5),
+                (2.0, -1.0),
+            ],
+        ),
+        (
+            8,
+            &[
+                (12.0, 0.0),
+                (12.0, 6.0),
+                (9.0, 12.0),
+                (3.0, 12.0),
+                (-3.0, 21.0),
+                (-9.0, 18.0),
+                (-21.0, 15.0),
+                (-12.0, 3.0),
+                (-24.0, -6.0),
+                (-9.0, -6.0),
+                (-9.0, -12.0),
+                (-3.0, -18.0),
+                (6.0, -24.0),
+                (18.0, -21.0),
+                (24.0, -12.0),
+            ],
+        ),
+    ];
+    for (tip, v) in cases {
+        let ring = pts(v);
+        assert_valid_skeleton(&ring);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        let m = ring.len();
+        let end = |i: usize| {
+            let node = sk
+                .nodes
+                .iter()
+                .position(|n| n.input_vertex == Some(i))
+                .unwrap();
+            let arcs: Vec<_> = sk.arcs.iter().filter(|a| a.from == node).collect();
+            assert_eq!(arcs.len(), 1, "{ring:?}");
+            arcs[0].to
+        };
+        let at = end(tip);
+        assert_eq!(end((tip + m - 1) % m), at, "{ring:?}");
+        assert_eq!(end((tip + 1) % m), at, "{ring:?}");
+        // The tip's node: three arcs in, one out (the vertex of the two outer lines).
+        assert_eq!(
+            sk.arcs
+                .iter()
+                .filter(|a| a.from == at || a.to == at)
+                .count(),
+            4,
+            "{ring:?}"
+        );
+    }
+}
+
+/// A corridor of height 2 whose top wall steps up by `d` halfway: at t = 1 the bottom
+/// line meets the lower top piece (a zero-width spike), and the ring left is flat on
+/// the right but `d` thick on the left, which collapses at t = 1 + d / 2 (CGAL: nodes
+/// (1 + d/2, 1 + d/2), (4 - d/2, 1 + d/2), (4, 1), (9, 1)). The float flatness test
+/// (mean width below 1e-9 times the size) called that ring flat for d <= 1e-8 and ended
+/// the left room at t = 1; the exact test does not.
+#[test]
+fn skeleton_thin_ring_after_a_spike_is_not_flat() {
+    for d in [1e-3, 1e-8, 1e-10, 1e-12] {
+        let ring = pts(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 2.0),
+            (5.0, 2.0),
+            (5.0, 2.0 + d),
+            (0.0, 2.0 + d),
+        ]);
+        assert_valid_skeleton(&ring);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        let h = ((2.0 + d) - 2.0) / 2.0;
+        let deep = sk.deepest_node().unwrap();
+        assert!((deep.time - (1.0 + h)).abs() <= 1e-15, "d = {d}: {deep:?}");
+        assert!(deep.time > 1.0, "d = {d}: {deep:?}");
+        let inner: Vec<_> = sk.interior_nodes().collect();
+        assert_eq!(inner.len(), 4, "d = {d}: {inner:?}");
+        for (x, y, t) in [
+            (1.0 + h, 1.0 + h, 1.0 + h),
+            (4.0 - h, 1.0 + h, 1.0 + h),
+            (4.0, 1.0, 1.0),
+            (9.0, 1.0, 1.0),
+        ] {
+            assert!(
+                inner
+                    .iter()
+                    .any(|n| (n.position_approx.x - x).abs() <= 1e-14
+                        && (n.position_approx.y - y).abs() <= 1e-14
+                        && (n.time - t).abs() <= 1e-14),
+                "d = {d}: no node ({x}, {y}, {t}) in {inner:?}"
+            );
+        }
+    }
+}
+
+/// A (2 + d) x 2 rectangle: its flat ring at t = 1 ends at two nodes, (1, 1) and
+/// (1 + d, 1), joined by the ridge. The float clustering (points within 1e-9 times the
+/// size are one) merged them for d <= 1e-10, a node then off the offset lines of the
+/// short edge; the exact one keeps them apart down to one ulp.
+#[test]
+fn skeleton_flat_ring_keeps_nodes_apart_by_a_hair() {
+    for d in [1e-3, 1e-10, 1e-12, 2.0 * f64::EPSILON] {
+        let w = 2.0 + d;
+        let h = (w - 2.0) / 2.0;
+        let ring = pts(&[(0.0, 0.0), (w, 0.0), (w, 2.0), (0.0, 2.0)]);
+        assert_valid_skeleton(&ring);
+        let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+        let mut inner: Vec<(f64, f64, f64)> = sk
+            .interior_nodes()
+            .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
+            .collect();
+        inner.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(inner.len(), 2, "d = {d}: {inner:?}");
+        for &(x, y, t) in &inner {
+            assert!(
+                (y - 1.0).abs() <= 1e-15 && (t - 1.0).abs() <= 1e-15,
+                "d = {d}: {inner:?}"
+            );
+            assert!((x - 1.0).abs() <= 1e-15 || (x - 1.0 - 2.0 * h).abs() <= 1e-15);
+        }
+        let gap = inner[1].0 - inner[0].0;
+        assert!(
+            (gap - 2.0 * h).abs() <= 0.25 * 2.0 * h,
+            "d = {d}: {inner:?}"
+        );
+        assert_eq!(sk.arcs.len(), 5, "d = {d}");
+    }
+}
+
 #[test]
 fn skeleton_deepest_node_is_the_convex_mic() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(77);
@@ -1379,6 +1555,11 @@ fn stress_counts_integer_stars() {
                 if sk.validate().is_ok() && sk.validate_exact().is_ok() {
                     ok += 1;
                 } else {
+                    eprintln!(
+                        "trial {trial}: {:?} / {:?}: {ring:?} {w:?}",
+                        sk.validate(),
+                        sk.validate_exact()
+                    );
                     bad += 1;
                     bad_w += usize::from(weighted);
                 }

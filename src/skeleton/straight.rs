@@ -32,14 +32,16 @@
 //! lines, so it stays exact.
 //!
 //! Still float, with the tolerance [`MERGE_TOL`]: the collapse of a zero-width spike (a
-//! vertex between antiparallel edges, whose offset lines have just coincided): the
-//! flatness test and point clustering of the ring that contains it, and which front at
-//! its tip zips up first when a neighbour of the tip has no exact lines (else that is
-//! exact: `spike_zip_exact`); and events of vertices between parallel edges created at an
-//! event without an exact point of its own (a borrowed or float time; these get
-//! `Key::float` times), with the end tests of a split at such a vertex. Whether a ring
-//! can be flat at all, and which vertices are spikes, is exact. The MIC does not
-//! depend on this module: `mic.rs` is exact-certified on its own.
+//! vertex between antiparallel edges, whose offset lines have just coincided) when a
+//! vertex of the ring that contains it has no exact description or the time is a float
+//! one: the flatness test and point clustering of that ring (else both are exact:
+//! `flat_exact`, `exact_clusters`); which front at the spike's tip zips up first when a
+//! neighbour of the tip has no exact lines (else that is exact: `spike_zip_exact`); and
+//! events of vertices between parallel edges created at an event without an exact point
+//! of its own (a borrowed or float time; these get `Key::float` times), with the end
+//! tests of a split at such a vertex. Whether a ring can be flat at all, and which
+//! vertices are spikes, is exact. The MIC does not depend on this module: `mic.rs` is
+//! exact-certified on its own.
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
@@ -47,8 +49,9 @@ use crate::predicates::{orient2d, InputError, Point2, Sign};
 use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) of the float fallback only: the
-/// collapse of rings with a spike, and vertices between parallel edges that no wall
-/// describes (see the module documentation). Every other decision is exact.
+/// flatness and clustering of rings with a spike whose vertices lack exact lines, and
+/// vertices between parallel edges that no wall describes (see the module
+/// documentation). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
 
 /// A skeleton node: an input vertex (time 0) or an event.
@@ -222,6 +225,64 @@ fn orientation(ring: &[Point2]) -> Sign {
     orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
 }
 
+/// An exact point of the wavefront now: the meeting point of two lines (with the sign
+/// of their turn), or the point of a triple event at its time.
+#[derive(Clone, Copy, Debug)]
+enum XPt {
+    Lines(usize, usize, Ordering),
+    At(Key),
+}
+
+/// The clusters of coincident vertices of a flat ring: the cluster of every vertex, a
+/// representative (ring position) of each, and per ring edge the chain of clusters it
+/// runs over, from its start to its end.
+struct Clusters {
+    of: Vec<usize>,
+    reps: Vec<usize>,
+    chains: Vec<Vec<usize>>,
+}
+
+/// [`Clusters`] by float positions, with tolerance `tol`: the fallback when a vertex
+/// has no exact description.
+fn float_clusters(pos: &[[f64; 2]], tol: f64) -> Clusters {
+    let m = pos.len();
+    let near = |p: &[f64; 2], q: &[f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) <= tol;
+    let mut reps: Vec<usize> = Vec::new();
+    let mut of = vec![0usize; m];
+    for i in 0..m {
+        of[i] = match reps.iter().position(|&r| near(&pos[r], &pos[i])) {
+            Some(c) => c,
+            None => {
+                reps.push(i);
+                reps.len() - 1
+            }
+        };
+    }
+    let chains = (0..m)
+        .map(|i| {
+            let (a, b) = (of[i], of[(i + 1) % m]);
+            if a == b {
+                return vec![a];
+            }
+            let (pa, pb) = (pos[reps[a]], pos[reps[b]]);
+            let d = [pb[0] - pa[0], pb[1] - pa[1]];
+            let len2 = dot(d, d);
+            let mut chain: Vec<(f64, usize)> = (0..reps.len())
+                .filter_map(|c| {
+                    let q = pos[reps[c]];
+                    let w = [q[0] - pa[0], q[1] - pa[1]];
+                    let s = dot(w, d) / len2;
+                    let off = cross(d, w).abs() / len2.sqrt();
+                    (c == a || c == b || (off <= tol && s > 0.0 && s < 1.0)).then_some((s, c))
+                })
+                .collect();
+            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+            chain.into_iter().map(|(_, c)| c).collect()
+        })
+        .collect();
+    Clusters { of, reps, chains }
+}
+
 struct Wavefront {
     edges: Vec<Edge>,
     verts: Vec<Vert>,
@@ -306,6 +367,12 @@ impl Wavefront {
         node: usize,
     ) -> (usize, usize) {
         let t = key.approx;
+        // Still float (about 12 of the 20 000 stress builds): a borrowed key has the
+        // time of a triple but not its point (an edge whose three lines meet at all
+        // times, a spike zipping up, a flat collapse), and walls are built from a
+        // triple's point only (`EventKernel::add_wall_at`). An exact wall here would
+        // need a new kind of derived line, through the meeting point of two lines at
+        // another triple's time, in the kernel and in `validate_exact`.
         let point = matches!(key.def, KeyDef::Triple(_)) && !key.borrowed;
         if !(point
             && self.kernel.turn(left, right) == Ordering::Equal
@@ -441,12 +508,19 @@ impl Wavefront {
                     (key.dsign(), va.tl == vb.tr),
                     (Ordering::Less, true) | (Ordering::Greater, false)
                 );
-                if !shrink {
+                let when = k.cmp(&key, now);
+                // An input edge of zero length now (its three lines meet now: four or
+                // more offset lines concurrent, e.g. two edges of a tip collapsing at
+                // once) is gone from the wavefront polygon even if it would grow again:
+                // the skeleton after `now` is that of the offset polygon, which has no
+                // such edge. A step wall (speed 0) born at a point grows from zero.
+                let gone_now = when == Ordering::Equal && self.edges[e].w > 0.0;
+                if !(shrink || gone_now) {
                     continue;
                 }
                 // The edge shrinks and is not shorter than zero now, so it collapses
                 // at or after now; an earlier exact time would be a bug: treat it as now.
-                let key = if k.cmp(&key, now) == Ordering::Greater {
+                let key = if when == Ordering::Greater {
                     let t = nowt + len.max(0.0) / closing;
                     key.with_approx(if t.is_finite() && closing > 0.0 {
                         t
@@ -477,6 +551,9 @@ impl Wavefront {
             }
         }
         if let Some((_, a)) = spike {
+            // The float choice only when no spike has two neighbours with exact lines
+            // (1 of the 20 000 stress builds): a neighbour is then a vertex between
+            // parallel edges without a wall (see `new_vertices`) or another spike.
             let a = self.spike_zip_exact(now).unwrap_or(a);
             return Some((now.borrowed_at(nowt), Event::Edge { a }));
         }
@@ -625,6 +702,240 @@ impl Wavefront {
         })
     }
 
+    /// Whether a ring is flat now, decided exactly: every edge of it either has zero
+    /// length or lies on the offset line of an antiparallel edge of the ring, the two
+    /// lines coinciding now (the ring then covers each piece twice, once each way).
+    /// `None` when a vertex has no exact lines, `now` is a float time, or an edge has
+    /// spikes at both ends (no line to test the coincidence with).
+    fn flat_exact(&self, ring: &[usize], now: &Key) -> Option<bool> {
+        let k = &self.kernel;
+        if ring.len() <= 2 {
+            return Some(true);
+        }
+        let vs = |i: &usize| self.verts[*i].exact || self.verts[*i].spike;
+        if now.def == KeyDef::Float || !ring.iter().all(vs) {
+            return None;
+        }
+        for &i in ring {
+            let (v, w) = (&self.verts[i], &self.verts[self.verts[i].next]);
+            // A spike's two lines are antiparallel and coincide now (it lives for the
+            // instant of its event only): its two edges cover each other.
+            if v.spike || w.spike {
+                continue;
+            }
+            let e = v.right;
+            let zero = match k.triple_or_always(v.lo, e, w.ro) {
+                Ok(key) => k.cmp(&key, now) == Ordering::Equal,
+                Err(always) => always,
+            };
+            if zero {
+                continue;
+            }
+            // A line through the edge's end, not parallel to it: the antiparallel line
+            // coincides with `e` now iff it passes through that end now.
+            let a = if v.tl != Ordering::Equal {
+                v.lo
+            } else if w.tr != Ordering::Equal {
+                w.ro
+            } else {
+                return None;
+            };
+            let mut covered = false;
+            for &j in ring {
+                let f = self.verts[j].right;
+                // Unit normals of antiparallel lines have dot product -1, up to a few
+                // ulps: far from it, the exact test is not needed.
+                if j == i || dot(self.edges[e].u, self.edges[f].u) > -0.5 || !k.antiparallel(e, f) {
+                    continue;
+                }
+                match k.triple(a, e, f) {
+                    Some(key) if k.cmp(&key, now) == Ordering::Equal => {
+                        covered = true;
+                        break;
+                    }
+                    Some(_) => {}
+                    None => return None,
+                }
+            }
+            if !covered {
+                return Some(false);
+            }
+        }
+        Some(true)
+    }
+
+    /// The exact description of a ring vertex's position now: its two lines, or, for a
+    /// spike (whose lines coincide), the triple event it was born at, now. `None`
+    /// without one (a vertex between parallel edges, a spike of a borrowed time).
+    fn exact_point(&self, v: usize, now: &Key) -> Option<XPt> {
+        let vv = &self.verts[v];
+        if vv.spike {
+            let key = self.node_keys[vv.node];
+            let born_now = matches!(key.def, KeyDef::Triple(_))
+                && !key.borrowed
+                && self.kernel.cmp(&key, now) == Ordering::Equal;
+            return born_now.then_some(XPt::At(key));
+        }
+        vv.exact.then_some(XPt::Lines(vv.lo, vv.right, vv.tl))
+    }
+
+    /// The exact sign of the offset-line function of line `g` at point `p` now
+    /// (positive ahead of the line); see [`Wavefront::side_now`].
+    fn side_of(&self, p: &XPt, g: usize, now: &Key) -> Ordering {
+        let k = &self.kernel;
+        match *p {
+            XPt::Lines(a, b, _) if a == g || b == g => Ordering::Equal,
+            XPt::Lines(a, b, tab) => match k.triple(a, b, g) {
+                Some(key) => mul_sign(mul_sign(key.dsign(), k.cmp(now, &key)), tab),
+                None => mul_sign(k.t_sign(a, b, g).reverse(), tab),
+            },
+            XPt::At(key) => k.side(&key, g),
+        }
+    }
+
+    /// Whether exact points `pts[i]` and `pts[j]` coincide now: one lies on the lines
+    /// that define the other (two lines meeting at a point, or three lines meeting only
+    /// there). `side(k, g)` is [`Wavefront::side_of`] of `pts[k]` (memoized).
+    fn same_point(
+        pts: &[XPt],
+        i: usize,
+        j: usize,
+        side: &impl Fn(usize, usize) -> Ordering,
+    ) -> bool {
+        let on = |x: usize, g: usize| side(x, g) == Ordering::Equal;
+        match pts[j] {
+            XPt::Lines(c, d, _) => on(i, c) && on(i, d),
+            XPt::At(key) => match pts[i] {
+                XPt::Lines(a, b, _) => on(j, a) && on(j, b),
+                XPt::At(_) => {
+                    let KeyDef::Triple(t) = key.def else {
+                        return false;
+                    };
+                    t.iter().all(|&g| on(i, g as usize))
+                }
+            },
+        }
+    }
+
+    /// A line through exact point `p` that is not parallel to line `e`.
+    fn across(&self, p: &XPt, e: usize) -> Option<usize> {
+        let lines: Vec<usize> = match *p {
+            // Two lines that turn: the other one when one is `e` (no parallel test,
+            // which the filters cannot decide).
+            XPt::Lines(a, b, _) if b == e => return Some(a),
+            XPt::Lines(a, b, _) if a == e => return Some(b),
+            XPt::Lines(a, b, _) => vec![a, b],
+            XPt::At(key) => match key.def {
+                KeyDef::Triple(t) => t.iter().map(|&g| g as usize).collect(),
+                _ => vec![],
+            },
+        };
+        lines
+            .into_iter()
+            .find(|&g| self.kernel.turn(g, e) != Ordering::Equal)
+    }
+
+    /// The exact clusters of a flat ring now: the cluster of every vertex, a
+    /// representative vertex of each, and for every ring edge the clusters on it from
+    /// its start to its end, in order. Points on the edge's line are ordered by the side
+    /// of a line across it through one of them. `None` when a vertex has no exact
+    /// description (then the float clustering decides).
+    fn exact_clusters(&self, ring: &[usize], pos: &[[f64; 2]], now: &Key) -> Option<Clusters> {
+        if now.def == KeyDef::Float {
+            return None;
+        }
+        let pts: Vec<XPt> = ring
+            .iter()
+            .map(|&v| self.exact_point(v, now))
+            .collect::<Option<_>>()?;
+        // The same side tests recur (points against the lines of other points).
+        let memo: std::cell::RefCell<Vec<((usize, usize), Ordering)>> = Default::default();
+        let side = |k: usize, g: usize| {
+            if let Some(&(_, r)) = memo.borrow().iter().find(|(x, _)| *x == (k, g)) {
+                return r;
+            }
+            let r = self.side_of(&pts[k], g, now);
+            memo.borrow_mut().push(((k, g), r));
+            r
+        };
+        // Vertices born now at one node are at that node (no kernel call needed).
+        let born_at = |i: usize| {
+            let n = self.verts[ring[i]].node;
+            (self.kernel.cmp(&self.node_keys[n], now) == Ordering::Equal).then_some(n)
+        };
+        let born: Vec<Option<usize>> = (0..ring.len()).map(born_at).collect();
+        let mut reps: Vec<usize> = Vec::new();
+        let mut of = vec![0usize; ring.len()];
+        for i in 0..ring.len() {
+            let same = |r: usize| {
+                (born[i].is_some() && born[i] == born[r]) || Self::same_point(&pts, r, i, &side)
+            };
+            // The float positions only choose the order of the exact tests: nearest
+            // first, so that a match is usually the first test.
+            let mut order: Vec<usize> = (0..reps.len()).collect();
+            let d2 = |c: &usize| {
+                let (p, q) = (pos[reps[*c]], pos[i]);
+                (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)
+            };
+            order.sort_by(|x, y| d2(x).total_cmp(&d2(y)));
+            of[i] = match order.into_iter().find(|&c| same(reps[c])) {
+                Some(c) => c,
+                None => {
+                    reps.push(i);
+                    reps.len() - 1
+                }
+            };
+        }
+        let m = ring.len();
+        let mut chains = Vec::with_capacity(m);
+        for i in 0..m {
+            let (a, b) = (of[i], of[(i + 1) % m]);
+            if a == b {
+                chains.push(vec![a]);
+                continue;
+            }
+            if reps.len() == 2 {
+                chains.push(vec![a, b]);
+                continue;
+            }
+            let e = self.verts[ring[i]].right;
+            let (ra, rb) = (reps[a], reps[b]);
+            let (ga, gb) = (self.across(&pts[ra], e)?, self.across(&pts[rb], e)?);
+            let (sb, sa) = (side(rb, ga), side(ra, gb));
+            let mut inner: Vec<usize> = Vec::new();
+            for c in 0..reps.len() {
+                let rc = reps[c];
+                // The order tests first: off the segment, one of them is a nonzero sign,
+                // which the filters decide; being on the line is a zero, which they
+                // cannot.
+                if c == a
+                    || c == b
+                    || side(rc, ga) != sb
+                    || side(rc, gb) != sa
+                    || side(rc, e) != Ordering::Equal
+                {
+                    continue;
+                }
+                // Insert by distance from `a`: `c` goes before `x` iff it lies on `a`'s
+                // side of the line across through `x`.
+                let mut at = inner.len();
+                for (k, &x) in inner.iter().enumerate() {
+                    let gx = self.across(&pts[reps[x]], e)?;
+                    if side(rc, gx) == side(ra, gx) {
+                        at = k;
+                        break;
+                    }
+                }
+                inner.insert(at, c);
+            }
+            let mut chain = vec![a];
+            chain.extend(inner);
+            chain.push(b);
+            chains.push(chain);
+        }
+        Some(Clusters { of, reps, chains })
+    }
+
     fn ring(&self, start: usize) -> Vec<usize> {
         let mut out = vec![start];
         let mut v = self.verts[start].next;
@@ -641,7 +952,10 @@ impl Wavefront {
     ///
     /// Only rings of at most two vertices or with a vertex between antiparallel edges
     /// (exact test) can be flat: a ring turns back on itself only there. The flatness
-    /// test itself and the clustering are float, with tolerance [`MERGE_TOL`].
+    /// test and the clustering are exact ([`Wavefront::flat_exact`],
+    /// [`Wavefront::exact_clusters`]) unless a vertex of the ring has no exact
+    /// description or `now` is a float time; then they are float, with tolerance
+    /// [`MERGE_TOL`].
     fn collapse_if_flat(&mut self, v: usize, now: &Key) {
         if !self.verts[v].active {
             return;
@@ -657,49 +971,47 @@ impl Wavefront {
         }
         let pos: Vec<[f64; 2]> = ring.iter().map(|&k| self.verts[k].at(t)).collect();
         let m = ring.len();
-        let area: f64 = (0..m)
-            .map(|i| {
-                let (p, q) = (pos[i], pos[(i + 1) % m]);
-                (p[0] - pos[0][0]) * (q[1] - pos[0][1]) - (q[0] - pos[0][0]) * (p[1] - pos[0][1])
-            })
-            .sum::<f64>()
-            * 0.5;
         let tol = MERGE_TOL * self.scale;
-        // Flat: the mean width (area over perimeter) is below the tolerance. A ring that
-        // runs around a loop twice (outer and hole fronts meeting) is flat too.
-        let perimeter: f64 = (0..m)
-            .map(|i| {
-                let (p, q) = (pos[i], pos[(i + 1) % m]);
-                (q[0] - p[0]).hypot(q[1] - p[1])
-            })
-            .sum();
-        if m > 2 && area.abs() > tol * perimeter {
+        let flat = self.flat_exact(&ring, now).unwrap_or_else(|| {
+            // The float fallback: the mean width (area over perimeter) is below the
+            // tolerance. A ring that runs around a loop twice (outer and hole fronts
+            // meeting) is flat too.
+            let area: f64 = (0..m)
+                .map(|i| {
+                    let (p, q) = (pos[i], pos[(i + 1) % m]);
+                    (p[0] - pos[0][0]) * (q[1] - pos[0][1])
+                        - (q[0] - pos[0][0]) * (p[1] - pos[0][1])
+                })
+                .sum::<f64>()
+                * 0.5;
+            let perimeter: f64 = (0..m)
+                .map(|i| {
+                    let (p, q) = (pos[i], pos[(i + 1) % m]);
+                    (q[0] - p[0]).hypot(q[1] - p[1])
+                })
+                .sum();
+            m <= 2 || area.abs() <= tol * perimeter
+        });
+        if !flat {
             return;
         }
         // Clusters of coincident vertices, each with one node (an existing node of a
-        // member when it is already there at time t).
-        let mut clusters: Vec<([f64; 2], usize)> = Vec::new();
-        let mut of = vec![0usize; m];
-        for i in 0..m {
-            let here = pos[i];
-            let near = |c: &[f64; 2]| (c[0] - here[0]).hypot(c[1] - here[1]) <= tol;
-            let c = match clusters.iter().position(|(c, _)| near(c)) {
-                Some(c) => c,
-                None => {
-                    let own = self.verts[ring[i]].node;
-                    let at = self.nodes[own];
-                    let node = if near(&[at.position_approx.x, at.position_approx.y])
-                        && self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal
-                    {
-                        own
-                    } else {
-                        self.add_node(here, &now.borrowed_at(t))
-                    };
-                    clusters.push((here, node));
-                    clusters.len() - 1
-                }
+        // member when it is already there at time t), and the clusters along every ring
+        // edge: exact when every vertex has an exact description, else float.
+        let Clusters { of, reps, chains } = self
+            .exact_clusters(&ring, &pos, now)
+            .unwrap_or_else(|| float_clusters(&pos, tol));
+        let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
+        for &r in &reps {
+            let here = pos[r];
+            let own = self.verts[ring[r]].node;
+            // A vertex whose node is of this time has not moved: it is at that node.
+            let node = if self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal {
+                own
+            } else {
+                self.add_node(here, &now.borrowed_at(t))
             };
-            of[i] = c;
+            clusters.push((here, node));
         }
         for i in 0..m {
             self.arc(ring[i], clusters[of[i]].1);
@@ -707,27 +1019,10 @@ impl Wavefront {
         // Each ring edge runs over a chain of clusters; the zero-area ring covers every
         // piece twice (once each way), so each piece is one arc between two edges.
         let mut pieces: Vec<(usize, usize, usize, Option<usize>)> = Vec::new();
-        for i in 0..m {
-            let (a, b) = (of[i], of[(i + 1) % m]);
-            if a == b {
-                continue;
-            }
-            let (pa, pb) = (clusters[a].0, clusters[b].0);
-            let d = [pb[0] - pa[0], pb[1] - pa[1]];
-            let len2 = dot(d, d);
-            let mut chain: Vec<(f64, usize)> = (0..clusters.len())
-                .filter_map(|c| {
-                    let q = clusters[c].0;
-                    let w = [q[0] - pa[0], q[1] - pa[1]];
-                    let s = dot(w, d) / len2;
-                    let off = cross(d, w).abs() / len2.sqrt();
-                    (c == a || c == b || (off <= tol && s > 0.0 && s < 1.0)).then_some((s, c))
-                })
-                .collect();
-            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (i, chain) in chains.iter().enumerate() {
             let e = self.verts[ring[i]].right;
             for w in chain.windows(2) {
-                let (x, y) = (w[0].1, w[1].1);
+                let (x, y) = (w[0], w[1]);
                 match pieces
                     .iter_mut()
                     .find(|p| (p.0 == x && p.1 == y) || (p.0 == y && p.1 == x))
