@@ -3,6 +3,7 @@
 //! timed on one thread and on rayon's pool (`RAYON_NUM_THREADS`, else one per core); the
 //! triangulation is sequential either way. Each figure is the fastest of
 //! `RESTRICTED_TIMING_REPS` runs (default 5); a noisy machine wants more.
+//! `RESTRICTED_TIMING_SIZES` (comma-separated) picks other site counts.
 //! `cargo run --release --example restricted_timing`
 
 use powerpack::polygon::{Containment, Domain};
@@ -26,7 +27,12 @@ fn main() {
         "| sites | triangulation ms | restricted ms, 1 thread | ratio | restricted ms, {threads} threads | ratio | clipped cells |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|");
-    for n in [1_000usize, 10_000, 100_000] {
+    // RESTRICTED_TIMING_SIZES=1000,10000 picks the sizes (default 1e3, 1e4, 1e5).
+    let sizes: Vec<usize> = std::env::var("RESTRICTED_TIMING_SIZES")
+        .ok()
+        .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![1_000, 10_000, 100_000]);
+    for n in sizes {
         let k = (n as f64 / 1000.0).sqrt();
         let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
         let domain = Domain::new(
