@@ -2,7 +2,7 @@
 //! symmetric, permuting the sites changes nothing, degenerate placements do not break it.
 
 use powerpack::polygon::{embedded_names, Containment, Domain};
-use powerpack::power::RegularTriangulation;
+use powerpack::power::{RegularTriangulation, RestrictedCell, RestrictedDiagram};
 use powerpack::predicates::{Point2, WeightedPoint};
 use rand::{Rng, SeedableRng};
 
@@ -75,7 +75,7 @@ fn sites_on_domain_vertices_and_a_grid_of_sites() {
         })
         .collect();
     sites.extend(random_sites(&domain, 30, 5, 0.0));
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
     // An integer grid of equal-weight sites: cocircular everywhere.
     let (lo, hi) = domain.bbox();
     let grid: Vec<WeightedPoint> = (0..20)
@@ -184,6 +184,20 @@ fn p(x: f64, y: f64) -> Point2 {
 
 /// The site at (0.5, 0.5) among its eight neighbours on a unit grid: its power cell is
 /// the unit square [0, 1]^2.
+/// The diagram of [`unit_cell_sites`] restricted to `domain`.
+fn unit_cell_diagram(domain: &Domain) -> RestrictedDiagram {
+    RegularTriangulation::new(&unit_cell_sites())
+        .unwrap()
+        .restricted_to(domain)
+}
+
+/// The signed areas of a cell's rings, smallest first.
+fn sorted_ring_areas(c: &RestrictedCell) -> Vec<f64> {
+    let mut areas: Vec<f64> = c.rings_approx.iter().map(|r| signed_area(r)).collect();
+    areas.sort_by(f64::total_cmp);
+    areas
+}
+
 fn unit_cell_sites() -> Vec<WeightedPoint> {
     let mut sites = vec![WeightedPoint::new(0.5, 0.5, 0.0)];
     for (dx, dy) in [
@@ -251,15 +265,11 @@ fn a_cell_split_by_a_reflex_notch_is_two_separate_pieces() {
         vec![],
     )
     .unwrap();
-    let sites = unit_cell_sites();
-    let d = RegularTriangulation::new(&sites)
-        .unwrap()
-        .restricted_to(&domain);
+    let d = unit_cell_diagram(&domain);
     let c = d.cells[0].as_ref().unwrap();
     assert_eq!(c.pieces, 2);
     assert_eq!(c.rings_approx.len(), 2, "{:?}", c.rings_approx);
-    let mut areas: Vec<f64> = c.rings_approx.iter().map(|r| signed_area(r)).collect();
-    areas.sort_by(f64::total_cmp);
+    let areas = sorted_ring_areas(c);
     for a in areas {
         assert!((a - 0.4).abs() < 1e-12, "piece area {a}");
     }
@@ -273,7 +283,7 @@ fn a_cell_split_by_a_reflex_notch_is_two_separate_pieces() {
     // bisector, 0.4 long each; those to the right lie in the notch's line of sight.
     let left = c.neighbours.iter().find(|e| e.0 == 4).unwrap();
     assert!((left.1 - 0.8).abs() < 1e-12, "{left:?}");
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
 }
 
 #[test]
@@ -313,7 +323,7 @@ fn a_domain_wall_on_a_bisector_leaves_no_spike() {
             c.rings_approx
         );
     }
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
 }
 
 #[test]
@@ -397,7 +407,7 @@ fn holes_cut_by_a_cell_join_its_outer_ring_and_holes_inside_stay_holes() {
         "{:?}",
         c.rings_approx
     );
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
 }
 
 proptest::proptest! {
@@ -472,10 +482,7 @@ fn pieces_meeting_at_a_single_point_are_two_pieces() {
     // meeting only at (0.5, 0). `pieces` counts components of the interior, so two,
     // each with its own counterclockwise ring of area (1 - 1/8) / 2.
     let domain = notch_to_cell_bottom();
-    let sites = unit_cell_sites();
-    let d = RegularTriangulation::new(&sites)
-        .unwrap()
-        .restricted_to(&domain);
+    let d = unit_cell_diagram(&domain);
     let c = d.cells[0].as_ref().unwrap();
     assert_eq!(c.pieces, 2, "{:?}", c.rings_approx);
     assert_eq!(c.rings_approx.len(), 2, "{:?}", c.rings_approx);
@@ -488,7 +495,7 @@ fn pieces_meeting_at_a_single_point_are_two_pieces() {
     // The cell below has the tip on its boundary too, but the notch lies outside it.
     let below = d.cells[2].as_ref().unwrap();
     assert_eq!(below.pieces, 1, "{:?}", below.rings_approx);
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
 }
 
 #[test]
@@ -508,14 +515,10 @@ fn pieces_meeting_at_a_cell_corner_are_two_pieces() {
         vec![],
     )
     .unwrap();
-    let sites = unit_cell_sites();
-    let d = RegularTriangulation::new(&sites)
-        .unwrap()
-        .restricted_to(&domain);
+    let d = unit_cell_diagram(&domain);
     let c = d.cells[0].as_ref().unwrap();
     assert_eq!(c.pieces, 2, "{:?}", c.rings_approx);
-    let mut areas: Vec<f64> = c.rings_approx.iter().map(|r| signed_area(r)).collect();
-    areas.sort_by(f64::total_cmp);
+    let areas = sorted_ring_areas(c);
     assert_eq!(areas.len(), 2, "{:?}", c.rings_approx);
     assert!((areas[0] - 0.125).abs() < 1e-12 && (areas[1] - 0.625).abs() < 1e-12);
     // The other cells at the corner have it on their boundary, the notch outside them.
@@ -523,7 +526,7 @@ fn pieces_meeting_at_a_cell_corner_are_two_pieces() {
         let other = d.cells[site].as_ref().unwrap();
         assert_eq!(other.pieces, 1, "site {site}: {:?}", other.rings_approx);
     }
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
 }
 
 #[test]
@@ -535,13 +538,10 @@ fn a_hole_touching_the_cell_boundary_at_a_point_leaves_one_piece() {
         vec![vec![p(0.5, 0.), p(0.4, 0.5), p(0.6, 0.5)]],
     )
     .unwrap();
-    let sites = unit_cell_sites();
-    let d = RegularTriangulation::new(&sites)
-        .unwrap()
-        .restricted_to(&domain);
+    let d = unit_cell_diagram(&domain);
     let c = d.cells[0].as_ref().unwrap();
     assert_eq!(c.pieces, 1, "{:?}", c.rings_approx);
     assert_eq!(c.rings_approx.len(), 2, "{:?}", c.rings_approx);
     assert!((c.area - 0.95).abs() < 1e-12);
-    check_partition(&domain, &sites);
+    check_partition(&domain, &unit_cell_sites());
 }
