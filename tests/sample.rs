@@ -73,6 +73,11 @@ fn unsupported_requests_are_typed_errors() {
     assert!(Psd::parse("0.5:20-30,0.4:30-80").is_err());
 }
 
+/// A run folder's `summary.json`.
+fn read_summary(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn cli_writes_every_file_or_none() {
     let bin = env!("CARGO_BIN_EXE_powerpack");
@@ -100,8 +105,7 @@ fn cli_writes_every_file_or_none() {
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["metrics"]["overlaps"], 0);
     // A bad distribution: exit status 2, a message naming the problem, no files.
     let bad = dir.path().join("bad");
@@ -151,8 +155,7 @@ fn cli_thorough_relaxes_every_disc_longer() {
         "{}",
         String::from_utf8_lossy(&ok.stderr)
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["options"]["stall_window"], 100);
     assert_eq!(summary["options"]["local_below"], 0);
     assert_eq!(summary["metrics"]["overlaps"], 0);
