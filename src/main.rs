@@ -546,6 +546,14 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     };
     // Export formats are checked before the (long) run.
     let formats = parse_formats(a.export)?;
+    let known =
+        a.method == "paper" || powerpack::baselines::Baseline::from_name(a.method).is_some();
+    if a.thorough && known {
+        eprintln!(
+            "powerpack sample: note: --thorough applies to --method ours; {} ignores it",
+            a.method
+        );
+    }
     let method = match a.method {
         "ours" => Method::Ours,
         "paper" => Method::Paper,
