@@ -814,7 +814,9 @@ fn lift_or_drop_undersized(particles: &mut Vec<Particle>, domain: &Domain, psd: 
 /// Moves discs between neighbouring bins when one holds fewer radii than its share and
 /// the other more: up, a disc whose room reaches the upper bin's lower edge grows to
 /// exactly that edge, those needing the least growth first (growing into its own room
-/// never creates an overlap); down, a disc just above the edge shrinks to just below it.
+/// never creates an overlap), or, when the room falls short, the discs in its way shrink
+/// within their bins to make it ([`DiscGrid::squeeze_for`]); down, a disc just above the
+/// edge shrinks to just below it.
 fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
     let bins = psd.bins();
     let probs = psd.bin_probabilities();
@@ -839,7 +841,9 @@ fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
             if !(lagging && surplus) {
                 break;
             }
-            if grid.room_except(particles, domain, i, margin) >= edge {
+            if grid.room_except(particles, domain, i, margin) >= edge
+                || grid.squeeze_for(particles, domain, psd, i, edge, margin)
+            {
                 particles[i].r = edge;
                 counts[b - 1] -= 1;
                 counts[b] += 1;
@@ -1146,6 +1150,50 @@ impl DiscGrid {
         room
     }
 
+    /// Makes room for disc `i` to take radius `r` where it stands by shrinking the discs
+    /// in its way, each by at most [`SQUEEZE`] of its radius and never out of its bin.
+    /// Returns false, changing nothing, when that is not enough or the boundary is in the
+    /// way. Shrinking never creates an overlap, and `i` then fits its room.
+    fn squeeze_for(
+        &self,
+        particles: &mut [Particle],
+        domain: &Domain,
+        psd: &Psd,
+        i: usize,
+        r: f64,
+        margin: f64,
+    ) -> bool {
+        let q = particles[i].centre();
+        if domain.distance_to_boundary_approx(&q) - margin < r {
+            return false;
+        }
+        let (cx, cy) = self.cell(&q);
+        let mut squeezed = Vec::new();
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
+                for &j in &self.cells[gy * self.cols + gx] {
+                    if j == i {
+                        continue;
+                    }
+                    let p = &particles[j];
+                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                    let fits = d - r - margin;
+                    if fits >= p.r {
+                        continue;
+                    }
+                    if fits < (1.0 - SQUEEZE) * p.r || psd.bin_index(fits) != psd.bin_index(p.r) {
+                        return false;
+                    }
+                    squeezed.push((j, fits));
+                }
+            }
+        }
+        for (j, fits) in squeezed {
+            particles[j].r = fits;
+        }
+        true
+    }
+
     /// The radius disc `i` could take where it stands, the others as they are.
     fn room_except(&self, particles: &[Particle], domain: &Domain, i: usize, margin: f64) -> f64 {
         let q = particles[i].centre();
@@ -1165,6 +1213,10 @@ impl DiscGrid {
         room
     }
 }
+
+/// The most a neighbour shrinks, as a fraction of its radius, to let a disc grow into a
+/// lagging bin (the same bound as a disc shrunk into a lagging lower bin).
+const SQUEEZE: f64 = 0.1;
 
 /// Float margin kept below every clearance, relative to the domain's coordinate scale:
 /// cell vertices are constructions whose absolute error grows with the coordinates, so a
@@ -1254,18 +1306,28 @@ mod tests {
             vec![],
         )
         .unwrap();
-        // Ten discs just under the small bin's top, far apart, and one pair that touches.
+        // Ten discs just under the small bin's top, far apart; a pair that touches; and a
+        // disc that the wall keeps from reaching the middle bin.
         let mut ps: Vec<Particle> = (0..10)
             .map(|k| Particle::new(100.0 + 150.0 * k as f64, 500.0, 29.0, 29.0))
             .collect();
         ps.push(Particle::new(1000.0, 1000.0, 29.5, 29.5));
         ps.push(Particle::new(1059.0, 1000.0, 29.5, 29.5));
+        ps.push(Particle::new(29.9, 1500.0, 29.8, 29.8));
         repair_bins(&mut ps, &domain, &psd);
         let f = psd.bin_fractions(&ps.iter().map(|p| p.r).collect::<Vec<_>>());
         assert!(f[1] > 0.3, "{f:?}");
-        assert!(ps.iter().all(|p| p.r == 30.0 || p.r == 29.0 || p.r == 29.5));
-        // The touching pair has no room to grow.
-        assert_eq!((ps[10].r, ps[11].r), (29.5, 29.5));
+        // The first of the touching pair grows by squeezing the second, which stays in
+        // its bin; the second cannot squeeze the first back out of the middle bin.
+        assert_eq!(ps[10].r, 30.0);
+        assert!(
+            (ps[11].r - 29.0).abs() < 1e-6 && ps[11].r < 29.0,
+            "{}",
+            ps[11].r
+        );
+        // Growing the disc at the wall would cross the boundary.
+        assert_eq!(ps[12].r, 29.8);
+        assert!(ps[..10].iter().all(|p| p.r == 30.0 || p.r == 29.0));
         Packing::new(ps).validate(&domain).unwrap();
     }
 
