@@ -841,8 +841,11 @@ fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
             if !(lagging && surplus) {
                 break;
             }
+            // Squeezing costs disc area: only when the bins miss by more than the
+            // attempts' allowance.
             if grid.room_except(particles, domain, i, margin) >= edge
-                || grid.squeeze_for(particles, domain, psd, i, edge, margin)
+                || (bin_error(&counts, &probs) > SQUEEZE_ABOVE
+                    && grid.squeeze_for(particles, domain, psd, i, edge, margin))
             {
                 particles[i].r = edge;
                 counts[b - 1] -= 1;
@@ -1217,6 +1220,22 @@ impl DiscGrid {
 /// The most a neighbour shrinks, as a fraction of its radius, to let a disc grow into a
 /// lagging bin (the same bound as a disc shrunk into a lagging lower bin).
 const SQUEEZE: f64 = 0.1;
+
+/// The bin RMSPE above which [`repair_bins`] squeezes neighbours: the allowance of the
+/// attempts' score. Squeezing always cost disc area on the table's shapes, so it is kept
+/// for packings that would otherwise miss the bin goal (5 %).
+const SQUEEZE_ABOVE: f64 = 0.04;
+
+/// The bin RMSPE of bin counts against the bins' probabilities.
+fn bin_error(counts: &[usize], probs: &[f64]) -> f64 {
+    let n = counts.iter().sum::<usize>().max(1) as f64;
+    let s: f64 = counts
+        .iter()
+        .zip(probs)
+        .map(|(&c, &p)| ((c as f64 / n - p) / p).powi(2))
+        .sum();
+    (s / probs.len().max(1) as f64).sqrt()
+}
 
 /// Float margin kept below every clearance, relative to the domain's coordinate scale:
 /// cell vertices are constructions whose absolute error grows with the coordinates, so a
