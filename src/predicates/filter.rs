@@ -109,18 +109,16 @@ pub fn power_test(
 /// (covered by 7 u); tiny magnitudes, where underflow could break that, decline.
 #[inline]
 pub fn power_compare(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Option<Sign> {
-    let (dax, day) = (q.x - a.x, q.y - a.y);
-    let (dbx, dby) = (q.x - b.x, q.y - b.y);
-    let (sa, sb) = (dax * dax + day * day, dbx * dbx + dby * dby);
-    let dw = a.w - b.w;
-    let f = (sa - sb) - dw;
-    let magnitude = sa + sb + dw.abs();
-    let bound = 7.0 * U * magnitude;
-    if !bound.is_finite() || magnitude < 1e-290 {
-        None
-    } else if f > bound {
+    let (f, bound) = power_difference_bounded(q, a, b)?;
+    sign_beyond(f, bound)
+}
+
+/// The sign of `v` when `|v|` exceeds its error bound `e`.
+#[inline]
+fn sign_beyond(v: f64, e: f64) -> Option<Sign> {
+    if v > e {
         Some(Sign::Positive)
-    } else if -f > bound {
+    } else if -v > e {
         Some(Sign::Negative)
     } else {
         None
@@ -190,9 +188,9 @@ fn power_difference(q: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Approx 
     pow(a).sub(pow(b))
 }
 
-/// `pow_a(q) - pow_b(q)` in plain floats with a bound on its error, as in
-/// [`power_compare`] (six roundings per term, covered by 7 u times the magnitudes);
-/// `None` where underflow or overflow could break the bound.
+/// `pow_a(q) - pow_b(q)` in plain floats with a bound on its error (six roundings per
+/// term, covered by 7 u times the magnitudes); `None` where underflow or overflow could
+/// break the bound.
 #[inline]
 fn power_difference_bounded(
     q: &Point2,
@@ -262,16 +260,7 @@ fn power_compare_at_crossing_plain(
     if !num_bound.is_finite() || !denom_bound.is_finite() {
         return None;
     }
-    let sign = |v: f64, e: f64| {
-        if v > e {
-            Some(Sign::Positive)
-        } else if -v > e {
-            Some(Sign::Negative)
-        } else {
-            None
-        }
-    };
-    Some(sign(num, num_bound)?.times(sign(denom, denom_bound)?))
+    Some(sign_beyond(num, num_bound)?.times(sign_beyond(denom, denom_bound)?))
 }
 
 /// The power determinant in plain floats (no bound), for static filters whose caller
