@@ -41,6 +41,19 @@ pub struct Metrics {
     pub mean_radius: f64,
 }
 
+/// RMSPE of bin fractions against the bins' probabilities (see [`Metrics::bin_rmspe`]).
+pub(crate) fn bin_rmspe(fractions: &[f64], probs: &[f64]) -> f64 {
+    let s: f64 = fractions
+        .iter()
+        .zip(probs)
+        .map(|(f, p)| {
+            let e = (f - p) / p;
+            e * e
+        })
+        .sum();
+    (s / probs.len() as f64).sqrt()
+}
+
 /// Computes every [`Metrics`] field (see each field's documentation).
 pub fn measure(packing: &Packing, domain: &Domain, psd: &Psd) -> Metrics {
     let ps = &packing.particles;
@@ -78,18 +91,7 @@ pub fn measure(packing: &Packing, domain: &Domain, psd: &Psd) -> Metrics {
         (s / n as f64).sqrt()
     };
     let bin_fractions = psd.bin_fractions(&radii);
-    let bin_rmspe = {
-        let probs = psd.bin_probabilities();
-        let s: f64 = bin_fractions
-            .iter()
-            .zip(&probs)
-            .map(|(f, p)| {
-                let e = (f - p) / p;
-                e * e
-            })
-            .sum();
-        (s / probs.len() as f64).sqrt()
-    };
+    let bin_rmspe = bin_rmspe(&bin_fractions, &psd.bin_probabilities());
     let min_r = psd.min_radius();
     let smallest_over_min = if n == 0 {
         0.0

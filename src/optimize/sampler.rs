@@ -48,7 +48,7 @@
 //! radii are float constructions; the settle pass keeps a margin and the final packing
 //! is checked with exact arithmetic before it is returned.
 
-use super::metrics::{measure, HistoryRow, Metrics};
+use super::metrics::{bin_rmspe, measure, HistoryRow, Metrics};
 use super::packing::{Packing, Particle};
 use super::psd::Psd;
 use crate::polygon::{Containment, Domain};
@@ -827,6 +827,8 @@ fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
             counts[b] += 1;
         }
     }
+    let fractions =
+        |counts: &[usize]| -> Vec<f64> { counts.iter().map(|&c| c as f64 / n).collect() };
     let margin = settle_margin(domain);
     let grid = DiscGrid::new(domain, gap_reach(particles, psd), particles);
     for b in 1..bins.len() {
@@ -844,7 +846,7 @@ fn repair_bins(particles: &mut [Particle], domain: &Domain, psd: &Psd) {
             // Squeezing costs disc area: only when the bins miss by more than the
             // attempts' allowance.
             if grid.room_except(particles, domain, i, margin) >= edge
-                || (bin_error(&counts, &probs) > SQUEEZE_ABOVE
+                || (bin_rmspe(&fractions(&counts), &probs) > SQUEEZE_ABOVE
                     && grid.squeeze_for(particles, domain, psd, i, edge, margin))
             {
                 particles[i].r = edge;
@@ -1137,18 +1139,23 @@ impl DiscGrid {
         let (cx, cy) = self.cell(q);
         self.cells[cy * self.cols + cx].push(i);
     }
+
+    /// The discs in the 3 x 3 cells around `q`: every disc that can touch a disc at `q`.
+    fn near(&self, q: &Point2) -> impl Iterator<Item = usize> + '_ {
+        let (cx, cy) = self.cell(q);
+        (cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1)).flat_map(move |gy| {
+            (cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1))
+                .flat_map(move |gx| self.cells[gy * self.cols + gx].iter().copied())
+        })
+    }
+
     /// The radius a disc at `q` could take, the discs as they are.
     fn room(&self, particles: &[Particle], domain: &Domain, q: &Point2, margin: f64) -> f64 {
-        let (cx, cy) = self.cell(q);
         let mut room = domain.distance_to_boundary_approx(q) - margin;
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
-            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
-                for &j in &self.cells[gy * self.cols + gx] {
-                    let p = &particles[j];
-                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
-                    room = room.min(d - p.r - margin);
-                }
-            }
+        for j in self.near(q) {
+            let p = &particles[j];
+            let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+            room = room.min(d - p.r - margin);
         }
         room
     }
@@ -1170,26 +1177,18 @@ impl DiscGrid {
         if domain.distance_to_boundary_approx(&q) - margin < r {
             return false;
         }
-        let (cx, cy) = self.cell(&q);
         let mut squeezed = Vec::new();
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
-            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
-                for &j in &self.cells[gy * self.cols + gx] {
-                    if j == i {
-                        continue;
-                    }
-                    let p = &particles[j];
-                    let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
-                    let fits = d - r - margin;
-                    if fits >= p.r {
-                        continue;
-                    }
-                    if fits < (1.0 - SQUEEZE) * p.r || psd.bin_index(fits) != psd.bin_index(p.r) {
-                        return false;
-                    }
-                    squeezed.push((j, fits));
-                }
+        for j in self.near(&q).filter(|&j| j != i) {
+            let p = &particles[j];
+            let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+            let fits = d - r - margin;
+            if fits >= p.r {
+                continue;
             }
+            if fits < (1.0 - SQUEEZE) * p.r || psd.bin_index(fits) != psd.bin_index(p.r) {
+                return false;
+            }
+            squeezed.push((j, fits));
         }
         for (j, fits) in squeezed {
             particles[j].r = fits;
@@ -1200,18 +1199,11 @@ impl DiscGrid {
     /// The radius disc `i` could take where it stands, the others as they are.
     fn room_except(&self, particles: &[Particle], domain: &Domain, i: usize, margin: f64) -> f64 {
         let q = particles[i].centre();
-        let (cx, cy) = self.cell(&q);
         let mut room = domain.distance_to_boundary_approx(&q) - margin;
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1) {
-            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1) {
-                for &j in &self.cells[gy * self.cols + gx] {
-                    if j != i {
-                        let p = &particles[j];
-                        let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
-                        room = room.min(d - p.r - margin);
-                    }
-                }
-            }
+        for j in self.near(&q).filter(|&j| j != i) {
+            let p = &particles[j];
+            let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+            room = room.min(d - p.r - margin);
         }
         room
     }
@@ -1225,17 +1217,6 @@ const SQUEEZE: f64 = 0.1;
 /// attempts' score. Squeezing always cost disc area on the table's shapes, so it is kept
 /// for packings that would otherwise miss the bin goal (5 %).
 const SQUEEZE_ABOVE: f64 = 0.04;
-
-/// The bin RMSPE of bin counts against the bins' probabilities.
-fn bin_error(counts: &[usize], probs: &[f64]) -> f64 {
-    let n = counts.iter().sum::<usize>().max(1) as f64;
-    let s: f64 = counts
-        .iter()
-        .zip(probs)
-        .map(|(&c, &p)| ((c as f64 / n - p) / p).powi(2))
-        .sum();
-    (s / probs.len().max(1) as f64).sqrt()
-}
 
 /// Float margin kept below every clearance, relative to the domain's coordinate scale:
 /// cell vertices are constructions whose absolute error grows with the coordinates, so a
