@@ -8,17 +8,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use powerpack::optimize::psd::Psd;
 use powerpack::optimize::sampler::{sample, SampleOptions, Start};
 use powerpack::polygon::Domain;
-use powerpack::predicates::Point2;
 use std::time::Duration;
-
-fn scaled(domain: &Domain, k: f64) -> Domain {
-    let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
-    Domain::new(
-        scale(domain.outer()),
-        domain.holes().iter().map(|h| scale(h)).collect(),
-    )
-    .expect("a scaled valid domain is valid")
-}
 
 fn bench(c: &mut Criterion) {
     let bunny = Domain::embedded("bunny").expect("embedded");
@@ -37,7 +27,7 @@ fn bench(c: &mut Criterion) {
     diagram.attempts = 1;
     // The unscaled bunny holds about 500 sites; area grows as k^2.
     for k in [1.0, 6f64.sqrt()] {
-        let domain = scaled(&bunny, k);
+        let domain = bunny.scaled(k).expect("the bunny scaled up is valid");
         let sites = (500.0 * k * k).round() as u64;
         g.throughput(Throughput::Elements(20 * sites));
         g.bench_with_input(

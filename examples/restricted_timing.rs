@@ -34,12 +34,7 @@ fn main() {
         .unwrap_or_else(|| vec![1_000, 10_000, 100_000]);
     for n in sizes {
         let k = (n as f64 / 1000.0).sqrt();
-        let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
-        let domain = Domain::new(
-            scale(bunny.outer()),
-            bunny.holes().iter().map(|h| scale(h)).collect(),
-        )
-        .unwrap();
+        let domain = bunny.scaled(k).unwrap();
         let (lo, hi) = domain.bbox();
         let mut rng = rand_pcg::Pcg64::seed_from_u64(n as u64);
         let spacing = (domain.area() / n as f64).sqrt();

@@ -8,7 +8,6 @@
 use powerpack::optimize::psd::Psd;
 use powerpack::optimize::sampler::{sample, SampleOptions, Start};
 use powerpack::polygon::Domain;
-use powerpack::predicates::Point2;
 use std::time::Instant;
 
 fn main() {
@@ -20,12 +19,7 @@ fn main() {
     for target in [300.0f64, 3_000.0, 30_000.0] {
         // The default sizing puts about 500 particles in the unscaled bunny.
         let k = (target / 500.0).sqrt();
-        let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
-        let domain = Domain::new(
-            scale(bunny.outer()),
-            bunny.holes().iter().map(|h| scale(h)).collect(),
-        )
-        .unwrap();
+        let domain = bunny.scaled(k).unwrap();
         let mut diagram_only = SampleOptions::default()
             .with_start(Start::Diagram)
             .with_iterations(20);

@@ -928,3 +928,13 @@ fn validation_time_of_the_largest_embedded_shape() {
         largest.vertex_count()
     );
 }
+
+#[test]
+fn scaled_domains_keep_their_name_and_scale_their_area() {
+    let bunny = Domain::embedded("bunny").unwrap();
+    let big = bunny.scaled(2.5).unwrap();
+    assert_eq!(big.name(), Some("bunny"));
+    assert!((big.area() / bunny.area() - 6.25).abs() < 1e-12);
+    assert_eq!(big.holes().len(), bunny.holes().len());
+    assert!(bunny.scaled(0.0).is_err());
+}

@@ -59,6 +59,23 @@ impl Domain {
         self
     }
 
+    /// Every coordinate times `k` (a float construction), validated again: scaling can
+    /// round two vertices together. The name is kept.
+    ///
+    /// # Errors
+    /// What [`Domain::new`] finds wrong with the scaled rings (`k = 0` gives zero area).
+    pub fn scaled(&self, k: f64) -> Result<Domain, DomainError> {
+        let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
+        let d = Domain::new(
+            scale(&self.outer),
+            self.holes.iter().map(|h| scale(h)).collect(),
+        )?;
+        Ok(match &self.name {
+            Some(n) => d.with_name(n.clone()),
+            None => d,
+        })
+    }
+
     /// The outer ring, counterclockwise, without a closing vertex.
     pub fn outer(&self) -> &[Point2] {
         &self.outer
