@@ -90,17 +90,24 @@ fn crowded_discs_jam_relaxed_and_dense() {
     assert!(fraction > 0.78, "covered {fraction}");
 }
 
-#[test]
-fn short_stall_window_still_jams_a_near_jammed_start() {
-    // The sampler's setting: compress from a packing already jammed at a common scale.
+/// The sampler's kind of start: 400 discs jammed at a common scale in a 600 x 600 square,
+/// with caps 5 % above their targets.
+fn near_jammed() -> (f64, Vec<Particle>, Vec<f64>) {
     let side = 600.0;
     let mut ps = seeds(400, side, 3);
     compress_common(&mut ps, &square(side), 0.01, &JamOptions::default());
+    let caps = ps.iter().map(|p| 1.05 * p.target_r).collect();
+    (side, ps, caps)
+}
+
+#[test]
+fn short_stall_window_still_jams_a_near_jammed_start() {
+    // The sampler's setting: compress from a packing already jammed at a common scale.
+    let (side, mut ps, caps) = near_jammed();
     let short = JamOptions {
         stall_window: 25,
         ..JamOptions::default()
     };
-    let caps: Vec<f64> = ps.iter().map(|p| 1.05 * p.target_r).collect();
     compress(&mut ps, &square(side), &caps, &short);
     assert!(worst_overlap(&ps, side) <= short.tolerance);
     let covered: f64 = ps.iter().map(|p| std::f64::consts::PI * p.r * p.r).sum();
@@ -110,10 +117,7 @@ fn short_stall_window_still_jams_a_near_jammed_start() {
 
 #[test]
 fn local_below_zero_relaxes_every_disc_at_every_level() {
-    let side = 600.0;
-    let mut start = seeds(400, side, 3);
-    compress_common(&mut start, &square(side), 0.01, &JamOptions::default());
-    let caps: Vec<f64> = start.iter().map(|p| 1.05 * p.target_r).collect();
+    let (side, start, caps) = near_jammed();
     let mut local = start.clone();
     let report = compress(&mut local, &square(side), &caps, &JamOptions::default());
     assert!(report.local_levels > 0, "{report:?}");

@@ -73,6 +73,23 @@ fn unsupported_requests_are_typed_errors() {
     assert!(Psd::parse("0.5:20-30,0.4:30-80").is_err());
 }
 
+/// `powerpack sample ARGS --quiet --out OUT`, which must succeed.
+fn sample_ok(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    let ok = Command::new(env!("CARGO_BIN_EXE_powerpack"))
+        .arg("sample")
+        .args(args)
+        .args(["--quiet", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    ok
+}
+
 /// A run folder's `summary.json`.
 fn read_summary(dir: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
@@ -83,16 +100,7 @@ fn cli_writes_every_file_or_none() {
     let bin = env!("CARGO_BIN_EXE_powerpack");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("bunny");
-    let ok = Command::new(bin)
-        .args(["sample", "bunny", "--iterations", "5", "--quiet", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        ok.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ok.stderr)
-    );
+    let ok = sample_ok(&["bunny", "--iterations", "5"], &out);
     // --iterations means nothing to the default front start: the user is told so.
     assert!(String::from_utf8_lossy(&ok.stderr).contains("--iterations applies to --start diagram"));
     for f in [
@@ -134,27 +142,9 @@ fn cli_writes_every_file_or_none() {
 /// writes a valid packing.
 #[test]
 fn cli_thorough_relaxes_every_disc_longer() {
-    let bin = env!("CARGO_BIN_EXE_powerpack");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("teapot");
-    let ok = Command::new(bin)
-        .args([
-            "sample",
-            "teapot",
-            "--thorough",
-            "--attempts",
-            "1",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        ok.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ok.stderr)
-    );
+    sample_ok(&["teapot", "--thorough", "--attempts", "1"], &out);
     let summary = read_summary(&out);
     assert_eq!(summary["options"]["stall_window"], 100);
     assert_eq!(summary["options"]["local_below"], 0);
