@@ -291,6 +291,45 @@ mod against_oracle {
         assert!(total > 50_000 && decided > 0, "{decided} of {total}");
     }
 
+    /// The ordering of crossings along a bisector near degeneracy: `p1` is placed (up to
+    /// rounding) on the line through `p0` and the float crossing, at scales from 1e-100 to
+    /// 1e100. The default predicate and, when it decides, the filter agree with GMP.
+    #[test]
+    fn orient_at_crossing_matches_oracle_near_degeneracy() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(12);
+        let (mut decided, mut total) = (0, 0);
+        for n in 0..20_000 {
+            let scale = 10f64.powi(rng.gen_range(-100..=100));
+            let mut pt = || Point2::new(rng.gen::<f64>() * scale, rng.gen::<f64>() * scale);
+            let (q0, q1, pa, pb, p0) = (pt(), pt(), pt(), pt(), pt());
+            let a = WeightedPoint::new(pa.x, pa.y, 0.0);
+            let b = WeightedPoint::new(pb.x, pb.y, 0.0);
+            if oracle::power_compare(&q0, &a, &b) == oracle::power_compare(&q1, &a, &b) {
+                continue;
+            }
+            let pow =
+                |p: &Point2, s: &WeightedPoint| (p.x - s.x).powi(2) + (p.y - s.y).powi(2) - s.w;
+            let (f0, f1) = (pow(&q0, &a) - pow(&q0, &b), pow(&q1, &a) - pow(&q1, &b));
+            let t = f0 / (f0 - f1);
+            let x = Point2::new(q0.x + t * (q1.x - q0.x), q0.y + t * (q1.y - q0.y));
+            // p1 = p0 + k (x - p0), k near 2, with a few ulps of noise.
+            let k = 2.0 + f64::EPSILON * (n % 5) as f64;
+            let p1 = Point2::new(p0.x + k * (x.x - p0.x), p0.y + k * (x.y - p0.y));
+            total += 1;
+            let want = oracle::orient_at_crossing(&p0, &p1, &q0, &q1, &a, &b);
+            assert_eq!(
+                predicates::orient_at_crossing(&p0, &p1, &q0, &q1, &a, &b),
+                want
+            );
+            if let Some(s) = filter::orient_at_crossing(&p0, &p1, &q0, &q1, &a, &b) {
+                decided += 1;
+                assert_eq!(s, want, "{p0:?} {p1:?} {q0:?} {q1:?} {a:?} {b:?}");
+            }
+        }
+        assert!(total > 5_000 && decided > 0, "{decided} of {total}");
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(
             std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(3000)
@@ -332,6 +371,10 @@ mod against_oracle {
                 prop_assert_eq!(
                     predicates::power_compare_at_crossing(&pc, &pd, &a, &b, &d),
                     oracle::power_compare_at_crossing(&pc, &pd, &a, &b, &d)
+                );
+                prop_assert_eq!(
+                    predicates::orient_at_crossing(&pa, &pb, &pc, &pd, &a, &b),
+                    oracle::orient_at_crossing(&pa, &pb, &pc, &pd, &a, &b)
                 );
             }
         }

@@ -317,6 +317,33 @@ pub(crate) fn power_compare_at_crossing(
     sign(&num).times(sign(&denom))
 }
 
+/// Sign of `orient2d(p0, p1, x)` at the point `x` where the segment `q0 q1` crosses the
+/// power bisector of `a` and `b` (which it must cross, as in
+/// [`power_compare_at_crossing`]).
+#[cold]
+#[inline(never)]
+pub(crate) fn orient_at_crossing(
+    p0: &Point2,
+    p1: &Point2,
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> Sign {
+    let (q, [a, b]) = scaled_sites(&[p0, p1, q0, q1], [a, b]);
+    let (f0, f1) = (
+        power_difference(&q[2], &a, &b),
+        power_difference(&q[3], &a, &b),
+    );
+    let (ux, uy) = (q[1][0].sub(&q[0][0]), q[1][1].sub(&q[0][1]));
+    let orient = |r: &[BigInt; 2]| det2(&ux, &uy, &r[0].sub(&q[0][0]), &r[1].sub(&q[0][1]));
+    let (o0, o1) = (orient(&q[2]), orient(&q[3]));
+    // orient is affine along the segment, like fac in `power_compare_at_crossing`:
+    // orient(x) (f0 - f1) = f0 o1 - f1 o0.
+    let num = f0.mul(&o1).sub(&f1.mul(&o0));
+    sign(&num).times(sign(&f0.sub(&f1)))
+}
+
 /// The power centre of `a, b, c` as `a + (ux, uy) / d` in scaled integers, plus the
 /// shift used, for exact tests of where it lies.
 struct ExactCenter {

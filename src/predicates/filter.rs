@@ -227,6 +227,33 @@ pub fn power_compare_at_crossing(
     Some(num.sign()?.times(denom.sign()?))
 }
 
+/// The filter of [`super::orient_at_crossing`], by running error bounds.
+#[inline]
+pub fn orient_at_crossing(
+    p0: &Point2,
+    p1: &Point2,
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> Option<Sign> {
+    let (f0, f1) = (power_difference(q0, a, b), power_difference(q1, a, b));
+    let (ux, uy) = (
+        Approx::exact(p1.x).sub(Approx::exact(p0.x)),
+        Approx::exact(p1.y).sub(Approx::exact(p0.y)),
+    );
+    let orient = |q: &Point2| {
+        let (vx, vy) = (
+            Approx::exact(q.x).sub(Approx::exact(p0.x)),
+            Approx::exact(q.y).sub(Approx::exact(p0.y)),
+        );
+        ux.mul(vy).sub(uy.mul(vx))
+    };
+    let (o0, o1) = (orient(q0), orient(q1));
+    let num = f0.mul(o1).sub(f1.mul(o0));
+    Some(num.sign()?.times(f0.sub(f1).sign()?))
+}
+
 /// The sign of `fab0 fac1 - fab1 fac0` times that of `fab0 - fab1` (the expression of
 /// the running-bound filter, expanded), from float values `x` with error bounds `e`.
 /// Each product `x y` is off from the exact one by at most `|x| e_y + (|y| + e_y) e_x`

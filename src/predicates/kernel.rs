@@ -30,6 +30,14 @@ pub(crate) trait Kernel {
         b: &WeightedPoint,
         c: &WeightedPoint,
     ) -> bool;
+    fn orient_at_crossing(
+        p0: &Point2,
+        p1: &Point2,
+        q0: &Point2,
+        q1: &Point2,
+        a: &WeightedPoint,
+        b: &WeightedPoint,
+    ) -> Sign;
 }
 
 /// The engine's exact predicates.
@@ -76,6 +84,17 @@ impl Kernel for Exact {
     ) -> bool {
         super::power_center_in_rings(rings, a, b, c)
     }
+    #[inline]
+    fn orient_at_crossing(
+        p0: &Point2,
+        p1: &Point2,
+        q0: &Point2,
+        q1: &Point2,
+        a: &WeightedPoint,
+        b: &WeightedPoint,
+    ) -> Sign {
+        super::orient_at_crossing(p0, p1, q0, q1, a, b)
+    }
 }
 
 impl Kernel for Naive {
@@ -110,6 +129,16 @@ impl Kernel for Naive {
         c: &WeightedPoint,
     ) -> bool {
         naive::power_center_in_rings(rings, a, b, c)
+    }
+    fn orient_at_crossing(
+        p0: &Point2,
+        p1: &Point2,
+        q0: &Point2,
+        q1: &Point2,
+        a: &WeightedPoint,
+        b: &WeightedPoint,
+    ) -> Sign {
+        naive::orient_at_crossing(p0, p1, q0, q1, a, b)
     }
 }
 

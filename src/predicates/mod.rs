@@ -253,6 +253,23 @@ pub fn power_compare_at_crossing(
         .unwrap_or_else(|| exact::power_compare_at_crossing(q0, q1, a, b, c))
 }
 
+/// [`orient2d`] of `p0, p1` and the point where the segment `q0 q1` crosses the power
+/// bisector of `a` and `b`, decided on the input values (the crossing point is never
+/// rounded). The segment must cross that bisector, as for
+/// [`power_compare_at_crossing`]. The restricted diagram orders crossings along a
+/// bisector with it.
+pub fn orient_at_crossing(
+    p0: &Point2,
+    p1: &Point2,
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> Sign {
+    filter::orient_at_crossing(p0, p1, q0, q1, a, b)
+        .unwrap_or_else(|| exact::orient_at_crossing(p0, p1, q0, q1, a, b))
+}
+
 /// Whether two discs overlap: the sign of `|a - b|^2 - (ra + rb)^2`, exactly. `Negative`
 /// means they overlap, `Zero` that they touch, `Positive` that they are apart.
 pub fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign {

@@ -57,6 +57,21 @@ pub fn power_compare_at_crossing(
     Sign::of(fac0 * denom + fab0 * (fac1 - fac0)).times(Sign::of(denom))
 }
 
+/// Float [`super::orient_at_crossing`]: the same formula as the exact one, in floats.
+pub fn orient_at_crossing(
+    p0: &Point2,
+    p1: &Point2,
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> Sign {
+    let pow = |q: &Point2, p: &WeightedPoint| (q.x - p.x).powi(2) + (q.y - p.y).powi(2) - p.w;
+    let (f0, f1) = (pow(q0, a) - pow(q0, b), pow(q1, a) - pow(q1, b));
+    let orient = |q: &Point2| (p1.x - p0.x) * (q.y - p0.y) - (p1.y - p0.y) * (q.x - p0.x);
+    Sign::of(f0 * orient(q1) - f1 * orient(q0)).times(Sign::of(f0 - f1))
+}
+
 /// Float [`super::power_center_in_rings`]: the textbook power centre, rounded, then
 /// crossing parity with float orientations.
 pub fn power_center_in_rings(

@@ -151,6 +151,28 @@ pub fn power_compare_at_crossing(
     sign(&(pow(&x, &y, a) - pow(&x, &y, c)))
 }
 
+/// Exact [`super::orient_at_crossing`], by constructing the crossing point as a
+/// rational.
+pub fn orient_at_crossing(
+    p0: &Point2,
+    p1: &Point2,
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> Sign {
+    let (x0, y0, x1, y1) = (q(q0.x), q(q0.y), q(q1.x), q(q1.y));
+    let f0 = pow(&x0, &y0, a) - pow(&x0, &y0, b);
+    let f1 = pow(&x1, &y1, a) - pow(&x1, &y1, b);
+    let denom = Rational::from(&f0 - &f1);
+    let t = f0 / denom;
+    let x: Rational = &t * Rational::from(&x1 - &x0) + &x0;
+    let y: Rational = &t * Rational::from(&y1 - &y0) + &y0;
+    let (ux, uy): (Rational, Rational) = (q(p1.x) - q(p0.x), q(p1.y) - q(p0.y));
+    let (vx, vy): (Rational, Rational) = (x - q(p0.x), y - q(p0.y));
+    sign(&(ux * vy - uy * vx))
+}
+
 /// Exact [`super::disc_separation`].
 pub fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign {
     let dx = q(a.x) - q(b.x);
