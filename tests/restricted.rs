@@ -413,6 +413,19 @@ fn holes_cut_by_a_cell_join_its_outer_ring_and_holes_inside_stay_holes() {
 proptest::proptest! {
     #![proptest_config(proptest::test_runner::Config::with_cases(256))]
 
+    /// Stitching and clipping agree on random sites in every embedded shape, some
+    /// outside it, at several weight scales.
+    #[test]
+    fn stitching_matches_clipping_on_random_sites(
+        shape in 0usize..7,
+        n in 3usize..400,
+        seed in 0u64..1_000_000,
+        weight in proptest::sample::select(vec![0.0, 100.0, 5000.0, 50_000.0]),
+    ) {
+        let domain = Domain::embedded(embedded_names()[shape]).unwrap();
+        check_stitching_matches_clipping(&domain, &random_sites(&domain, n, seed, weight));
+    }
+
     /// Every piece lies in its site's power region: each vertex of each ring, and each
     /// edge midpoint, is no farther in power distance from its site than from any other
     /// site (constructions, so up to a rounding tolerance). And in the domain: a bridge
@@ -544,4 +557,106 @@ fn a_hole_touching_the_cell_boundary_at_a_point_leaves_one_piece() {
     assert_eq!(c.rings_approx.len(), 2, "{:?}", c.rings_approx);
     assert!((c.area - 0.95).abs() < 1e-12);
     check_partition(&domain, &unit_cell_sites());
+}
+
+/// Cells stitched from the boundary trace's shares against the same cells clipped ring
+/// by ring: same cells, same piece counts, same neighbours, and the same areas, centroids
+/// and lengths up to rounding. Returns how many clipped cells were stitched.
+fn check_stitching_matches_clipping(domain: &Domain, sites: &[WeightedPoint]) -> usize {
+    let t = RegularTriangulation::new(sites).unwrap();
+    let (stitched, clipped) = (t.restricted_to(domain), t.restricted_to_by_clipping(domain));
+    assert_eq!(stitched.clipped_cells, clipped.clipped_cells);
+    assert_eq!(clipped.stitched_cells, 0);
+    let scale = domain.area().sqrt();
+    for (a, b) in stitched.cells.iter().zip(&clipped.cells) {
+        let (a, b) = match (a, b) {
+            (None, None) => continue,
+            (Some(a), Some(b)) => (a, b),
+            _ => panic!("one is empty: {a:?} {b:?}"),
+        };
+        let what = format!("site {}: {a:?}\nvs {b:?}", a.site);
+        assert_eq!(a.pieces, b.pieces, "{what}");
+        assert!((a.area - b.area).abs() <= 1e-12 * scale * scale, "{what}");
+        let moved = (a.centroid_approx.x - b.centroid_approx.x)
+            .abs()
+            .max((a.centroid_approx.y - b.centroid_approx.y).abs());
+        assert!(moved <= 1e-9 * scale, "{what}");
+        assert!(
+            (a.boundary_length - b.boundary_length).abs() <= 1e-9 * scale,
+            "{what}"
+        );
+        let (na, nb): (Vec<_>, Vec<_>) = (
+            a.neighbours.iter().filter(|e| e.1 > 1e-9 * scale).collect(),
+            b.neighbours.iter().filter(|e| e.1 > 1e-9 * scale).collect(),
+        );
+        assert_eq!(na.len(), nb.len(), "{what}");
+        for (x, y) in na.iter().zip(&nb) {
+            assert!(x.0 == y.0 && (x.1 - y.1).abs() <= 1e-9 * scale, "{what}");
+        }
+    }
+    stitched.stitched_cells
+}
+
+#[test]
+fn stitched_cells_match_clipped_cells() {
+    let mut stitched = 0;
+    for (k, name) in embedded_names().iter().enumerate() {
+        let domain = Domain::embedded(name).unwrap();
+        for (n, w) in [(30, 0.0), (300, 5000.0), (2000, 200.0)] {
+            let sites = random_sites(&domain, n, 31 * k as u64 + n as u64, w);
+            stitched += check_stitching_matches_clipping(&domain, &sites);
+        }
+        // Degenerate placements (ties everywhere) take the clipping path where needed.
+        let on_vertices: Vec<WeightedPoint> = domain
+            .rings()
+            .flat_map(|r| r.to_vec())
+            .map(|p| WeightedPoint::new(p.x, p.y, 0.0))
+            .collect();
+        check_stitching_matches_clipping(&domain, &on_vertices);
+    }
+    // Holes: crossing cells, inside cells, and cells the holes split.
+    let square = vec![p(0.0, 0.0), p(10.0, 0.0), p(10.0, 10.0), p(0.0, 10.0)];
+    let holes = vec![
+        vec![p(1.0, 1.0), p(1.0, 3.5), p(3.3, 3.0), p(3.0, 1.2)],
+        vec![
+            p(5.0, 5.0),
+            p(5.1, 9.0),
+            p(9.2, 9.1),
+            p(8.7, 5.3),
+            p(6.0, 6.0),
+        ],
+        vec![p(6.0, 1.0), p(6.2, 1.3), p(9.0, 1.2), p(8.5, 0.9)],
+    ];
+    let domain = Domain::new(square, holes).unwrap();
+    for (n, seed) in [(3, 1), (12, 2), (60, 3), (400, 4)] {
+        let sites = random_sites(&domain, n, seed, 0.5);
+        stitched += check_stitching_matches_clipping(&domain, &sites);
+    }
+    // A comb whose teeth cross the cells several times.
+    let mut comb = vec![p(0.0, 0.0), p(20.0, 0.0)];
+    for t in (0..10).rev() {
+        let x = 2.0 * t as f64;
+        comb.extend([
+            p(x + 2.0, 10.0),
+            p(x + 1.5, 10.0),
+            p(x + 1.0, 1.0),
+            p(x + 0.5, 10.0),
+        ]);
+    }
+    comb.push(p(0.0, 10.0));
+    let domain = Domain::new(comb, vec![]).unwrap();
+    for (n, seed) in [(2, 5), (7, 6), (40, 7)] {
+        let sites = random_sites(&domain, n, seed, 1.0);
+        stitched += check_stitching_matches_clipping(&domain, &sites);
+    }
+    // An integer grid: domain vertices on bisectors and edges along them (ties).
+    let grid: Vec<WeightedPoint> = (0..21)
+        .flat_map(|i| (0..11).map(move |j| WeightedPoint::new(i as f64, j as f64, 0.0)))
+        .collect();
+    check_stitching_matches_clipping(&domain, &grid);
+    let coarse: Vec<WeightedPoint> = (0..6)
+        .flat_map(|i| (0..3).map(move |j| WeightedPoint::new(4.0 * i as f64, 5.0 * j as f64, 0.0)))
+        .collect();
+    check_stitching_matches_clipping(&domain, &coarse);
+    assert!(stitched > 1000, "only {stitched} cells stitched");
 }

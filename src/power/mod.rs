@@ -9,6 +9,7 @@ mod cells;
 mod restricted;
 pub mod spatial_sort;
 mod split;
+mod stitch;
 mod triangulation;
 
 pub use cells::{power_center_approx, HalfPlane, PowerCell};

@@ -1,17 +1,26 @@
 //! The power diagram restricted to a polygon domain: each site's power cell intersected
 //! with the domain.
 //!
-//! Every ring of the domain is clipped by the half-planes of the cell (Sutherland and
-//! Hodgman). Clipped vertices are kept symbolically — a domain vertex, a domain edge
-//! crossing a bisector, or two bisectors meeting — so every inside/outside decision is an
-//! exact predicate on the input values ([`power_compare`], [`power_compare_at_crossing`],
-//! [`power_test`]); only areas, centroids and lengths are float constructions. Points on a
-//! bisector count as inside (closed half-planes). Clipping a non-convex ring can leave
-//! zero-width bridges along a bisector; [`super::split`] removes them, so that each
-//! piece of a split cell is its own ring.
+//! A trace walks every domain edge through the diagram and cuts it into its shares of
+//! the cells it crosses. Cells no edge touches lie wholly inside or wholly outside the
+//! domain and are taken as they are. A touched cell is stitched from its shares
+//! ([`super::stitch`]): linear in its output. Where a trace test met an exact tie (a
+//! domain vertex on a bisector, an edge along one, a crossing at a cell corner), the cell
+//! is instead clipped ring by ring by its bisectors (Sutherland and Hodgman), and
+//! [`super::split`] removes the zero-width bridges and pinches that clipping a
+//! non-convex ring can leave, so that each piece of a split cell is its own ring.
+//!
+//! Vertices are kept symbolically — a domain vertex, a domain edge crossing a bisector,
+//! or two bisectors meeting — so every inside/outside and ordering decision is an exact
+//! predicate on the input values ([`power_compare`], [`power_compare_at_crossing`],
+//! [`power_test`], [`orient_at_crossing`]); only areas, centroids and lengths are float
+//! constructions. Points on a bisector count as inside (closed half-planes).
+//!
+//! [`orient_at_crossing`]: crate::predicates::orient_at_crossing
 
 use super::cells::power_center_approx;
 use super::split::{split_pieces, split_pinches};
+use super::stitch::{stitch, Share, StitchScratch};
 use super::triangulation::{RegularTriangulation, Stars};
 use crate::hull3d::naive_lifted::NAIVE_WALK_CAP_MESSAGE;
 use crate::polygon::Domain;
@@ -59,6 +68,9 @@ pub struct RestrictedDiagram {
     /// How many non-empty cells the domain boundary touches and that were clipped; the
     /// others lie wholly inside and are taken unclipped.
     pub clipped_cells: usize,
+    /// How many of the clipped cells were stitched from the boundary trace; the others
+    /// (where a trace test met an exact tie) were clipped ring by ring.
+    pub stitched_cells: usize,
 }
 
 /// A vertex of a clipped ring, relative to the cell's site `i`. Domain vertices and
@@ -73,6 +85,10 @@ pub(super) enum Vertex {
     /// Where the bisectors of `i, j` and `i, k` meet: the power centre of `i, j, k`.
     Center { j: u32, k: u32 },
 }
+
+/// Some side test found a vertex exactly on a bisector.
+#[derive(Debug)]
+struct Degenerate;
 
 /// The line an edge of a clipped ring lies on: a domain edge (by index) or a bisector.
 #[derive(Clone, Copy, Debug)]
@@ -157,6 +173,39 @@ impl<'a, K: Kernel> Clipper<'a, K> {
     pub(super) fn edge(&self, e: u32) -> (Point2, Point2) {
         let t = self.domain;
         (t.pts[e as usize], t.pts[t.next[e as usize] as usize])
+    }
+
+    /// Whether domain edge `e` lies on the outer ring.
+    #[inline]
+    pub(super) fn on_outer_ring(&self, e: u32) -> bool {
+        e < self.domain.start[1]
+    }
+
+    /// Domain edge `e` clipped to the cell of `i` (bounded by the bisectors with `ks`):
+    /// its share from start to end in stored direction, `Ok(None)` when it misses the
+    /// cell, `Err(Degenerate)` when some side test found an exact zero.
+    fn clip_edge(
+        &self,
+        e: u32,
+        ks: impl Iterator<Item = usize>,
+    ) -> Result<Option<(Vertex, Vertex)>, Degenerate> {
+        let (mut from, mut to) = (
+            Vertex::Domain(e),
+            Vertex::Domain(self.domain.next[e as usize]),
+        );
+        for k in ks {
+            let (sa, sb) = (self.side(&from, k), self.side(&to, k));
+            if sa.is_zero() || sb.is_zero() {
+                return Err(Degenerate);
+            }
+            match (sa.is_positive(), sb.is_positive()) {
+                (true, true) => return Ok(None),
+                (true, false) => from = Vertex::Crossing { e, j: k as u32 },
+                (false, true) => to = Vertex::Crossing { e, j: k as u32 },
+                (false, false) => {}
+            }
+        }
+        Ok(Some((from, to)))
     }
 
     /// Side of `v` with respect to the bisector of `i` and `k`: `Negative` inside (nearer
@@ -351,12 +400,24 @@ struct Scratch {
     origins: Vec<usize>,
     /// Some side test since the last reset found a vertex exactly on a bisector.
     degenerate: bool,
+    /// A stitched cell's shares, its edges' neighbours and the stitcher's buffers.
+    cell_shares: Vec<Share>,
+    edges: Vec<usize>,
+    stitch: StitchScratch,
 }
 
 impl RegularTriangulation {
     /// Every site's power cell intersected with `domain`.
     pub fn restricted_to(&self, domain: &Domain) -> RestrictedDiagram {
-        self.restricted_with::<Exact>(domain)
+        self.restricted_with::<Exact>(domain, true)
+    }
+
+    /// The same diagram with every clipped cell clipped as whole domain rings
+    /// (Sutherland and Hodgman), none stitched from the trace's shares: the reference
+    /// the tests compare the stitching with.
+    #[doc(hidden)]
+    pub fn restricted_to_by_clipping(&self, domain: &Domain) -> RestrictedDiagram {
+        self.restricted_with::<Exact>(domain, false)
     }
 
     /// The same clipping with every sign decision in plain floats
@@ -365,10 +426,10 @@ impl RegularTriangulation {
     /// that cycles panics with [`NAIVE_WALK_CAP_MESSAGE`].
     #[doc(hidden)]
     pub fn restricted_to_naive(&self, domain: &Domain) -> RestrictedDiagram {
-        self.restricted_with::<Naive>(domain)
+        self.restricted_with::<Naive>(domain, true)
     }
 
-    fn restricted_with<K: Kernel>(&self, domain: &Domain) -> RestrictedDiagram {
+    fn restricted_with<K: Kernel>(&self, domain: &Domain, stitching: bool) -> RestrictedDiagram {
         let sites = self.sites();
         let n = sites.len();
         // Neighbours counterclockwise, boundedness and power centres, in flat arrays.
@@ -389,6 +450,10 @@ impl RegularTriangulation {
         // points lies exactly on a bisector (a corner, or the edge along a bisector): the
         // clipper's side tests then found a zero, and every neighbour is tested instead.
         let mut on_boundary = vec![false; n];
+        // Cells where some side test of the trace found an exact zero: clipped as a whole
+        // ring; the others are stitched from their shares.
+        let mut degenerate = vec![false; n];
+        let mut shares: Vec<(u32, Share)> = Vec::new();
         let mut stack = Vec::new();
         let mut seen = Vec::new();
         let mut start = (0..n).find(|&i| self.is_vertex(i));
@@ -410,19 +475,23 @@ impl RegularTriangulation {
             stack.push(c);
             while let Some(i) = stack.pop() {
                 on_boundary[i] = true;
-                scratch.degenerate = false;
-                clip_ring(i, &edge, &mut scratch);
-                if !scratch.degenerate {
-                    for &(v, _) in &scratch.cur {
-                        if let Vertex::Crossing { j, .. } = v {
-                            let j = j as usize;
-                            if !seen.contains(&j) {
-                                seen.push(j);
-                                stack.push(j);
+                let clipper = Clipper::<K>::new(&sites, &table, i);
+                match clipper.clip_edge(e, stars.neighbours(i)) {
+                    Ok(share) => {
+                        let Some((from, to)) = share else { continue };
+                        shares.push((i as u32, Share { e, from, to }));
+                        for v in [from, to] {
+                            if let Vertex::Crossing { j, .. } = v {
+                                let j = j as usize;
+                                if !seen.contains(&j) {
+                                    seen.push(j);
+                                    stack.push(j);
+                                }
                             }
                         }
+                        continue;
                     }
-                    continue;
+                    Err(Degenerate) => degenerate[i] = true,
                 }
                 for j in stars.neighbours(i) {
                     if !seen.contains(&j) {
@@ -435,6 +504,8 @@ impl RegularTriangulation {
                 }
             }
         }
+        // Each cell's shares together, by edge (a cell gets at most one share per edge).
+        shares.sort_unstable_by_key(|(i, sh)| (*i, sh.e));
         // Cells the boundary touches are clipped. Every other cell lies wholly inside or
         // wholly outside the domain, as does each connected group of them: one exact
         // containment test of a cell vertex per group decides.
@@ -486,59 +557,54 @@ impl RegularTriangulation {
             .collect();
         // The clipped cells, also spread over the threads (each with its own scratch).
         let boundary: Vec<usize> = (0..n).filter(|&i| on_boundary[i]).collect();
-        let mut clipped: Vec<Option<RestrictedCell>> = boundary
+        let mut clipped: Vec<(Option<RestrictedCell>, bool)> = boundary
             .par_iter()
             .with_min_len(CLIPPED_CHUNK)
             .map_init(Scratch::default, |scratch, &i| {
-                // The pieces go into buffers kept from cell to cell.
-                let mut count = 0;
-                scratch.origins.clear();
-                scratch.degenerate = false;
-                for (r, ring) in rings.iter().enumerate() {
-                    clip_ring(i, ring, scratch);
-                    if !scratch.cur.is_empty() {
-                        if scratch.pieces.len() == count {
-                            scratch.pieces.push(Vec::new());
-                        }
-                        scratch.pieces[count].clear();
-                        scratch.pieces[count].extend_from_slice(&scratch.cur);
-                        scratch.origins.push(r);
-                        count += 1;
+                let clipper = Clipper::<K>::new(&sites, &table, i);
+                if stitching && !degenerate[i] && stars.dimension() == 2 {
+                    let lo = shares.partition_point(|(c, _)| (*c as usize) < i);
+                    let hi = shares.partition_point(|(c, _)| (*c as usize) <= i);
+                    scratch.cell_shares.clear();
+                    scratch
+                        .cell_shares
+                        .extend(shares[lo..hi].iter().map(|(_, sh)| *sh));
+                    let v = stars.vertex_of(i);
+                    let nb = stars.vertex_neighbours(v);
+                    // Counterclockwise from the first edge: the one after the gap of an
+                    // unbounded cell.
+                    let first = stars.gap(v).map_or(0, |m| m + 1);
+                    scratch.edges.clear();
+                    scratch.edges.extend(
+                        (0..nb.len()).map(|t| stars.input_of(nb[(first + t) % nb.len()] as usize)),
+                    );
+                    let Scratch {
+                        pieces,
+                        stitch: st,
+                        edges,
+                        cell_shares,
+                        ..
+                    } = scratch;
+                    if let Some((count, outer)) =
+                        stitch(&clipper, edges, stars.bounded(v), cell_shares, st, pieces)
+                    {
+                        return (summarize(&clipper, i, &pieces[..count], outer), true);
                     }
                 }
-                let (pieces, origins) = (&scratch.pieces[..count], &scratch.origins[..]);
-                let clipper = Clipper::<K>::new(&sites, &table, i);
-                let (mut split, mut outer) =
-                    match split_pieces(&clipper, pieces, origins, scratch.degenerate) {
-                        Some((split, outer)) => (Some(split), outer),
-                        None => {
-                            // A hole piece with no bisector edge is a hole inside the cell.
-                            let outer = pieces
-                                .iter()
-                                .zip(origins)
-                                .filter(|(p, &r)| {
-                                    r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_)))
-                                })
-                                .count();
-                            (None, outer)
-                        }
-                    };
-                // Pieces meeting at a point need a vertex exactly on a bisector.
-                if scratch.degenerate {
-                    let ks: Vec<usize> = stars.neighbours(i).collect();
-                    let rings = split.get_or_insert_with(|| pieces.to_vec());
-                    outer += split_pinches(&clipper, &ks, rings);
-                }
-                summarize(&clipper, i, split.as_deref().unwrap_or(pieces), outer)
+                (
+                    clip_cell(&clipper, &rings, stars.neighbours(i), scratch),
+                    false,
+                )
             })
             .collect();
-        let clipped_cells = clipped.iter().flatten().count();
+        let stitched_cells = clipped.iter().filter(|(c, s)| *s && c.is_some()).count();
+        let clipped_cells = clipped.iter().filter(|(c, _)| c.is_some()).count();
         let mut next_clipped = 0;
         let cells = (0..n)
             .map(|i| {
                 if on_boundary[i] {
                     next_clipped += 1;
-                    clipped[next_clipped - 1].take()
+                    clipped[next_clipped - 1].0.take()
                 } else if inside[stars.vertex_of(i)] {
                     by_vertex[stars.vertex_of(i)].take()
                 } else {
@@ -549,6 +615,7 @@ impl RegularTriangulation {
         RestrictedDiagram {
             cells,
             clipped_cells,
+            stitched_cells,
         }
     }
 
@@ -574,6 +641,53 @@ impl RegularTriangulation {
             return cur;
         }
     }
+}
+
+/// Cell `i` (the clipper's) intersected with every ring of the domain, each ring clipped
+/// by the bisectors with `ks` in turn, then split where clipping left bridges or pinches.
+fn clip_cell<K: Kernel>(
+    clipper: &Clipper<'_, K>,
+    rings: &[Vec<(Vertex, Support)>],
+    ks: impl Iterator<Item = usize> + Clone,
+    scratch: &mut Scratch,
+) -> Option<RestrictedCell> {
+    let i = clipper.i;
+    // The pieces go into buffers kept from cell to cell.
+    let mut count = 0;
+    scratch.origins.clear();
+    scratch.degenerate = false;
+    for (r, ring) in rings.iter().enumerate() {
+        clipper.clip_all(ring, ks.clone(), scratch);
+        if !scratch.cur.is_empty() {
+            if scratch.pieces.len() == count {
+                scratch.pieces.push(Vec::new());
+            }
+            scratch.pieces[count].clear();
+            scratch.pieces[count].extend_from_slice(&scratch.cur);
+            scratch.origins.push(r);
+            count += 1;
+        }
+    }
+    let (pieces, origins) = (&scratch.pieces[..count], &scratch.origins[..]);
+    let (mut split, mut outer) = match split_pieces(clipper, pieces, origins, scratch.degenerate) {
+        Some((split, outer)) => (Some(split), outer),
+        None => {
+            // A hole piece with no bisector edge is a hole inside the cell.
+            let outer = pieces
+                .iter()
+                .zip(origins)
+                .filter(|(p, &r)| r == 0 || p.iter().any(|e| matches!(e.1, Support::Bisector(_))))
+                .count();
+            (None, outer)
+        }
+    };
+    // Pieces meeting at a point need a vertex exactly on a bisector.
+    if scratch.degenerate {
+        let ks: Vec<usize> = ks.collect();
+        let rings = split.get_or_insert_with(|| pieces.to_vec());
+        outer += split_pinches(clipper, &ks, rings);
+    }
+    summarize(clipper, i, split.as_deref().unwrap_or(pieces), outer)
 }
 
 /// The bounded cell of vertex id `v`, wholly inside the domain: its power cell unclipped,

@@ -97,7 +97,7 @@ impl Stars<'_> {
     /// Neighbours of input site `i` (input indices), counterclockwise; empty unless it
     /// is a vertex.
     #[inline]
-    pub(crate) fn neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+    pub(crate) fn neighbours(&self, i: usize) -> impl Iterator<Item = usize> + Clone + '_ {
         self.vertex_neighbours(self.vertex_of(i))
             .iter()
             .map(|&w| self.input_of(w as usize))
@@ -107,6 +107,25 @@ impl Stars<'_> {
     #[inline]
     pub(crate) fn bounded(&self, v: usize) -> bool {
         self.bounded[v]
+    }
+
+    /// For the unbounded cell of a hull vertex `v` (dimension 2): the index `m` into its
+    /// neighbours after which the infinite vertex was omitted, so that the cell's edges
+    /// run counterclockwise from the bisector with `nb[m + 1]` to the one with `nb[m]`.
+    /// `None` for a bounded cell.
+    pub(crate) fn gap(&self, v: usize) -> Option<usize> {
+        if self.bounded[v] {
+            return None;
+        }
+        let (a, b) = (self.start[v] as usize, self.start[v + 1] as usize);
+        self.face[a..b]
+            .iter()
+            .position(|&f| self.t.hull.face(f).contains(&INFINITE))
+    }
+
+    /// The triangulation's dimension (2 when the sites are not all collinear).
+    pub(crate) fn dimension(&self) -> i32 {
+        self.t.dimension
     }
 
     /// For the bounded cell of vertex id `v`: its vertices counterclockwise, vertex `m`
