@@ -496,10 +496,11 @@ fn cells(
         }
     }
     eprintln!(
-        "cells: {} sites, {} non-empty cells, {} clipped",
+        "cells: {} sites, {} non-empty cells, {} clipped ({} stitched from the boundary trace)",
         pts.len(),
         d.cells.iter().flatten().count(),
-        d.clipped_cells
+        d.clipped_cells,
+        d.stitched_cells
     );
     if let Some(path) = svg {
         write_output(
