@@ -576,6 +576,7 @@ fn check_stitching_matches_clipping(domain: &Domain, sites: &[WeightedPoint]) ->
         };
         let what = format!("site {}: {a:?}\nvs {b:?}", a.site);
         assert_eq!(a.pieces, b.pieces, "{what}");
+        assert_eq!(a.boundary_edges.len(), b.boundary_edges.len(), "{what}");
         assert!((a.area - b.area).abs() <= 1e-12 * scale * scale, "{what}");
         let moved = (a.centroid_approx.x - b.centroid_approx.x)
             .abs()
@@ -659,4 +660,67 @@ fn stitched_cells_match_clipped_cells() {
         .collect();
     check_stitching_matches_clipping(&domain, &coarse);
     assert!(stitched > 1000, "only {stitched} cells stitched");
+}
+
+/// Each ring edge a cell lists on the domain boundary lies on the domain edge it names,
+/// their lengths make up `boundary_length`, and with the shared lengths they make up the
+/// whole perimeter (so no edge is missed).
+#[test]
+fn boundary_edges_lie_on_the_domain_edges_they_name() {
+    let square = vec![p(0.0, 0.0), p(10.0, 0.0), p(10.0, 10.0), p(0.0, 10.0)];
+    let hole = vec![p(4.0, 4.0), p(4.2, 6.0), p(6.1, 5.9), p(6.0, 4.1)];
+    let holed = Domain::new(square, vec![hole]).unwrap();
+    let mut listed = 0;
+    for (domain, seed) in [
+        (Domain::embedded("dragon").unwrap(), 1),
+        (holed.clone(), 2),
+        (holed, 3),
+    ] {
+        let sites = random_sites(&domain, 200, seed, 1.0);
+        let d = RegularTriangulation::new(&sites)
+            .unwrap()
+            .restricted_to(&domain);
+        let rings: Vec<&[Point2]> = domain.rings().collect();
+        let scale = domain.area().sqrt();
+        for c in d.cells.iter().flatten() {
+            let len = |a: Point2, b: Point2| (b.x - a.x).hypot(b.y - a.y);
+            let mut on_domain = 0.0;
+            for b in &c.boundary_edges {
+                let ring = &c.rings_approx[b.ring];
+                let (x, y) = (ring[b.edge], ring[(b.edge + 1) % ring.len()]);
+                let dr = rings[b.domain_ring];
+                let (q0, q1) = (dr[b.domain_edge], dr[(b.domain_edge + 1) % dr.len()]);
+                for v in [x, y] {
+                    // Distance from the domain edge's line, and within its extent.
+                    let off =
+                        ((q1.x - q0.x) * (v.y - q0.y) - (q1.y - q0.y) * (v.x - q0.x)) / len(q0, q1);
+                    let along = len(q0, v) + len(v, q1) - len(q0, q1);
+                    assert!(
+                        off.abs() <= 1e-9 * scale && along <= 1e-9 * scale,
+                        "{b:?} {c:?}"
+                    );
+                }
+                on_domain += len(x, y);
+                listed += 1;
+            }
+            assert!((on_domain - c.boundary_length).abs() <= 1e-9 * scale);
+            let perimeter: f64 = c
+                .rings_approx
+                .iter()
+                .map(|r| {
+                    (0..r.len())
+                        .map(|k| len(r[k], r[(k + 1) % r.len()]))
+                        .sum::<f64>()
+                })
+                .sum();
+            let shared: f64 = c.neighbours.iter().map(|e| e.1).sum();
+            assert!(
+                (perimeter - shared - c.boundary_length).abs() <= 1e-9 * scale,
+                "site {}: perimeter {perimeter}, shared {shared}, boundary {}",
+                c.site,
+                c.boundary_length
+            );
+        }
+    }
+    assert!(listed > 100, "{listed}");
 }

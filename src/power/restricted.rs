@@ -58,6 +58,21 @@ pub struct RestrictedCell {
     pub neighbours: Vec<(usize, f64)>,
     /// Length of this cell's boundary that lies on the domain boundary (construction).
     pub boundary_length: f64,
+    /// Which edges of `rings_approx` lie on the domain boundary, and on which domain
+    /// edge (decided exactly; empty for a cell wholly inside the domain).
+    pub boundary_edges: Vec<BoundaryEdge>,
+}
+
+/// An edge of a restricted cell's ring that lies on the domain boundary: edge `edge` of
+/// `rings_approx[ring]` (from vertex `edge` to the next) lies on edge `domain_edge` of
+/// the domain's ring `domain_ring` (0 the outer ring, then the holes, as
+/// [`Domain::rings`]; edge `k` runs from vertex `k` to the next).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BoundaryEdge {
+    pub ring: usize,
+    pub edge: usize,
+    pub domain_ring: usize,
+    pub domain_edge: usize,
 }
 
 /// The restricted power diagram.
@@ -140,7 +155,7 @@ impl DomainTable {
 
 pub(super) struct Clipper<'a, K> {
     pub(super) sites: &'a [WeightedPoint],
-    domain: &'a DomainTable,
+    pub(super) domain: &'a DomainTable,
     pub(super) i: usize,
     kernel: PhantomData<K>,
 }
@@ -718,7 +733,11 @@ fn summarize<K: Kernel>(
         let sites = clipper.sites;
         acc.add_ring(pts, |m| match piece[m].1 {
             Support::Bisector(j) => Edge::Shared(j as usize, &sites[site], &sites[j as usize]),
-            Support::DomainEdge(..) => Edge::OnDomain,
+            Support::DomainEdge(e) => {
+                let table = clipper.domain;
+                let r = table.start.partition_point(|&s| s <= e) - 1;
+                Edge::OnDomain(r, (e - table.start[r]) as usize)
+            }
         });
     }
     acc.finish(site, outer)
@@ -726,7 +745,8 @@ fn summarize<K: Kernel>(
 
 /// What an edge of a ring lies on, for [`Summary::add_ring`].
 enum Edge<'s> {
-    OnDomain,
+    /// Domain ring and edge within it.
+    OnDomain(usize, usize),
     /// The bisector with neighbour `j`: its index, the cell's site and its site.
     Shared(usize, &'s WeightedPoint, &'s WeightedPoint),
 }
@@ -739,6 +759,7 @@ struct Summary {
     rings_approx: Vec<Vec<Point2>>,
     neighbours: Vec<(usize, f64)>,
     boundary_length: f64,
+    boundary_edges: Vec<BoundaryEdge>,
 }
 
 impl Summary {
@@ -750,6 +771,7 @@ impl Summary {
             rings_approx: Vec::with_capacity(rings),
             neighbours: Vec::with_capacity(neighbours),
             boundary_length: 0.0,
+            boundary_edges: Vec::new(),
         }
     }
 
@@ -766,8 +788,14 @@ impl Summary {
             self.cx += (ax + bx) * cross / 6.0 + o.x * cross / 2.0;
             self.cy += (ay + by) * cross / 6.0 + o.y * cross / 2.0;
             match edge(m) {
-                Edge::OnDomain => {
-                    self.boundary_length += ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt()
+                Edge::OnDomain(domain_ring, domain_edge) => {
+                    self.boundary_length += ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+                    self.boundary_edges.push(BoundaryEdge {
+                        ring: self.rings_approx.len(),
+                        edge: m,
+                        domain_ring,
+                        domain_edge,
+                    });
                 }
                 Edge::Shared(j, si, sj) => {
                     // Signed length along the bisector's counterclockwise direction: a
@@ -799,6 +827,7 @@ impl Summary {
             pieces,
             neighbours: self.neighbours,
             boundary_length: self.boundary_length,
+            boundary_edges: self.boundary_edges,
         })
     }
 }
