@@ -24,9 +24,9 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
     println!(
-        "| sites | triangulation ms | restricted ms, 1 thread | ratio | restricted ms, {threads} threads | ratio | clipped cells |"
+        "| sites | triangulation ms | restricted ms, 1 thread | ratio | restricted ms, {threads} threads | ratio | clipped cells | stitched |"
     );
-    println!("|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     // RESTRICTED_TIMING_SIZES=1000,10000 picks the sizes (default 1e3, 1e4, 1e5).
     let sizes: Vec<usize> = std::env::var("RESTRICTED_TIMING_SIZES")
         .ok()
@@ -66,13 +66,14 @@ fn main() {
         }
         let d = d.expect("one run or more");
         println!(
-            "| {n} | {:.3} | {:.3} | {:.2} | {:.3} | {:.2} | {} |",
+            "| {n} | {:.3} | {:.3} | {:.2} | {:.3} | {:.2} | {} | {} |",
             tri * 1e3,
             res1 * 1e3,
             res1 / tri,
             res * 1e3,
             res / tri,
-            d.clipped_cells
+            d.clipped_cells,
+            d.stitched_cells
         );
     }
 }
