@@ -1510,13 +1510,16 @@ proptest! {
 /// Not a pass/fail test: counts how often the skeleton of harsh random input (integer
 /// star polygons: collinear edges and exact ties everywhere; a quarter with integer
 /// weights 1..3, so parallel edges at different speeds) fails `validate()` /
-/// `validate_exact()` or stops. Run with
+/// `validate_exact()` or stops, and how many builds decided something in floats (per
+/// kind of [`powerpack::skeleton::FloatFallbacks`]). Run with
 /// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn stress_counts_integer_stars() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(12345);
     let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
+    // Builds with at least one float decision of each kind, and with any.
+    let mut float = [0usize; 6];
     for trial in 0..20000 {
         let n = rng.gen_range(5..16);
         let scale = [1.0, 3.0, 0.5][trial % 3];
@@ -1552,6 +1555,15 @@ fn stress_counts_integer_stars() {
             }
             Err(_) => continue,
             Ok(sk) => {
+                let f = sk.float_fallbacks();
+                let kinds = [f.vertices, f.events, f.spike_zips, f.flatness, f.clusters];
+                for (c, k) in float.iter_mut().zip(kinds) {
+                    *c += usize::from(k > 0);
+                }
+                float[5] += usize::from(!f.none());
+                if std::env::var_os("STRESS_SHOW_FLOAT").is_some() && !f.none() {
+                    eprintln!("float trial {trial}: {f:?}: {ring:?} {w:?}");
+                }
                 if sk.validate().is_ok() && sk.validate_exact().is_ok() {
                     ok += 1;
                 } else {
@@ -1567,4 +1579,9 @@ fn stress_counts_integer_stars() {
         }
     }
     eprintln!("ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted)");
+    eprintln!(
+        "builds with float decisions: {} (vertices {}, events {}, spike zips {}, flatness {}, \
+         clusters {})",
+        float[5], float[0], float[1], float[2], float[3], float[4]
+    );
 }

@@ -20,4 +20,6 @@ pub use mic::{
 };
 #[doc(hidden)]
 pub use mic::{convex_mic_naive, polygon_mic_naive_with};
-pub use straight::{SkeletonArc, SkeletonError, SkeletonFace, SkeletonNode, StraightSkeleton};
+pub use straight::{
+    FloatFallbacks, SkeletonArc, SkeletonError, SkeletonFace, SkeletonNode, StraightSkeleton,
+};

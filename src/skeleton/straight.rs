@@ -46,6 +46,7 @@
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
 use crate::predicates::{orient2d, InputError, Point2, Sign};
+use std::cell::Cell;
 use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) of the float fallback only: the
@@ -53,6 +54,30 @@ use std::cmp::Ordering;
 /// vertices between parallel edges that no wall describes (see the module
 /// documentation). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
+
+/// How often one build decided something in floats, with the tolerance [`MERGE_TOL`]
+/// (see the module documentation): a diagnostic, all zero on most input.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FloatFallbacks {
+    /// Wavefront vertices between parallel edges of one direction made without an
+    /// exact description (no wall through their point).
+    pub vertices: usize,
+    /// Events chosen by a float test (a time or an end test of such a vertex).
+    pub events: usize,
+    /// Spike tips whose zipping front was chosen by float lengths.
+    pub spike_zips: usize,
+    /// Flatness tests of a ring by its float area.
+    pub flatness: usize,
+    /// Flat rings clustered by float positions.
+    pub clusters: usize,
+}
+
+impl FloatFallbacks {
+    /// Whether no decision was float.
+    pub fn none(&self) -> bool {
+        *self == FloatFallbacks::default()
+    }
+}
 
 /// A skeleton node: an input vertex (time 0) or an event.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,6 +135,7 @@ pub struct StraightSkeleton {
     /// kernel and float points.
     derived: Vec<DerivedWall>,
     derived_at: Vec<Point2>,
+    fallbacks: FloatFallbacks,
 }
 
 /// Why a skeleton could not be built or does not validate.
@@ -303,9 +329,18 @@ struct Wavefront {
     /// Closing speeds below this (relative to the largest weight) count as zero: the
     /// float fallback for vertices between parallel edges only.
     speed_tol: f64,
+    /// The float decisions of this build.
+    fallbacks: Cell<FloatFallbacks>,
 }
 
 impl Wavefront {
+    /// Counts one float decision.
+    fn fell_back(&self, f: impl FnOnce(&mut FloatFallbacks)) {
+        let mut c = self.fallbacks.get();
+        f(&mut c);
+        self.fallbacks.set(c);
+    }
+
     /// Velocity of the vertex between offset lines `a` then `b`: the `v` with
     /// `u_a . v = w_a`, `u_b . v = w_b`, written on the orthogonal pair `u_a + u_b`,
     /// `u_a - u_b` so that nearly collinear edges (the common case) stay well
@@ -379,6 +414,9 @@ impl Wavefront {
             && !self.kernel.antiparallel(left, right))
         {
             let a = self.new_vertex(at, t, left, right, node);
+            if !self.verts[a].exact && !self.verts[a].spike {
+                self.fell_back(|c| c.vertices += 1);
+            }
             return (a, a);
         }
         let (wl, wr) = (self.edges[left].w, self.edges[right].w);
@@ -448,6 +486,8 @@ impl Wavefront {
         let tol = MERGE_TOL * self.scale;
         let nowt = now.approx;
         let mut best: Option<(Key, Event)> = None;
+        // Whether `best` was chosen by a float test.
+        let mut best_float = false;
         // The shortest wavefront edge at a spike tip: the spike zips up now, tip first.
         let mut spike: Option<(f64, usize)> = None;
         let better = |key: &Key, best: &Option<(Key, Event)>| {
@@ -499,6 +539,7 @@ impl Wavefront {
                         }
                         if better(&key, &best) {
                             best = Some((key, Event::Edge { a }));
+                            best_float = false;
                         }
                         continue;
                     }
@@ -532,6 +573,7 @@ impl Wavefront {
                 };
                 if better(&key, &best) {
                     best = Some((key, Event::Edge { a }));
+                    best_float = false;
                 }
                 continue;
             }
@@ -548,13 +590,17 @@ impl Wavefront {
             let key = float_key(t);
             if t.is_finite() && better(&key, &best) {
                 best = Some((key, Event::Edge { a }));
+                best_float = true;
             }
         }
         if let Some((_, a)) = spike {
             // The float choice only when no spike has two neighbours with exact lines
             // (1 of the 20 000 stress builds): a neighbour is then a vertex between
             // parallel edges without a wall (see `new_vertices`) or another spike.
-            let a = self.spike_zip_exact(now).unwrap_or(a);
+            let a = self.spike_zip_exact(now).unwrap_or_else(|| {
+                self.fell_back(|c| c.spike_zips += 1);
+                a
+            });
             return Some((now.borrowed_at(nowt), Event::Edge { a }));
         }
         for (v, vv) in self.verts.iter().enumerate() {
@@ -664,8 +710,12 @@ impl Wavefront {
                 }
                 if from_x && to_y {
                     best = Some((key, Event::Split { v, x }));
+                    best_float = !(exact && vx.exact && vy.exact);
                 }
             }
+        }
+        if best_float {
+            self.fell_back(|c| c.events += 1);
         }
         best
     }
@@ -973,6 +1023,7 @@ impl Wavefront {
         let m = ring.len();
         let tol = MERGE_TOL * self.scale;
         let flat = self.flat_exact(&ring, now).unwrap_or_else(|| {
+            self.fell_back(|c| c.flatness += 1);
             // The float fallback: the mean width (area over perimeter) is below the
             // tolerance. A ring that runs around a loop twice (outer and hole fronts
             // meeting) is flat too.
@@ -998,9 +1049,11 @@ impl Wavefront {
         // Clusters of coincident vertices, each with one node (an existing node of a
         // member when it is already there at time t), and the clusters along every ring
         // edge: exact when every vertex has an exact description, else float.
-        let Clusters { of, reps, chains } = self
-            .exact_clusters(&ring, &pos, now)
-            .unwrap_or_else(|| float_clusters(&pos, tol));
+        let Clusters { of, reps, chains } =
+            self.exact_clusters(&ring, &pos, now).unwrap_or_else(|| {
+                self.fell_back(|c| c.clusters += 1);
+                float_clusters(&pos, tol)
+            });
         let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
         for &r in &reps {
             let here = pos[r];
@@ -1181,6 +1234,7 @@ impl StraightSkeleton {
             steps: Vec::new(),
             derived: Vec::new(),
             derived_at: Vec::new(),
+            fallbacks: FloatFallbacks::default(),
         };
         sk.build()?;
         Ok(sk)
@@ -1329,6 +1383,7 @@ impl StraightSkeleton {
             derived_at: Vec::new(),
             scale,
             speed_tol: 1e-12 * self.weights.iter().copied().fold(0.0, f64::max),
+            fallbacks: Cell::new(FloatFallbacks::default()),
         };
         // The first and last wavefront vertex of every input vertex (two at a step).
         let mut ends = vec![(0, 0); n];
@@ -1390,6 +1445,7 @@ impl StraightSkeleton {
         self.steps = wf.steps;
         self.derived = wf.kernel.derived_walls();
         self.derived_at = wf.derived_at;
+        self.fallbacks = wf.fallbacks.get();
         self.merge_coincident(&wf.node_keys, &wf.arc_moving, &wf.kernel);
         self.faces = self.trace_faces();
         Ok(())
@@ -1493,6 +1549,11 @@ impl StraightSkeleton {
                 SkeletonFace { edge: e, nodes }
             })
             .collect()
+    }
+
+    /// How often this build decided something in floats (see [`FloatFallbacks`]).
+    pub fn float_fallbacks(&self) -> FloatFallbacks {
+        self.fallbacks
     }
 
     /// Nodes that are events (not input vertices).
