@@ -1203,6 +1203,140 @@ fn weighted_parallel_edges_meeting_make_a_step_at_the_event() {
         .any(|n| (n.time - 1.5).abs() < 1e-12 && (n.position_approx.y + 10.5).abs() < 1e-12));
 }
 
+/// Parallel edges of one direction that become neighbours at an event without a point
+/// of its own (stress trials 4292, 12016, 13056 unweighted; 19793, 1861, 15437 with
+/// weights): an edge whose three lines meet at all times, next to a spike that zips up
+/// at the time of another event. The wall of the new vertex passes where two lines meet
+/// at that time, exactly; before, the vertex was float and so were its events, the
+/// zipping of the spike beside it and the flatness and clustering of its ring (in the
+/// weighted ones, a ring covered by two antiparallel walls of speed 0). No float
+/// decision is left, and every node with exact lines is on them.
+#[test]
+fn skeleton_parallel_edges_meeting_at_a_borrowed_time_are_exact() {
+    let unit = |n: usize| vec![1.0; n];
+    let cases: Vec<(Vec<Point2>, Vec<f64>)> = vec![
+        (
+            pts(&[
+                (4.0, 0.0),
+                (4.0, 2.0),
+                (2.5, 3.0),
+                (1.0, 3.5),
+                (-1.0, 4.5),
+                (-1.0, 1.5),
+                (-3.0, 1.5),
+                (-3.0, 0.0),
+                (-2.0, -1.0),
+                (-1.0, -1.5),
+                (-1.0, -3.5),
+                (0.5, -2.5),
+                (2.0, -2.5),
+                (2.5, -1.5),
+            ]),
+            unit(14),
+        ),
+        (
+            pts(&[
+                (12.0, 0.0),
+                (12.0, 6.0),
+                (15.0, 18.0),
+                (6.0, 24.0),
+                (-6.0, 24.0),
+                (-6.0, 9.0),
+                (-18.0, 9.0),
+                (-24.0, 0.0),
+                (-15.0, -9.0),
+                (-6.0, -9.0),
+                (-6.0, -21.0),
+                (3.0, -15.0),
+                (18.0, -21.0),
+                (18.0, -9.0),
+            ]),
+            unit(14),
+        ),
+        (
+            pts(&[
+                (5.0, 0.0),
+                (6.0, 3.0),
+                (2.0, 3.0),
+                (2.0, 9.0),
+                (-1.0, 6.0),
+                (-3.0, 4.0),
+                (-5.0, 2.0),
+                (-6.0, 0.0),
+                (-5.0, -3.0),
+                (-3.0, -4.0),
+                (-1.0, -4.0),
+                (2.0, -7.0),
+                (2.0, -3.0),
+                (6.0, -3.0),
+            ]),
+            unit(14),
+        ),
+        (
+            pts(&[
+                (2.5, 0.0),
+                (2.5, 1.5),
+                (1.5, 2.0),
+                (0.0, 2.0),
+                (-1.0, 3.5),
+                (-2.0, 1.5),
+                (-2.5, 0.5),
+                (-4.0, -1.0),
+                (-2.5, -2.5),
+                (-1.0, -3.5),
+                (0.5, -3.5),
+                (2.5, -3.5),
+                (2.5, -1.5),
+            ]),
+            vec![
+                2.0, 2.0, 2.0, 1.0, 3.0, 1.0, 1.0, 1.0, 2.0, 2.0, 3.0, 3.0, 1.0,
+            ],
+        ),
+        (
+            pts(&[
+                (12.0, 0.0),
+                (12.0, 9.0),
+                (3.0, 24.0),
+                (-12.0, 24.0),
+                (-12.0, 3.0),
+                (-12.0, -3.0),
+                (-12.0, -18.0),
+                (3.0, -21.0),
+                (15.0, -12.0),
+            ]),
+            vec![2.0, 1.0, 1.0, 3.0, 1.0, 3.0, 3.0, 3.0, 3.0],
+        ),
+        (
+            pts(&[
+                (3.5, 0.0),
+                (2.5, 1.5),
+                (2.0, 3.0),
+                (0.0, 2.0),
+                (-1.0, 1.5),
+                (-2.0, 1.0),
+                (-4.5, 0.0),
+                (-2.0, -1.0),
+                (-1.5, -2.5),
+                (0.0, -2.5),
+                (2.0, -3.5),
+                (1.5, -1.0),
+            ]),
+            vec![1.0, 1.0, 3.0, 1.0, 3.0, 3.0, 1.0, 3.0, 3.0, 1.0, 1.0, 1.0],
+        ),
+    ];
+    for (ring, w) in &cases {
+        let sk = StraightSkeleton::with_weights(ring, &[], w).unwrap();
+        assert!(
+            sk.float_fallbacks().none(),
+            "{ring:?} {w:?}: {:?}",
+            sk.float_fallbacks()
+        );
+        sk.validate().unwrap_or_else(|e| panic!("{ring:?}: {e}"));
+        sk.validate_exact()
+            .unwrap_or_else(|e| panic!("{ring:?}: {e}"));
+    }
+}
+
 /// Unweighted integer rings with vertices between collinear edges, minimised from
 /// `stress_counts_integer_stars` failures (Euler count off, faces not closing, the
 /// wavefront stopping) when the events of such vertices were float-decided. The vertex

@@ -494,24 +494,58 @@ fn point_of<R: Num>(l: [&Line<R>; 3]) -> (R, R) {
     (xn, yn)
 }
 
-/// The wall through the point where the three lines meet, perpendicular to line `e`
-/// (normal `-+D_e`, as [`Wall`]), scaled by `|D|` to stay in the ring.
-fn wall_through<R: Num>(l: [&Line<R>; 3], e: &Line<R>, up: bool, dsign: Ordering) -> Line<R> {
-    let (_, d) = time_of(l);
-    let (xn, yn) = point_of(l);
+/// The wall through the point `(xn / w, yn / w)`, perpendicular to line `e` (normal
+/// `-+D_e`, as [`Wall`]), scaled by `|w|` to stay in the ring (`wsign` is the exact sign
+/// of `w`).
+fn wall_at<R: Num>(xn: &R, yn: &R, w: &R, e: &Line<R>, up: bool, wsign: Ordering) -> Line<R> {
     // D_e = (ny, -nx); N = -D_e when up.
-    let flip = up != (dsign == Ordering::Less);
+    let flip = up != (wsign == Ordering::Less);
     let (gx, gy) = if flip {
         (e.ny.neg(), e.nx.clone())
     } else {
         (e.ny.clone(), e.nx.neg())
     };
     Line {
-        nx: gx.mul(&d),
-        ny: gy.mul(&d),
-        c: gx.mul(&xn).add(&gy.mul(&yn)),
+        nx: gx.mul(w),
+        ny: gy.mul(w),
+        c: gx.mul(xn).add(&gy.mul(yn)),
         wl: e.nx.sub(&e.nx),
     }
+}
+
+/// The wall through the point where the three lines meet, perpendicular to line `e`,
+/// scaled by `|D|` (see [`wall_at`]).
+fn wall_through<R: Num>(l: [&Line<R>; 3], e: &Line<R>, up: bool, dsign: Ordering) -> Line<R> {
+    let (_, d) = time_of(l);
+    let (xn, yn) = point_of(l);
+    wall_at(&xn, &yn, &d, e, up, dsign)
+}
+
+/// `(D X x, D X y, D X)` for the point `(x, y)` where lines `a` and `b` meet at time
+/// `T / D`, with `X = cross(N_a, N_b)` (Cramer on `N . x = C + wl T / D`, times `D`).
+fn point_of_lines<R: Num>(a: &Line<R>, b: &Line<R>, t: &R, d: &R) -> (R, R, R) {
+    let ca = a.c.mul(d).add(&a.wl.mul(t));
+    let cb = b.c.mul(d).add(&b.wl.mul(t));
+    let xn = ca.mul(&b.ny).sub(&cb.mul(&a.ny));
+    let yn = a.nx.mul(&cb).sub(&b.nx.mul(&ca));
+    (xn, yn, cross(a, b).mul(d))
+}
+
+/// The wall through the point where lines `a` and `b` meet at time `T / D`,
+/// perpendicular to line `e`, scaled by `|D X|` (see [`point_of_lines`], [`wall_at`]);
+/// `wsign` is the exact sign of `D X`.
+#[allow(clippy::too_many_arguments)]
+fn wall_through_lines<R: Num>(
+    a: &Line<R>,
+    b: &Line<R>,
+    t: &R,
+    d: &R,
+    e: &Line<R>,
+    up: bool,
+    wsign: Ordering,
+) -> Line<R> {
+    let (xn, yn, w) = point_of_lines(a, b, t, d);
+    wall_at(&xn, &yn, &w, e, up, wsign)
 }
 
 /// How the length of an edge is represented exactly.
@@ -606,9 +640,31 @@ pub(crate) struct Wall {
     pub(crate) up: bool,
 }
 
-/// A wall through an event point: the event's three lines, the sign of its `D`, the
-/// line it is perpendicular to and `up` (as [`Wall`]).
-pub(crate) type DerivedWall = ([u32; 3], Ordering, usize, bool);
+/// The point of an event that a wall passes through, exactly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum WallAt {
+    /// Where three lines meet (in the order `D` was taken, and the sign of `D`).
+    Triple([u32; 3], Ordering),
+    /// Where two lines that turn (`turn` is the sign of `cross(N_a, N_b)`) meet at
+    /// another time: the time of a triple (its lines and the sign of its `D`), or zero.
+    /// The point of an event whose key is borrowed (the time of another event at the
+    /// same instant) or whose three lines meet at all times.
+    Lines {
+        a: u32,
+        b: u32,
+        turn: Ordering,
+        time: Option<([u32; 3], Ordering)>,
+    },
+}
+
+/// A wall through an event point: the point, the line it is perpendicular to and `up`
+/// (as [`Wall`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct DerivedWall {
+    pub(crate) at: WallAt,
+    pub(crate) edge: usize,
+    pub(crate) up: bool,
+}
 
 /// Exact event predicates of one skeleton's input (edges in global numbering, then the
 /// walls).
@@ -765,36 +821,101 @@ impl EventKernel {
             .get_or_init(|| ExactData::new(&self.pts, &self.next, &self.weights, &self.walls))
     }
 
-    /// Adds the wall through the point of the (triple) event `k`, perpendicular to line
-    /// `e` (as [`Wall`]); returns its line index.
+    /// Adds the wall through the point of the (not borrowed, triple) event `k`,
+    /// perpendicular to line `e` (as [`Wall`]); returns its line index.
     pub(crate) fn add_wall_at(&mut self, k: &Key, e: usize, up: bool) -> usize {
         let KeyDef::Triple(s) = k.def else {
             panic!("add_wall_at() needs a triple key; this is a bug")
         };
-        let l = s.map(|i| &self.ef[i as usize]);
-        let mut f = wall_through(l, &self.ef[e], up, k.dsign);
-        f.wl = Ef::exact(0.0);
-        let l = s.map(|i| &self.dd[i as usize]);
-        let mut g = wall_through(l, &self.dd[e], up, k.dsign);
-        g.wl = Dd::exact(0.0);
-        self.ef.push(f);
-        self.dd.push(g);
-        self.weights.push(0.0);
-        self.derived.push((s, k.dsign, e, up));
-        self.ef.len() - 1
+        self.add_derived(DerivedWall {
+            at: WallAt::Triple(s, k.dsign),
+            edge: e,
+            up,
+        })
     }
 
-    /// The walls added by [`EventKernel::add_wall_at`], to add again in this order.
+    /// Adds the wall through the point where lines `a` and `b` (not parallel) meet at
+    /// the time of `k` (a triple key, borrowed or not, or time zero), perpendicular to
+    /// line `e` (as [`Wall`]); returns its line index.
+    pub(crate) fn add_wall_lines(
+        &mut self,
+        a: usize,
+        b: usize,
+        k: &Key,
+        e: usize,
+        up: bool,
+    ) -> usize {
+        let time = match k.def {
+            KeyDef::Triple(s) => Some((s, k.dsign)),
+            KeyDef::Zero => None,
+            KeyDef::Float => panic!("add_wall_lines() needs an exact time; this is a bug"),
+        };
+        let turn = self.turn(a, b);
+        assert!(
+            turn != Ordering::Equal,
+            "parallel lines have no point; this is a bug"
+        );
+        self.add_derived(DerivedWall {
+            at: WallAt::Lines {
+                a: a as u32,
+                b: b as u32,
+                turn,
+                time,
+            },
+            edge: e,
+            up,
+        })
+    }
+
+    /// The walls added by [`EventKernel::add_wall_at`] and
+    /// [`EventKernel::add_wall_lines`], to add again in this order.
     pub(crate) fn derived_walls(&self) -> Vec<DerivedWall> {
         self.derived.clone()
     }
 
-    /// Adds a wall of [`EventKernel::derived_walls`] again.
+    /// Adds a wall of [`EventKernel::derived_walls`] (again); returns its line index.
     pub(crate) fn add_derived(&mut self, d: DerivedWall) -> usize {
-        let mut k = Key::zero();
-        k.def = KeyDef::Triple(d.0);
-        k.dsign = d.1;
-        self.add_wall_at(&k, d.2, d.3)
+        let (e, up) = (d.edge, d.up);
+        let (f, g) = match d.at {
+            WallAt::Triple(s, dsign) => {
+                let l = s.map(|i| &self.ef[i as usize]);
+                let f = wall_through(l, &self.ef[e], up, dsign);
+                let l = s.map(|i| &self.dd[i as usize]);
+                (f, wall_through(l, &self.dd[e], up, dsign))
+            }
+            WallAt::Lines { a, b, turn, time } => {
+                let (a, b) = (a as usize, b as usize);
+                let ((tf, df), (tg, dg), dsign) = match time {
+                    Some((s, dsign)) => (
+                        time_of(s.map(|i| &self.ef[i as usize])),
+                        self.dd_td(&s),
+                        dsign,
+                    ),
+                    None => (
+                        (Ef::exact(0.0), Ef::exact(1.0)),
+                        (Dd::exact(0.0), Dd::exact(1.0)),
+                        Ordering::Greater,
+                    ),
+                };
+                let wsign = mul_sign(dsign, turn);
+                let f =
+                    wall_through_lines(&self.ef[a], &self.ef[b], &tf, &df, &self.ef[e], up, wsign);
+                let g =
+                    wall_through_lines(&self.dd[a], &self.dd[b], &tg, &dg, &self.dd[e], up, wsign);
+                (f, g)
+            }
+        };
+        self.ef.push(Line {
+            wl: Ef::exact(0.0),
+            ..f
+        });
+        self.dd.push(Line {
+            wl: Dd::exact(0.0),
+            ..g
+        });
+        self.weights.push(0.0);
+        self.derived.push(d);
+        self.ef.len() - 1
     }
 
     fn base_lines(&self) -> usize {
@@ -805,11 +926,33 @@ impl EventKernel {
         let x = self.exact();
         let r = &x.rads;
         if i >= self.base_lines() {
-            let (s, dsign, e, up) = self.derived[i - self.base_lines()];
-            let l = s.map(|j| self.alg_line(j as usize));
-            let mut f = wall_through([&l[0], &l[1], &l[2]], &self.alg_line(e), up, dsign);
-            f.wl = Alg::int(r, Int::zero());
-            return f;
+            let d = self.derived[i - self.base_lines()];
+            let e = self.alg_line(d.edge);
+            let f = match d.at {
+                WallAt::Triple(s, dsign) => {
+                    let l = s.map(|j| self.alg_line(j as usize));
+                    wall_through([&l[0], &l[1], &l[2]], &e, d.up, dsign)
+                }
+                WallAt::Lines { a, b, turn, time } => {
+                    let (t, dd, dsign) = match time {
+                        Some((s, dsign)) => {
+                            let (t, dd) = self.exact_td(&s);
+                            (t, dd, dsign)
+                        }
+                        None => (
+                            Alg::int(r, Int::zero()),
+                            Alg::int(r, Int::from_f64_scaled(1.0, 0)),
+                            Ordering::Greater,
+                        ),
+                    };
+                    let (la, lb) = (self.alg_line(a as usize), self.alg_line(b as usize));
+                    wall_through_lines(&la, &lb, &t, &dd, &e, d.up, mul_sign(dsign, turn))
+                }
+            };
+            return Line {
+                wl: Alg::int(r, Int::zero()),
+                ..f
+            };
         }
         let len = match &x.len[i] {
             Length::Int(v) => Alg::int(r, v.clone()),
@@ -1302,6 +1445,53 @@ mod tests {
         let b = k.triple(1, 2, 3).unwrap();
         assert_eq!(k.cmp(&a, &c), Ordering::Equal);
         assert_eq!(k.cmp(&b, &a), Ordering::Less);
+    }
+
+    #[test]
+    fn walls_through_two_lines_at_a_time() {
+        // All four sides have irrational lengths sqrt 5; a weight off 1 on side 1 makes
+        // the events of the triples (0, 1, 2) and (1, 2, 3) two different instants.
+        let (pts, next) = ring(&[(2.0, 0.0), (0.0, 1.0), (-2.0, 0.0), (0.0, -1.0)]);
+        let w = [1.0, 1.0 + 2f64.powi(-30), 1.0, 1.0];
+        let mut k = EventKernel::new(&pts, &next, &w, &[]);
+        let key = k.triple(0, 1, 2).unwrap();
+        let other = k.triple(1, 2, 3).unwrap();
+        // Through the triple's point, and through lines 0 and 1 at the triple's time
+        // (the same point), and at the time of another triple (borrowed: elsewhere).
+        let wt = k.add_wall_at(&key, 0, true);
+        let wl = k.add_wall_lines(0, 1, &key, 0, true);
+        let wb = k.add_wall_lines(0, 1, &other.borrowed_at(other.approx), 0, true);
+        assert_eq!(k.turn(wt, wl), Ordering::Equal);
+        assert!(!k.antiparallel(wt, wl));
+        for g in [wt, wl] {
+            assert_eq!(k.side(&key, g), Ordering::Equal);
+            assert_eq!(k.side_exact(&key, g), Ordering::Equal);
+        }
+        // Lines 0 and 1 cross the wall through their point at `other`'s time then.
+        let at = k.triple(0, 1, wb).unwrap();
+        assert_eq!(k.cmp(&at, &other), Ordering::Equal);
+        assert_eq!(k.cmp_exact(&at, &other), Ordering::Equal);
+        assert_ne!(k.cmp(&at, &key), Ordering::Equal);
+        // At time zero: the wall through input vertex 1, perpendicular to edge 0.
+        let w0 = k.add_wall_lines(0, 1, &Key::zero(), 0, false);
+        let at = k.triple(0, 1, w0).unwrap();
+        assert_eq!(k.cmp(&at, &Key::zero()), Ordering::Equal);
+        assert_eq!(k.turn(w0, wt), Ordering::Equal);
+        assert!(k.antiparallel(w0, wt));
+        // A wall through a point on another such wall, again (nested definitions), and
+        // the same kernel rebuilt from the definitions decides the same.
+        let key2 = k.triple(wb, 2, 3).unwrap();
+        let wn = k.add_wall_lines(wb, 2, &key2, 2, true);
+        assert_eq!(k.side(&key2, wn), Ordering::Equal);
+        assert_eq!(k.side_exact(&key2, wn), Ordering::Equal);
+        let mut k2 = EventKernel::new(&pts, &next, &w, &[]);
+        for d in k.derived_walls() {
+            k2.add_derived(d);
+        }
+        for f in 0..k.ef.len() {
+            assert_eq!(k.side(&key2, f), k2.side_exact(&key2, f));
+            assert_eq!(k.side(&key, f), k2.side_exact(&key, f));
+        }
     }
 
     #[test]

@@ -28,20 +28,23 @@
 //! arcs on the wall, traced separately; the input vertex has two arcs). Parallel edges
 //! of one direction that become neighbours at an event (a faster line catching up with
 //! a slower one, or collinear edges after the edge between them is gone) get a wall
-//! through the event point in the same way; its line is built from the event's three
-//! lines, so it stays exact.
+//! through the event point in the same way. Its line is exact: built from the event's
+//! three lines, or, when the event has no point of its own (its key is *borrowed*, the
+//! time of another event at the same instant: an edge whose three lines meet at all
+//! times, a spike zipping up), from two lines of the vertex at the event point, which
+//! meet there at that time (`WallAt::Lines` in `radical.rs`).
 //!
-//! Still float, with the tolerance [`MERGE_TOL`]: the collapse of a zero-width spike (a
-//! vertex between antiparallel edges, whose offset lines have just coincided) when a
-//! vertex of the ring that contains it has no exact description or the time is a float
-//! one: the flatness test and point clustering of that ring (else both are exact:
-//! `flat_exact`, `exact_clusters`); which front at the spike's tip zips up first when a
-//! neighbour of the tip has no exact lines (else that is exact: `spike_zip_exact`); and
-//! events of vertices between parallel edges created at an event without an exact point
-//! of its own (a borrowed or float time; these get `Key::float` times), with the end
-//! tests of a split at such a vertex. Whether a ring can be flat at all, and which
-//! vertices are spikes, is exact. The MIC does not depend on this module: `mic.rs` is
-//! exact-certified on its own.
+//! Still float, with the tolerance [`MERGE_TOL`], and only for wavefront vertices with
+//! no exact description: a vertex between parallel edges made at an event that a float
+//! test chose, at an edge between two spike tips, or at a float time. Their events get
+//! `Key::float` times, with the end tests of a split at them; a spike next to them zips
+//! up by float lengths (else exact: `spike_zip_exact`); a ring with one of them, or with
+//! a spike born at a borrowed time, is tested for flatness by its float area (else
+//! exact: `flat_exact`) and clustered by float positions (else exact:
+//! `exact_clusters`). [`StraightSkeleton::float_fallbacks`] counts these decisions; none
+//! of the 20 000 builds of `stress_counts_integer_stars` (tests/skeleton.rs) makes one.
+//! Whether a ring can be flat at all, and which vertices are spikes, is exact. The MIC
+//! does not depend on this module: `mic.rs` is exact-certified on its own.
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
@@ -50,9 +53,9 @@ use std::cell::Cell;
 use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) of the float fallback only: the
-/// flatness and clustering of rings with a spike whose vertices lack exact lines, and
-/// vertices between parallel edges that no wall describes (see the module
-/// documentation). Every other decision is exact.
+/// events of vertices between parallel edges that no wall describes, and the flatness
+/// and clustering of rings with such a vertex (see the module documentation and
+/// [`FloatFallbacks`]). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
 
 /// How often one build decided something in floats, with the tolerance [`MERGE_TOL`]
@@ -391,8 +394,12 @@ impl Wavefront {
 
     /// The wavefront vertex between `left` and `right` from the event `key` at `at`,
     /// returned as (first, last): two at a step. Between parallel edges of one direction
-    /// (collinear at this time) the vertex runs along a wall through the event point,
-    /// exactly when the event's point is a three-line event.
+    /// (collinear at this time) the vertex runs along a wall through the event point:
+    /// the point of the three lines of `key`, or, when the key is borrowed (the time of
+    /// another event at this instant: an edge whose three lines meet at all times, a
+    /// spike zipping up), where the two lines `through` meet at that time. Float only
+    /// without either (a float time, or an event vertex without exact lines).
+    #[allow(clippy::too_many_arguments)]
     fn new_vertices(
         &mut self,
         at: [f64; 2],
@@ -400,16 +407,12 @@ impl Wavefront {
         left: usize,
         right: usize,
         node: usize,
+        through: Option<(usize, usize)>,
     ) -> (usize, usize) {
         let t = key.approx;
-        // Still float (about 12 of the 20 000 stress builds): a borrowed key has the
-        // time of a triple but not its point (an edge whose three lines meet at all
-        // times, a spike zipping up, a flat collapse), and walls are built from a
-        // triple's point only (`EventKernel::add_wall_at`). An exact wall here would
-        // need a new kind of derived line, through the meeting point of two lines at
-        // another triple's time, in the kernel and in `validate_exact`.
         let point = matches!(key.def, KeyDef::Triple(_)) && !key.borrowed;
-        if !(point
+        let lines = through.filter(|_| !point && key.def != KeyDef::Float);
+        if !((point || lines.is_some())
             && self.kernel.turn(left, right) == Ordering::Equal
             && !self.kernel.antiparallel(left, right))
         {
@@ -422,7 +425,10 @@ impl Wavefront {
         let (wl, wr) = (self.edges[left].w, self.edges[right].w);
         let step = wl != wr;
         let up = !step || wr > wl;
-        let g = self.kernel.add_wall_at(key, left, up);
+        let g = match lines {
+            Some((a, b)) => self.kernel.add_wall_lines(a, b, key, left, up),
+            None => self.kernel.add_wall_at(key, left, up),
+        };
         let ua = self.edges[left].u;
         let u = if up { [-ua[1], ua[0]] } else { [ua[1], -ua[0]] };
         self.edges.push(Edge {
@@ -479,8 +485,9 @@ impl Wavefront {
     /// it approaches that line iff `sign(D) turn(a, b) < 0`, and the hit lies on the
     /// wavefront edge `(c, e) -> (e, d)` iff the event is on the inner side (or on) the
     /// lines `c` and `d`, up to the turn signs. All of these are exact
-    /// ([`EventKernel`]). Vertices between parallel edges have no such description and
-    /// keep the float computation (`Key::float`, tolerance [`MERGE_TOL`]).
+    /// ([`EventKernel`]). A vertex between parallel edges without a wall (see
+    /// [`Wavefront::new_vertices`]) has no such description and keeps the float
+    /// computation (`Key::float`, tolerance [`MERGE_TOL`]).
     fn next_event(&self, now: &Key) -> Option<(Key, Event)> {
         let k = &self.kernel;
         let tol = MERGE_TOL * self.scale;
@@ -595,7 +602,7 @@ impl Wavefront {
         }
         if let Some((_, a)) = spike {
             // The float choice only when no spike has two neighbours with exact lines
-            // (1 of the 20 000 stress builds): a neighbour is then a vertex between
+            // (none of the 20 000 stress builds): a neighbour is then a vertex between
             // parallel edges without a wall (see `new_vertices`) or another spike.
             let a = self.spike_zip_exact(now).unwrap_or_else(|| {
                 self.fell_back(|c| c.spike_zips += 1);
@@ -798,13 +805,15 @@ impl Wavefront {
                 if j == i || dot(self.edges[e].u, self.edges[f].u) > -0.5 || !k.antiparallel(e, f) {
                     continue;
                 }
-                match k.triple(a, e, f) {
-                    Some(key) if k.cmp(&key, now) == Ordering::Equal => {
-                        covered = true;
-                        break;
-                    }
-                    Some(_) => {}
-                    None => return None,
+                // `D = 0` for antiparallel `e`, `f` only when both are walls (speed 0):
+                // then they coincide at all times or never, which `T` tells.
+                let on = match k.triple_or_always(a, e, f) {
+                    Ok(key) => k.cmp(&key, now) == Ordering::Equal,
+                    Err(always) => always,
+                };
+                if on {
+                    covered = true;
+                    break;
                 }
             }
             if !covered {
@@ -1108,11 +1117,17 @@ impl Wavefront {
         let b = self.verts[a].next;
         let (pa, pb) = (self.verts[a].at(t), self.verts[b].at(t));
         // A spike tip zips up to its other end.
-        let p = match (self.verts[a].spike, self.verts[b].spike) {
-            (true, false) => pb,
-            (false, true) => pa,
-            _ => [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])],
+        let (p, at) = match (self.verts[a].spike, self.verts[b].spike) {
+            (true, false) => (pb, b),
+            (false, true) => (pa, a),
+            _ => (
+                [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])],
+                if self.verts[a].exact { a } else { b },
+            ),
         };
+        // The exact lines through the event point: those of the vertex that is there.
+        let va = self.verts[at];
+        let through = (va.exact && !va.spike).then_some((va.lo, va.right));
         let n = self.add_node(p, key);
         self.arc(a, n);
         self.arc(b, n);
@@ -1127,7 +1142,7 @@ impl Wavefront {
         }
         // The new vertex's node is the event's.
         let (left, right) = (self.verts[a].left, self.verts[b].right);
-        let (c0, c1) = self.new_vertices(p, key, left, right, n);
+        let (c0, c1) = self.new_vertices(p, key, left, right, n, through);
         self.link(prev, c0);
         self.link(c1, next);
         self.collapse_if_flat(c0, key);
@@ -1142,10 +1157,11 @@ impl Wavefront {
         let y = self.verts[x].next;
         let e = self.verts[x].right;
         self.verts[v].active = false;
-        let (v1, v1b) = self.new_vertices(p, key, vv.left, e, n);
+        let through = vv.exact.then_some((vv.lo, vv.right));
+        let (v1, v1b) = self.new_vertices(p, key, vv.left, e, n, through);
         self.link(vv.prev, v1);
         self.link(v1b, y);
-        let (v2, v2b) = self.new_vertices(p, key, e, vv.right, n);
+        let (v2, v2b) = self.new_vertices(p, key, e, vv.right, n, through);
         self.link(x, v2);
         self.link(v2b, vv.next);
         self.collapse_if_flat(v1, key);
@@ -1252,7 +1268,7 @@ impl StraightSkeleton {
             Some(w) => (pts[w.vertex], w.edge, w.up),
             None => {
                 let k = e - pts.len() - self.walls.len();
-                (self.derived_at[k], self.derived[k].2, self.derived[k].3)
+                (self.derived_at[k], self.derived[k].edge, self.derived[k].up)
             }
         };
         let (_, [dx, dy], _) = self.line_of(edge);
