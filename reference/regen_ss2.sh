@@ -102,6 +102,20 @@ write("grid_regress_tip_collapse_c",
       [(12.0, 0.0), (12.0, 6.0), (9.0, 12.0), (3.0, 12.0), (-3.0, 21.0), (-9.0, 18.0), (-21.0, 15.0),
        (-12.0, 3.0), (-24.0, -6.0), (-9.0, -6.0), (-9.0, -12.0), (-3.0, -18.0), (6.0, -24.0), (18.0, -21.0),
        (24.0, -12.0)])
+# Parallel edges of one direction that become neighbours at an event with a borrowed
+# time (stress trials 4292, 12016, 13056): an edge whose three lines meet at all times,
+# next to a spike that zips up; the vertex's wall passes where two lines meet then.
+def grid(pts):
+    return [(float(x), float(y)) for x, y in pts]
+write("grid_regress_parallel_borrowed_a",
+      grid([(4, 0), (4, 2), (2.5, 3), (1, 3.5), (-1, 4.5), (-1, 1.5), (-3, 1.5), (-3, 0), (-2, -1), (-1, -1.5),
+            (-1, -3.5), (0.5, -2.5), (2, -2.5), (2.5, -1.5)]))
+write("grid_regress_parallel_borrowed_b",
+      grid([(12, 0), (12, 6), (15, 18), (6, 24), (-6, 24), (-6, 9), (-18, 9), (-24, 0), (-15, -9), (-6, -9),
+            (-6, -21), (3, -15), (18, -21), (18, -9)]))
+write("grid_regress_parallel_borrowed_c",
+      grid([(5, 0), (6, 3), (2, 3), (2, 9), (-1, 6), (-3, 4), (-5, 2), (-6, 0), (-5, -3), (-3, -4), (-1, -4),
+            (2, -7), (2, -3), (6, -3)]))
 write("holes_grid_frame", rect(0.0, 0.0, 6.0, 6.0), [cw(rect(2.0, 2.0, 4.0, 4.0))])
 write("holes_hexagon_triangle", regular(6, 10.0, 0.2), [cw([(-2.0, -1.5), (2.5, -1.0), (0.3, 2.2)])])
 PY
