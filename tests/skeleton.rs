@@ -1646,15 +1646,24 @@ proptest! {
 /// weights 1..3, so parallel edges at different speeds) fails `validate()` /
 /// `validate_exact()` or stops, and how many builds decided something in floats (per
 /// kind of [`powerpack::skeleton::FloatFallbacks`]). Run with
-/// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`.
+/// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`
+/// (`STRESS_SEED` and `STRESS_TRIALS` change the seed 12345 and the 20 000 trials;
+/// `STRESS_SHOW_FLOAT` prints the builds with float decisions).
 #[test]
 #[ignore]
 fn stress_counts_integer_stars() {
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(12345);
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
+    let trials = env("STRESS_TRIALS", 20000) as usize;
     let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
     // Builds with at least one float decision of each kind, and with any.
     let mut float = [0usize; 6];
-    for trial in 0..20000 {
+    for trial in 0..trials {
         let n = rng.gen_range(5..16);
         let scale = [1.0, 3.0, 0.5][trial % 3];
         let mut ring: Vec<Point2> = Vec::new();
