@@ -621,8 +621,12 @@ fn skeleton_matches_cgal_reference_cases() {
             .collect();
         let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{stem}: {e}"));
         sk.validate().unwrap_or_else(|e| panic!("{stem}: {e}"));
-        sk.validate_exact()
+        let checked = sk
+            .validate_exact()
             .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        // Every event node is checked exactly, also those of a borrowed time.
+        assert_eq!(checked, sk.interior_nodes().count(), "{stem}");
+        assert!(sk.float_fallbacks().none(), "{stem}");
         let ours: Vec<(f64, f64, f64)> = sk
             .interior_nodes()
             .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
@@ -1210,7 +1214,8 @@ fn weighted_parallel_edges_meeting_make_a_step_at_the_event() {
 /// at that time, exactly; before, the vertex was float and so were its events, the
 /// zipping of the spike beside it and the flatness and clustering of its ring (in the
 /// weighted ones, a ring covered by two antiparallel walls of speed 0). No float
-/// decision is left, and every node with exact lines is on them.
+/// decision is left, and `validate_exact` checks every event node, also those of a
+/// borrowed time (at the point of two lines of the vertex that made them).
 #[test]
 fn skeleton_parallel_edges_meeting_at_a_borrowed_time_are_exact() {
     let unit = |n: usize| vec![1.0; n];
@@ -1332,8 +1337,10 @@ fn skeleton_parallel_edges_meeting_at_a_borrowed_time_are_exact() {
             sk.float_fallbacks()
         );
         sk.validate().unwrap_or_else(|e| panic!("{ring:?}: {e}"));
-        sk.validate_exact()
+        let checked = sk
+            .validate_exact()
             .unwrap_or_else(|e| panic!("{ring:?}: {e}"));
+        assert_eq!(checked, sk.interior_nodes().count(), "{ring:?} {w:?}");
     }
 }
 
@@ -1663,6 +1670,8 @@ fn stress_counts_integer_stars() {
     let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
     // Builds with at least one float decision of each kind, and with any.
     let mut float = [0usize; 6];
+    // Event nodes, and those `validate_exact` checks.
+    let (mut nodes, mut checked) = (0usize, 0usize);
     for trial in 0..trials {
         let n = rng.gen_range(5..16);
         let scale = [1.0, 3.0, 0.5][trial % 3];
@@ -1704,6 +1713,8 @@ fn stress_counts_integer_stars() {
                     *c += usize::from(k > 0);
                 }
                 float[5] += usize::from(!f.none());
+                nodes += sk.interior_nodes().count();
+                checked += sk.validate_exact().unwrap_or(0);
                 if std::env::var_os("STRESS_SHOW_FLOAT").is_some() && !f.none() {
                     eprintln!("float trial {trial}: {f:?}: {ring:?} {w:?}");
                 }
@@ -1727,4 +1738,5 @@ fn stress_counts_integer_stars() {
          clusters {})",
         float[5], float[0], float[1], float[2], float[3], float[4]
     );
+    eprintln!("event nodes checked exactly: {checked} of {nodes}");
 }

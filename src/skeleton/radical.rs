@@ -1024,6 +1024,27 @@ impl EventKernel {
         self.triple(a, b, c)
     }
 
+    /// The exact sign of the offset-line function of line `g` (positive ahead of it) at
+    /// the point where lines `a` and `b` (`tab` the sign of their turn, not zero) meet
+    /// at the (exact) time of `now`: that point crosses `g` at the time of the lines
+    /// `a`, `b`, `g`, and `(D t - T) / cross(N_a, N_b)` is that function.
+    pub(crate) fn side_lines(
+        &self,
+        a: usize,
+        b: usize,
+        tab: Ordering,
+        g: usize,
+        now: &Key,
+    ) -> Ordering {
+        if a == g || b == g {
+            return Ordering::Equal;
+        }
+        match self.triple(a, b, g) {
+            Some(key) => mul_sign(mul_sign(key.dsign(), self.cmp(now, &key)), tab),
+            None => mul_sign(self.t_sign(a, b, g).reverse(), tab),
+        }
+    }
+
     /// The exact sign of `T` of lines `a`, `b`, `c` (in this order).
     pub(crate) fn t_sign(&self, a: usize, b: usize, c: usize) -> Ordering {
         let (x12, x20, x01) = (self.xef(b, c), self.xef(c, a), self.xef(a, b));

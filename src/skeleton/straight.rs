@@ -39,7 +39,7 @@
 //! test chose, at an edge between two spike tips, or at a float time. Their events get
 //! `Key::float` times, with the end tests of a split at them; a spike next to them zips
 //! up by float lengths (else exact: `spike_zip_exact`); a ring with one of them, or with
-//! a spike born at a borrowed time, is tested for flatness by its float area (else
+//! a spike born next to one, is tested for flatness by its float area (else
 //! exact: `flat_exact`) and clustered by float positions (else exact:
 //! `exact_clusters`). [`StraightSkeleton::float_fallbacks`] counts these decisions; none
 //! of the 20 000 builds of `stress_counts_integer_stars` (tests/skeleton.rs) makes one.
@@ -129,6 +129,9 @@ pub struct StraightSkeleton {
     weights: Vec<f64>,
     /// The exact time of every node (and, unless borrowed, the three lines it is on).
     node_keys: Vec<Key>,
+    /// For a node of a borrowed time: two lines (and the sign of their turn) that meet
+    /// at its point at that time, when known.
+    node_lines: Vec<NodeLines>,
     /// Lines `n..` (after the `n` input edges): the perpendiculars at input vertices
     /// between collinear edges; `steps[k]` when wall `k` is a wavefront edge (the edges'
     /// weights differ), else it only carries the vertex's track.
@@ -254,6 +257,9 @@ fn orientation(ring: &[Point2]) -> Sign {
     orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
 }
 
+/// Two lines that meet at a node's point at its time, and the sign of their turn.
+type NodeLines = Option<(usize, usize, Ordering)>;
+
 /// An exact point of the wavefront now: the meeting point of two lines (with the sign
 /// of their turn), or the point of a triple event at its time.
 #[derive(Clone, Copy, Debug)]
@@ -319,6 +325,9 @@ struct Wavefront {
     arcs: Vec<SkeletonArc>,
     /// The exact event time of every node.
     node_keys: Vec<Key>,
+    /// Per node of a borrowed time: lines through its point then (see
+    /// [`StraightSkeleton`]).
+    node_lines: Vec<NodeLines>,
     /// Per arc: traced by a moving vertex (`true`), or the instant collapse of a
     /// zero-width region (`false`).
     arc_moving: Vec<bool>,
@@ -459,6 +468,7 @@ impl Wavefront {
             input_vertex: None,
         });
         self.node_keys.push(*key);
+        self.node_lines.push(None);
         self.nodes.len() - 1
     }
 
@@ -731,11 +741,7 @@ impl Wavefront {
     /// position of vertex `q` at time `now`: `q` crosses `g` at the time of the lines
     /// `q.lo`, `q.right`, `g`, and `(D t - T) / cross` is that function.
     fn side_now(&self, q: &Vert, g: usize, now: &Key) -> Ordering {
-        let k = &self.kernel;
-        match k.triple(q.lo, q.right, g) {
-            Some(key) => mul_sign(mul_sign(key.dsign(), k.cmp(now, &key)), q.tl),
-            None => mul_sign(k.t_sign(q.lo, q.right, g).reverse(), q.tl),
-        }
+        self.kernel.side_lines(q.lo, q.right, q.tl, g, now)
     }
 
     /// At the first spike tip `s` with exact neighbours `p -> s -> q` (all on one line
@@ -824,16 +830,23 @@ impl Wavefront {
     }
 
     /// The exact description of a ring vertex's position now: its two lines, or, for a
-    /// spike (whose lines coincide), the triple event it was born at, now. `None`
-    /// without one (a vertex between parallel edges, a spike of a borrowed time).
+    /// spike (whose lines coincide), the point of the event it was born at, now (the
+    /// event's three lines, or two lines through it at a borrowed time). `None` without
+    /// one (a vertex between parallel edges without a wall, a spike of a borrowed time
+    /// whose node has no lines).
     fn exact_point(&self, v: usize, now: &Key) -> Option<XPt> {
         let vv = &self.verts[v];
         if vv.spike {
             let key = self.node_keys[vv.node];
-            let born_now = matches!(key.def, KeyDef::Triple(_))
-                && !key.borrowed
-                && self.kernel.cmp(&key, now) == Ordering::Equal;
-            return born_now.then_some(XPt::At(key));
+            if !(matches!(key.def, KeyDef::Triple(_))
+                && self.kernel.cmp(&key, now) == Ordering::Equal)
+            {
+                return None;
+            }
+            if !key.borrowed {
+                return Some(XPt::At(key));
+            }
+            return self.node_lines[vv.node].map(|(a, b, t)| XPt::Lines(a, b, t));
         }
         vv.exact.then_some(XPt::Lines(vv.lo, vv.right, vv.tl))
     }
@@ -841,14 +854,9 @@ impl Wavefront {
     /// The exact sign of the offset-line function of line `g` at point `p` now
     /// (positive ahead of the line); see [`Wavefront::side_now`].
     fn side_of(&self, p: &XPt, g: usize, now: &Key) -> Ordering {
-        let k = &self.kernel;
         match *p {
-            XPt::Lines(a, b, _) if a == g || b == g => Ordering::Equal,
-            XPt::Lines(a, b, tab) => match k.triple(a, b, g) {
-                Some(key) => mul_sign(mul_sign(key.dsign(), k.cmp(now, &key)), tab),
-                None => mul_sign(k.t_sign(a, b, g).reverse(), tab),
-            },
-            XPt::At(key) => k.side(&key, g),
+            XPt::Lines(a, b, tab) => self.kernel.side_lines(a, b, tab, g, now),
+            XPt::At(key) => self.kernel.side(&key, g),
         }
     }
 
@@ -1058,11 +1066,12 @@ impl Wavefront {
         // Clusters of coincident vertices, each with one node (an existing node of a
         // member when it is already there at time t), and the clusters along every ring
         // edge: exact when every vertex has an exact description, else float.
-        let Clusters { of, reps, chains } =
-            self.exact_clusters(&ring, &pos, now).unwrap_or_else(|| {
-                self.fell_back(|c| c.clusters += 1);
-                float_clusters(&pos, tol)
-            });
+        let exact = self.exact_clusters(&ring, &pos, now);
+        let exact_pts = exact.is_some();
+        let Clusters { of, reps, chains } = exact.unwrap_or_else(|| {
+            self.fell_back(|c| c.clusters += 1);
+            float_clusters(&pos, tol)
+        });
         let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
         for &r in &reps {
             let here = pos[r];
@@ -1071,7 +1080,12 @@ impl Wavefront {
             let node = if self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal {
                 own
             } else {
-                self.add_node(here, &now.borrowed_at(t))
+                let n = self.add_node(here, &now.borrowed_at(t));
+                let v = &self.verts[ring[r]];
+                if exact_pts && v.exact && !v.spike {
+                    self.node_lines[n] = Some((v.lo, v.right, v.tl));
+                }
+                n
             };
             clusters.push((here, node));
         }
@@ -1125,12 +1139,15 @@ impl Wavefront {
                 if self.verts[a].exact { a } else { b },
             ),
         };
-        // The exact lines through the event point: those of the vertex that is there.
-        let va = self.verts[at];
-        let through = (va.exact && !va.spike).then_some((va.lo, va.right));
         let n = self.add_node(p, key);
         self.arc(a, n);
         self.arc(b, n);
+        // The exact lines through the event point: those of the vertex that is there.
+        let va = self.verts[at];
+        let through = (va.exact && !va.spike).then_some((va.lo, va.right));
+        if key.borrowed {
+            self.node_lines[n] = through.map(|(l, r)| (l, r, va.tl));
+        }
         let (prev, next) = (self.verts[a].prev, self.verts[b].next);
         self.verts[a].active = false;
         self.verts[b].active = false;
@@ -1154,6 +1171,9 @@ impl Wavefront {
         let n = self.add_node(p, key);
         self.arc(v, n);
         let vv = self.verts[v];
+        if key.borrowed && vv.exact {
+            self.node_lines[n] = Some((vv.lo, vv.right, vv.tl));
+        }
         let y = self.verts[x].next;
         let e = self.verts[x].right;
         self.verts[v].active = false;
@@ -1246,6 +1266,7 @@ impl StraightSkeleton {
             rings,
             weights: weights.to_vec(),
             node_keys: Vec::new(),
+            node_lines: Vec::new(),
             walls: Vec::new(),
             steps: Vec::new(),
             derived: Vec::new(),
@@ -1381,6 +1402,7 @@ impl StraightSkeleton {
         let kernel = EventKernel::new(&pts, &next, &self.weights, &self.walls);
         let mut wf = Wavefront {
             node_keys: vec![Key::zero(); n],
+            node_lines: vec![None; n],
             arc_moving: Vec::new(),
             kernel,
             edges,
@@ -1462,7 +1484,7 @@ impl StraightSkeleton {
         self.derived = wf.kernel.derived_walls();
         self.derived_at = wf.derived_at;
         self.fallbacks = wf.fallbacks.get();
-        self.merge_coincident(&wf.node_keys, &wf.arc_moving, &wf.kernel);
+        self.merge_coincident(&wf.node_keys, &wf.node_lines, &wf.arc_moving, &wf.kernel);
         self.faces = self.trace_faces();
         Ok(())
     }
@@ -1472,7 +1494,13 @@ impl StraightSkeleton {
     /// coincide. Arcs between antiparallel edges are excluded: they are the instant
     /// collapse of a zero-width region and have a length. Then drops loops and duplicate
     /// arcs.
-    fn merge_coincident(&mut self, keys: &[Key], moving: &[bool], kernel: &EventKernel) {
+    fn merge_coincident(
+        &mut self,
+        keys: &[Key],
+        lines: &[NodeLines],
+        moving: &[bool],
+        kernel: &EventKernel,
+    ) {
         let mut parent: Vec<usize> = (0..self.nodes.len()).collect();
         fn find(p: &mut [usize], mut i: usize) -> usize {
             while p[i] != i {
@@ -1498,14 +1526,21 @@ impl StraightSkeleton {
         let mut remap = vec![usize::MAX; self.nodes.len()];
         let mut nodes = Vec::new();
         let mut node_keys = Vec::new();
+        let mut node_lines: Vec<NodeLines> = Vec::new();
         for i in 0..self.nodes.len() {
             let r = find(&mut parent, i);
             if remap[r] == usize::MAX {
                 remap[r] = nodes.len();
                 nodes.push(self.nodes[r]);
                 node_keys.push(keys[r]);
+                node_lines.push(None);
             }
             remap[i] = remap[r];
+            // Merged nodes coincide: the lines of any member describe the point, at
+            // the time of the representative's key (equal to the member's).
+            if node_lines[remap[i]].is_none() && keys[r].borrowed {
+                node_lines[remap[i]] = lines[i].filter(|_| keys[i].def != KeyDef::Float);
+            }
         }
         let mut arcs: Vec<SkeletonArc> = Vec::new();
         // Arcs on a step wall bound its zero-area face: two of them may join the same
@@ -1527,6 +1562,7 @@ impl StraightSkeleton {
         }
         self.nodes = nodes;
         self.node_keys = node_keys;
+        self.node_lines = node_lines;
         self.arcs = arcs;
     }
 
@@ -1764,9 +1800,11 @@ impl StraightSkeleton {
     /// lies exactly on the offset lines of both edges of every arc at it, at its time.
     /// That is CGAL's invariant "a node's time is its distance to its defining edges
     /// over their weights", decided by the exact predicates rather than a tolerance.
-    /// Nodes of float events (vertices between parallel edges) and nodes that took the
-    /// time of another event (flat collapses) are skipped; the result counts the
-    /// checked nodes.
+    /// A node that took the time of another event (an edge whose lines meet at all
+    /// times, a spike zipping up, a flat collapse) is checked at the point where two
+    /// lines of the vertex that made it meet at that time. Nodes of float events, and
+    /// nodes of a borrowed time without such lines, are skipped; the result counts the
+    /// checked nodes (all event nodes in the 20 000 stress builds).
     ///
     /// # Errors
     /// [`SkeletonError::Invalid`] naming the first node off a line.
@@ -1781,7 +1819,13 @@ impl StraightSkeleton {
         for (k, a) in self.arcs.iter().enumerate() {
             for node in [a.from, a.to] {
                 for e in [a.left_edge, a.right_edge] {
-                    match kernel.on_line(&self.node_keys[node], e) {
+                    let key = &self.node_keys[node];
+                    let on = kernel.on_line(key, e).or_else(|| {
+                        let (l, r, t) =
+                            self.node_lines[node].filter(|_| key.def != KeyDef::Float)?;
+                        Some(kernel.side_lines(l, r, t, e, key) == Ordering::Equal)
+                    });
+                    match on {
                         Some(true) => checked[node] = true,
                         Some(false) => {
                             return Err(SkeletonError::Invalid(format!(
