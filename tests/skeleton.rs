@@ -1701,7 +1701,8 @@ fn stress_counts_integer_stars() {
             })
             .collect();
         match StraightSkeleton::with_weights(&ring, &[], &w) {
-            Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
+            Err(powerpack::skeleton::SkeletonError::NoProgress { active }) => {
+                eprintln!("trial {trial}: stopped with {active} active vertices: {ring:?} {w:?}");
                 stuck += 1;
                 stuck_w += usize::from(weighted);
             }
