@@ -116,6 +116,12 @@ write("grid_regress_parallel_borrowed_b",
 write("grid_regress_parallel_borrowed_c",
       grid([(5, 0), (6, 3), (2, 3), (2, 9), (-1, 6), (-3, 4), (-5, 2), (-6, 0), (-5, -3), (-3, -4), (-1, -4),
             (2, -7), (2, -3), (6, -3)]))
+# Three such vertices in one build (stress seed 1, trial 12758): with float vertices the
+# build failed validate() (a node off its offset line) and 2 of its 12 distinct nodes
+# differed from CGAL's.
+write("grid_regress_parallel_borrowed_d",
+      grid([(2.5, 0), (3.5, 1.5), (2.5, 3), (1.5, 4.5), (-0.5, 4), (-1, 1.5), (-2, 1.5), (-4.5, 1), (-4.5, -1),
+            (-1.5, -1), (-2, -3.5), (-0.5, -2.5), (1.5, -4.5), (2, -2), (3.5, -1.5)]))
 write("holes_grid_frame", rect(0.0, 0.0, 6.0, 6.0), [cw(rect(2.0, 2.0, 4.0, 4.0))])
 write("holes_hexagon_triangle", regular(6, 10.0, 0.2), [cw([(-2.0, -1.5), (2.5, -1.0), (0.3, 2.2)])])
 PY
