@@ -564,7 +564,8 @@ pub(crate) enum KeyDef {
     Zero,
     /// The time three offset lines meet (edge indices in the order `D` was taken).
     Triple([u32; 3]),
-    /// A float time: events of vertices between parallel edges (see `straight.rs`).
+    /// A float time: events of vertices between parallel edges without a wall (see
+    /// `straight.rs`).
     Float,
 }
 

@@ -34,15 +34,18 @@
 //! times, a spike zipping up), from two lines of the vertex at the event point, which
 //! meet there at that time (`WallAt::Lines` in `radical.rs`).
 //!
-//! Still float, with the tolerance [`MERGE_TOL`], and only for wavefront vertices with
-//! no exact description: a vertex between parallel edges made at an event that a float
-//! test chose, at an edge between two spike tips, or at a float time. Their events get
-//! `Key::float` times, with the end tests of a split at them; a spike next to them zips
-//! up by float lengths (else exact: `spike_zip_exact`); a ring with one of them, or with
-//! a spike born next to one, is tested for flatness by its float area (else
-//! exact: `flat_exact`) and clustered by float positions (else exact:
-//! `exact_clusters`). [`StraightSkeleton::float_fallbacks`] counts these decisions; none
-//! of the 20 000 builds of `stress_counts_integer_stars` (tests/skeleton.rs) makes one.
+//! Still float, with the tolerance [`MERGE_TOL`], and only around wavefront vertices
+//! with no exact description. A vertex between parallel edges has none when the event
+//! that makes it has a float time or no exact vertex at its point (the vertex there is
+//! itself such a vertex, or both ends of the collapsing edge are spike tips). Its events
+//! then get `Key::float` times, with the end tests of a split at it; a spike next to it
+//! zips up by float lengths (else exact: `spike_zip_exact`); a ring with it, or with a
+//! spike born at a borrowed time without exact lines, is tested for flatness by its
+//! float area (else exact: `flat_exact`) and clustered by float positions (else exact:
+//! `exact_clusters`). [`StraightSkeleton::float_fallbacks`] counts these decisions:
+//! none in the 20 000 builds of `stress_counts_integer_stars` (tests/skeleton.rs), nor
+//! in 300 000 more with other seeds; before the walls at borrowed times, 16 of the
+//! 20 000 made one.
 //! Whether a ring can be flat at all, and which vertices are spikes, is exact. The MIC
 //! does not depend on this module: `mic.rs` is exact-certified on its own.
 
