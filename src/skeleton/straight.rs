@@ -666,8 +666,10 @@ impl Wavefront {
                 if !better(&key, &best) {
                     continue;
                 }
-                // The hit must lie on the wavefront edge x -> y at the event time.
-                let exact = matches!(key.def, KeyDef::Triple(_));
+                // The hit must lie on the wavefront edge x -> y at the event time. The
+                // exact tests need the event's own point: a float vertex's time may be
+                // borrowed from `now`, whose triple is elsewhere.
+                let exact = matches!(key.def, KeyDef::Triple(_)) && !key.borrowed;
                 let t = key.approx;
                 let p = vv.at(t);
                 let d = [e.u[1], -e.u[0]];
