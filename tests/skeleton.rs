@@ -1641,10 +1641,10 @@ proptest! {
         if !(weighted && (kind == 1 || kind == 2)) {
             prop_assert!(sk.validate().is_ok(), "{:?}", sk.validate());
         }
-        // Generic input: every event node is a plain three-line event.
-        if kind == 0 || kind >= 3 {
-            prop_assert_eq!(checked.unwrap(), sk.interior_nodes().count());
-        }
+        // Every event node is checked exactly: a three-line event, or a node of a
+        // borrowed time with two lines through it.
+        prop_assert_eq!(checked.unwrap(), sk.interior_nodes().count());
+        prop_assert!(sk.float_fallbacks().none(), "{:?}", sk.float_fallbacks());
     }
 }
 
