@@ -621,8 +621,12 @@ fn skeleton_matches_cgal_reference_cases() {
             .collect();
         let sk = StraightSkeleton::new(&outer, &holes).unwrap_or_else(|e| panic!("{stem}: {e}"));
         sk.validate().unwrap_or_else(|e| panic!("{stem}: {e}"));
-        sk.validate_exact()
+        let checked = sk
+            .validate_exact()
             .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        // Every event node is checked exactly, also those of a borrowed time.
+        assert_eq!(checked, sk.interior_nodes().count(), "{stem}");
+        assert!(sk.float_fallbacks().none(), "{stem}");
         let ours: Vec<(f64, f64, f64)> = sk
             .interior_nodes()
             .map(|n| (n.position_approx.x, n.position_approx.y, n.time))
@@ -1203,6 +1207,143 @@ fn weighted_parallel_edges_meeting_make_a_step_at_the_event() {
         .any(|n| (n.time - 1.5).abs() < 1e-12 && (n.position_approx.y + 10.5).abs() < 1e-12));
 }
 
+/// Parallel edges of one direction that become neighbours at an event without a point
+/// of its own (stress trials 4292, 12016, 13056 unweighted; 19793, 1861, 15437 with
+/// weights): an edge whose three lines meet at all times, next to a spike that zips up
+/// at the time of another event. The wall of the new vertex passes where two lines meet
+/// at that time, exactly; before, the vertex was float and so were its events, the
+/// zipping of the spike beside it and the flatness and clustering of its ring (in the
+/// weighted ones, a ring covered by two antiparallel walls of speed 0). No float
+/// decision is left, and `validate_exact` checks every event node, also those of a
+/// borrowed time (at the point of two lines of the vertex that made them).
+#[test]
+fn skeleton_parallel_edges_meeting_at_a_borrowed_time_are_exact() {
+    let unit = |n: usize| vec![1.0; n];
+    let cases: Vec<(Vec<Point2>, Vec<f64>)> = vec![
+        (
+            pts(&[
+                (4.0, 0.0),
+                (4.0, 2.0),
+                (2.5, 3.0),
+                (1.0, 3.5),
+                (-1.0, 4.5),
+                (-1.0, 1.5),
+                (-3.0, 1.5),
+                (-3.0, 0.0),
+                (-2.0, -1.0),
+                (-1.0, -1.5),
+                (-1.0, -3.5),
+                (0.5, -2.5),
+                (2.0, -2.5),
+                (2.5, -1.5),
+            ]),
+            unit(14),
+        ),
+        (
+            pts(&[
+                (12.0, 0.0),
+                (12.0, 6.0),
+                (15.0, 18.0),
+                (6.0, 24.0),
+                (-6.0, 24.0),
+                (-6.0, 9.0),
+                (-18.0, 9.0),
+                (-24.0, 0.0),
+                (-15.0, -9.0),
+                (-6.0, -9.0),
+                (-6.0, -21.0),
+                (3.0, -15.0),
+                (18.0, -21.0),
+                (18.0, -9.0),
+            ]),
+            unit(14),
+        ),
+        (
+            pts(&[
+                (5.0, 0.0),
+                (6.0, 3.0),
+                (2.0, 3.0),
+                (2.0, 9.0),
+                (-1.0, 6.0),
+                (-3.0, 4.0),
+                (-5.0, 2.0),
+                (-6.0, 0.0),
+                (-5.0, -3.0),
+                (-3.0, -4.0),
+                (-1.0, -4.0),
+                (2.0, -7.0),
+                (2.0, -3.0),
+                (6.0, -3.0),
+            ]),
+            unit(14),
+        ),
+        (
+            pts(&[
+                (2.5, 0.0),
+                (2.5, 1.5),
+                (1.5, 2.0),
+                (0.0, 2.0),
+                (-1.0, 3.5),
+                (-2.0, 1.5),
+                (-2.5, 0.5),
+                (-4.0, -1.0),
+                (-2.5, -2.5),
+                (-1.0, -3.5),
+                (0.5, -3.5),
+                (2.5, -3.5),
+                (2.5, -1.5),
+            ]),
+            vec![
+                2.0, 2.0, 2.0, 1.0, 3.0, 1.0, 1.0, 1.0, 2.0, 2.0, 3.0, 3.0, 1.0,
+            ],
+        ),
+        (
+            pts(&[
+                (12.0, 0.0),
+                (12.0, 9.0),
+                (3.0, 24.0),
+                (-12.0, 24.0),
+                (-12.0, 3.0),
+                (-12.0, -3.0),
+                (-12.0, -18.0),
+                (3.0, -21.0),
+                (15.0, -12.0),
+            ]),
+            vec![2.0, 1.0, 1.0, 3.0, 1.0, 3.0, 3.0, 3.0, 3.0],
+        ),
+        (
+            pts(&[
+                (3.5, 0.0),
+                (2.5, 1.5),
+                (2.0, 3.0),
+                (0.0, 2.0),
+                (-1.0, 1.5),
+                (-2.0, 1.0),
+                (-4.5, 0.0),
+                (-2.0, -1.0),
+                (-1.5, -2.5),
+                (0.0, -2.5),
+                (2.0, -3.5),
+                (1.5, -1.0),
+            ]),
+            vec![1.0, 1.0, 3.0, 1.0, 3.0, 3.0, 1.0, 3.0, 3.0, 1.0, 1.0, 1.0],
+        ),
+    ];
+    for (ring, w) in &cases {
+        let sk = StraightSkeleton::with_weights(ring, &[], w).unwrap();
+        assert!(
+            sk.float_fallbacks().none(),
+            "{ring:?} {w:?}: {:?}",
+            sk.float_fallbacks()
+        );
+        sk.validate().unwrap_or_else(|e| panic!("{ring:?}: {e}"));
+        let checked = sk
+            .validate_exact()
+            .unwrap_or_else(|e| panic!("{ring:?}: {e}"));
+        assert_eq!(checked, sk.interior_nodes().count(), "{ring:?} {w:?}");
+    }
+}
+
 /// Unweighted integer rings with vertices between collinear edges, minimised from
 /// `stress_counts_integer_stars` failures (Euler count off, faces not closing, the
 /// wavefront stopping) when the events of such vertices were float-decided. The vertex
@@ -1500,24 +1641,38 @@ proptest! {
         if !(weighted && (kind == 1 || kind == 2)) {
             prop_assert!(sk.validate().is_ok(), "{:?}", sk.validate());
         }
-        // Generic input: every event node is a plain three-line event.
-        if kind == 0 || kind >= 3 {
-            prop_assert_eq!(checked.unwrap(), sk.interior_nodes().count());
-        }
+        // Every event node is checked exactly: a three-line event, or a node of a
+        // borrowed time with two lines through it.
+        prop_assert_eq!(checked.unwrap(), sk.interior_nodes().count());
+        prop_assert!(sk.float_fallbacks().none(), "{:?}", sk.float_fallbacks());
     }
 }
 
 /// Not a pass/fail test: counts how often the skeleton of harsh random input (integer
 /// star polygons: collinear edges and exact ties everywhere; a quarter with integer
 /// weights 1..3, so parallel edges at different speeds) fails `validate()` /
-/// `validate_exact()` or stops. Run with
-/// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`.
+/// `validate_exact()` or stops, and how many builds decided something in floats (per
+/// kind of [`powerpack::skeleton::FloatFallbacks`]). Run with
+/// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`
+/// (`STRESS_SEED` and `STRESS_TRIALS` change the seed 12345 and the 20 000 trials;
+/// `STRESS_SHOW_FLOAT` prints the builds with float decisions).
 #[test]
 #[ignore]
 fn stress_counts_integer_stars() {
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(12345);
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
+    let trials = env("STRESS_TRIALS", 20000) as usize;
     let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
-    for trial in 0..20000 {
+    // Builds with at least one float decision of each kind, and with any.
+    let mut float = [0usize; 6];
+    // Event nodes, and those `validate_exact` checks.
+    let (mut nodes, mut checked) = (0usize, 0usize);
+    for trial in 0..trials {
         let n = rng.gen_range(5..16);
         let scale = [1.0, 3.0, 0.5][trial % 3];
         let mut ring: Vec<Point2> = Vec::new();
@@ -1546,12 +1701,24 @@ fn stress_counts_integer_stars() {
             })
             .collect();
         match StraightSkeleton::with_weights(&ring, &[], &w) {
-            Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
+            Err(powerpack::skeleton::SkeletonError::NoProgress { active }) => {
+                eprintln!("trial {trial}: stopped with {active} active vertices: {ring:?} {w:?}");
                 stuck += 1;
                 stuck_w += usize::from(weighted);
             }
             Err(_) => continue,
             Ok(sk) => {
+                let f = sk.float_fallbacks();
+                let kinds = [f.vertices, f.events, f.spike_zips, f.flatness, f.clusters];
+                for (c, k) in float.iter_mut().zip(kinds) {
+                    *c += usize::from(k > 0);
+                }
+                float[5] += usize::from(!f.none());
+                nodes += sk.interior_nodes().count();
+                checked += sk.validate_exact().unwrap_or(0);
+                if std::env::var_os("STRESS_SHOW_FLOAT").is_some() && !f.none() {
+                    eprintln!("float trial {trial}: {f:?}: {ring:?} {w:?}");
+                }
                 if sk.validate().is_ok() && sk.validate_exact().is_ok() {
                     ok += 1;
                 } else {
@@ -1567,4 +1734,10 @@ fn stress_counts_integer_stars() {
         }
     }
     eprintln!("ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted)");
+    eprintln!(
+        "builds with float decisions: {} (vertices {}, events {}, spike zips {}, flatness {}, \
+         clusters {})",
+        float[5], float[0], float[1], float[2], float[3], float[4]
+    );
+    eprintln!("event nodes checked exactly: {checked} of {nodes}");
 }

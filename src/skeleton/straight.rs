@@ -28,31 +28,62 @@
 //! arcs on the wall, traced separately; the input vertex has two arcs). Parallel edges
 //! of one direction that become neighbours at an event (a faster line catching up with
 //! a slower one, or collinear edges after the edge between them is gone) get a wall
-//! through the event point in the same way; its line is built from the event's three
-//! lines, so it stays exact.
+//! through the event point in the same way. Its line is exact: built from the event's
+//! three lines, or, when the event has no point of its own (its key is *borrowed*, the
+//! time of another event at the same instant: an edge whose three lines meet at all
+//! times, a spike zipping up), from two lines of the vertex at the event point, which
+//! meet there at that time (`WallAt::Lines` in `radical.rs`).
 //!
-//! Still float, with the tolerance [`MERGE_TOL`]: the collapse of a zero-width spike (a
-//! vertex between antiparallel edges, whose offset lines have just coincided) when a
-//! vertex of the ring that contains it has no exact description or the time is a float
-//! one: the flatness test and point clustering of that ring (else both are exact:
-//! `flat_exact`, `exact_clusters`); which front at the spike's tip zips up first when a
-//! neighbour of the tip has no exact lines (else that is exact: `spike_zip_exact`); and
-//! events of vertices between parallel edges created at an event without an exact point
-//! of its own (a borrowed or float time; these get `Key::float` times), with the end
-//! tests of a split at such a vertex. Whether a ring can be flat at all, and which
-//! vertices are spikes, is exact. The MIC does not depend on this module: `mic.rs` is
-//! exact-certified on its own.
+//! Still float, with the tolerance [`MERGE_TOL`], and only around wavefront vertices
+//! with no exact description. A vertex between parallel edges has none when the event
+//! that makes it has a float time or no exact vertex at its point (the vertex there is
+//! itself such a vertex, or both ends of the collapsing edge are spike tips). Its events
+//! then get `Key::float` times, with the end tests of a split at it; a spike next to it
+//! zips up by float lengths (else exact: `spike_zip_exact`); a ring with it, or with a
+//! spike born at a borrowed time without exact lines, is tested for flatness by its
+//! float area (else exact: `flat_exact`) and clustered by float positions (else exact:
+//! `exact_clusters`). [`StraightSkeleton::float_fallbacks`] counts these decisions:
+//! none in the 20 000 builds of `stress_counts_integer_stars` (tests/skeleton.rs), nor
+//! in 300 000 more with other seeds; before the walls at borrowed times, 16 of the
+//! 20 000 made one.
+//! Whether a ring can be flat at all, and which vertices are spikes, is exact. The MIC
+//! does not depend on this module: `mic.rs` is exact-certified on its own.
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
 use crate::predicates::{orient2d, InputError, Point2, Sign};
+use std::cell::Cell;
 use std::cmp::Ordering;
 
 /// Relative tolerance (times the bounding-box size) of the float fallback only: the
-/// flatness and clustering of rings with a spike whose vertices lack exact lines, and
-/// vertices between parallel edges that no wall describes (see the module
-/// documentation). Every other decision is exact.
+/// events of vertices between parallel edges that no wall describes, and the flatness
+/// and clustering of rings with such a vertex (see the module documentation and
+/// [`FloatFallbacks`]). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
+
+/// How often one build decided something in floats, with the tolerance [`MERGE_TOL`]
+/// (see the module documentation): a diagnostic, all zero on most input.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FloatFallbacks {
+    /// Wavefront vertices between parallel edges of one direction made without an
+    /// exact description (no wall through their point).
+    pub vertices: usize,
+    /// Events chosen by a float test (a time or an end test of such a vertex).
+    pub events: usize,
+    /// Spike tips whose zipping front was chosen by float lengths.
+    pub spike_zips: usize,
+    /// Flatness tests of a ring by its float area.
+    pub flatness: usize,
+    /// Flat rings clustered by float positions.
+    pub clusters: usize,
+}
+
+impl FloatFallbacks {
+    /// Whether no decision was float.
+    pub fn none(&self) -> bool {
+        *self == FloatFallbacks::default()
+    }
+}
 
 /// A skeleton node: an input vertex (time 0) or an event.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,6 +132,9 @@ pub struct StraightSkeleton {
     weights: Vec<f64>,
     /// The exact time of every node (and, unless borrowed, the three lines it is on).
     node_keys: Vec<Key>,
+    /// For a node of a borrowed time: two lines (and the sign of their turn) that meet
+    /// at its point at that time, when known.
+    node_lines: Vec<NodeLines>,
     /// Lines `n..` (after the `n` input edges): the perpendiculars at input vertices
     /// between collinear edges; `steps[k]` when wall `k` is a wavefront edge (the edges'
     /// weights differ), else it only carries the vertex's track.
@@ -110,6 +144,7 @@ pub struct StraightSkeleton {
     /// kernel and float points.
     derived: Vec<DerivedWall>,
     derived_at: Vec<Point2>,
+    fallbacks: FloatFallbacks,
 }
 
 /// Why a skeleton could not be built or does not validate.
@@ -225,6 +260,9 @@ fn orientation(ring: &[Point2]) -> Sign {
     orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
 }
 
+/// Two lines that meet at a node's point at its time, and the sign of their turn.
+type NodeLines = Option<(usize, usize, Ordering)>;
+
 /// An exact point of the wavefront now: the meeting point of two lines (with the sign
 /// of their turn), or the point of a triple event at its time.
 #[derive(Clone, Copy, Debug)]
@@ -290,6 +328,9 @@ struct Wavefront {
     arcs: Vec<SkeletonArc>,
     /// The exact event time of every node.
     node_keys: Vec<Key>,
+    /// Per node of a borrowed time: lines through its point then (see
+    /// [`StraightSkeleton`]).
+    node_lines: Vec<NodeLines>,
     /// Per arc: traced by a moving vertex (`true`), or the instant collapse of a
     /// zero-width region (`false`).
     arc_moving: Vec<bool>,
@@ -303,9 +344,18 @@ struct Wavefront {
     /// Closing speeds below this (relative to the largest weight) count as zero: the
     /// float fallback for vertices between parallel edges only.
     speed_tol: f64,
+    /// The float decisions of this build.
+    fallbacks: Cell<FloatFallbacks>,
 }
 
 impl Wavefront {
+    /// Counts one float decision.
+    fn fell_back(&self, f: impl FnOnce(&mut FloatFallbacks)) {
+        let mut c = self.fallbacks.get();
+        f(&mut c);
+        self.fallbacks.set(c);
+    }
+
     /// Velocity of the vertex between offset lines `a` then `b`: the `v` with
     /// `u_a . v = w_a`, `u_b . v = w_b`, written on the orthogonal pair `u_a + u_b`,
     /// `u_a - u_b` so that nearly collinear edges (the common case) stay well
@@ -356,8 +406,12 @@ impl Wavefront {
 
     /// The wavefront vertex between `left` and `right` from the event `key` at `at`,
     /// returned as (first, last): two at a step. Between parallel edges of one direction
-    /// (collinear at this time) the vertex runs along a wall through the event point,
-    /// exactly when the event's point is a three-line event.
+    /// (collinear at this time) the vertex runs along a wall through the event point:
+    /// the point of the three lines of `key`, or, when the key is borrowed (the time of
+    /// another event at this instant: an edge whose three lines meet at all times, a
+    /// spike zipping up), where the two lines `through` meet at that time. Float only
+    /// without either (a float time, or an event vertex without exact lines).
+    #[allow(clippy::too_many_arguments)]
     fn new_vertices(
         &mut self,
         at: [f64; 2],
@@ -365,26 +419,28 @@ impl Wavefront {
         left: usize,
         right: usize,
         node: usize,
+        through: Option<(usize, usize)>,
     ) -> (usize, usize) {
         let t = key.approx;
-        // Still float (about 12 of the 20 000 stress builds): a borrowed key has the
-        // time of a triple but not its point (an edge whose three lines meet at all
-        // times, a spike zipping up, a flat collapse), and walls are built from a
-        // triple's point only (`EventKernel::add_wall_at`). An exact wall here would
-        // need a new kind of derived line, through the meeting point of two lines at
-        // another triple's time, in the kernel and in `validate_exact`.
         let point = matches!(key.def, KeyDef::Triple(_)) && !key.borrowed;
-        if !(point
+        let lines = through.filter(|_| !point && key.def != KeyDef::Float);
+        if !((point || lines.is_some())
             && self.kernel.turn(left, right) == Ordering::Equal
             && !self.kernel.antiparallel(left, right))
         {
             let a = self.new_vertex(at, t, left, right, node);
+            if !self.verts[a].exact && !self.verts[a].spike {
+                self.fell_back(|c| c.vertices += 1);
+            }
             return (a, a);
         }
         let (wl, wr) = (self.edges[left].w, self.edges[right].w);
         let step = wl != wr;
         let up = !step || wr > wl;
-        let g = self.kernel.add_wall_at(key, left, up);
+        let g = match lines {
+            Some((a, b)) => self.kernel.add_wall_lines(a, b, key, left, up),
+            None => self.kernel.add_wall_at(key, left, up),
+        };
         let ua = self.edges[left].u;
         let u = if up { [-ua[1], ua[0]] } else { [ua[1], -ua[0]] };
         self.edges.push(Edge {
@@ -415,6 +471,7 @@ impl Wavefront {
             input_vertex: None,
         });
         self.node_keys.push(*key);
+        self.node_lines.push(None);
         self.nodes.len() - 1
     }
 
@@ -441,13 +498,16 @@ impl Wavefront {
     /// it approaches that line iff `sign(D) turn(a, b) < 0`, and the hit lies on the
     /// wavefront edge `(c, e) -> (e, d)` iff the event is on the inner side (or on) the
     /// lines `c` and `d`, up to the turn signs. All of these are exact
-    /// ([`EventKernel`]). Vertices between parallel edges have no such description and
-    /// keep the float computation (`Key::float`, tolerance [`MERGE_TOL`]).
+    /// ([`EventKernel`]). A vertex between parallel edges without a wall (see
+    /// [`Wavefront::new_vertices`]) has no such description and keeps the float
+    /// computation (`Key::float`, tolerance [`MERGE_TOL`]).
     fn next_event(&self, now: &Key) -> Option<(Key, Event)> {
         let k = &self.kernel;
         let tol = MERGE_TOL * self.scale;
         let nowt = now.approx;
         let mut best: Option<(Key, Event)> = None;
+        // Whether `best` was chosen by a float test.
+        let mut best_float = false;
         // The shortest wavefront edge at a spike tip: the spike zips up now, tip first.
         let mut spike: Option<(f64, usize)> = None;
         let better = |key: &Key, best: &Option<(Key, Event)>| {
@@ -499,6 +559,7 @@ impl Wavefront {
                         }
                         if better(&key, &best) {
                             best = Some((key, Event::Edge { a }));
+                            best_float = false;
                         }
                         continue;
                     }
@@ -532,6 +593,7 @@ impl Wavefront {
                 };
                 if better(&key, &best) {
                     best = Some((key, Event::Edge { a }));
+                    best_float = false;
                 }
                 continue;
             }
@@ -548,13 +610,17 @@ impl Wavefront {
             let key = float_key(t);
             if t.is_finite() && better(&key, &best) {
                 best = Some((key, Event::Edge { a }));
+                best_float = true;
             }
         }
         if let Some((_, a)) = spike {
             // The float choice only when no spike has two neighbours with exact lines
-            // (1 of the 20 000 stress builds): a neighbour is then a vertex between
+            // (none of the 20 000 stress builds): a neighbour is then a vertex between
             // parallel edges without a wall (see `new_vertices`) or another spike.
-            let a = self.spike_zip_exact(now).unwrap_or(a);
+            let a = self.spike_zip_exact(now).unwrap_or_else(|| {
+                self.fell_back(|c| c.spike_zips += 1);
+                a
+            });
             return Some((now.borrowed_at(nowt), Event::Edge { a }));
         }
         for (v, vv) in self.verts.iter().enumerate() {
@@ -600,8 +666,10 @@ impl Wavefront {
                 if !better(&key, &best) {
                     continue;
                 }
-                // The hit must lie on the wavefront edge x -> y at the event time.
-                let exact = matches!(key.def, KeyDef::Triple(_));
+                // The hit must lie on the wavefront edge x -> y at the event time. The
+                // exact tests need the event's own point: a float vertex's time may be
+                // borrowed from `now`, whose triple is elsewhere.
+                let exact = matches!(key.def, KeyDef::Triple(_)) && !key.borrowed;
                 let t = key.approx;
                 let p = vv.at(t);
                 let d = [e.u[1], -e.u[0]];
@@ -664,8 +732,12 @@ impl Wavefront {
                 }
                 if from_x && to_y {
                     best = Some((key, Event::Split { v, x }));
+                    best_float = !(exact && vx.exact && vy.exact);
                 }
             }
+        }
+        if best_float {
+            self.fell_back(|c| c.events += 1);
         }
         best
     }
@@ -674,11 +746,7 @@ impl Wavefront {
     /// position of vertex `q` at time `now`: `q` crosses `g` at the time of the lines
     /// `q.lo`, `q.right`, `g`, and `(D t - T) / cross` is that function.
     fn side_now(&self, q: &Vert, g: usize, now: &Key) -> Ordering {
-        let k = &self.kernel;
-        match k.triple(q.lo, q.right, g) {
-            Some(key) => mul_sign(mul_sign(key.dsign(), k.cmp(now, &key)), q.tl),
-            None => mul_sign(k.t_sign(q.lo, q.right, g).reverse(), q.tl),
-        }
+        self.kernel.side_lines(q.lo, q.right, q.tl, g, now)
     }
 
     /// At the first spike tip `s` with exact neighbours `p -> s -> q` (all on one line
@@ -748,13 +816,15 @@ impl Wavefront {
                 if j == i || dot(self.edges[e].u, self.edges[f].u) > -0.5 || !k.antiparallel(e, f) {
                     continue;
                 }
-                match k.triple(a, e, f) {
-                    Some(key) if k.cmp(&key, now) == Ordering::Equal => {
-                        covered = true;
-                        break;
-                    }
-                    Some(_) => {}
-                    None => return None,
+                // `D = 0` for antiparallel `e`, `f` only when both are walls (speed 0):
+                // then they coincide at all times or never, which `T` tells.
+                let on = match k.triple_or_always(a, e, f) {
+                    Ok(key) => k.cmp(&key, now) == Ordering::Equal,
+                    Err(always) => always,
+                };
+                if on {
+                    covered = true;
+                    break;
                 }
             }
             if !covered {
@@ -765,16 +835,23 @@ impl Wavefront {
     }
 
     /// The exact description of a ring vertex's position now: its two lines, or, for a
-    /// spike (whose lines coincide), the triple event it was born at, now. `None`
-    /// without one (a vertex between parallel edges, a spike of a borrowed time).
+    /// spike (whose lines coincide), the point of the event it was born at, now (the
+    /// event's three lines, or two lines through it at a borrowed time). `None` without
+    /// one (a vertex between parallel edges without a wall, a spike of a borrowed time
+    /// whose node has no lines).
     fn exact_point(&self, v: usize, now: &Key) -> Option<XPt> {
         let vv = &self.verts[v];
         if vv.spike {
             let key = self.node_keys[vv.node];
-            let born_now = matches!(key.def, KeyDef::Triple(_))
-                && !key.borrowed
-                && self.kernel.cmp(&key, now) == Ordering::Equal;
-            return born_now.then_some(XPt::At(key));
+            if !(matches!(key.def, KeyDef::Triple(_))
+                && self.kernel.cmp(&key, now) == Ordering::Equal)
+            {
+                return None;
+            }
+            if !key.borrowed {
+                return Some(XPt::At(key));
+            }
+            return self.node_lines[vv.node].map(|(a, b, t)| XPt::Lines(a, b, t));
         }
         vv.exact.then_some(XPt::Lines(vv.lo, vv.right, vv.tl))
     }
@@ -782,14 +859,9 @@ impl Wavefront {
     /// The exact sign of the offset-line function of line `g` at point `p` now
     /// (positive ahead of the line); see [`Wavefront::side_now`].
     fn side_of(&self, p: &XPt, g: usize, now: &Key) -> Ordering {
-        let k = &self.kernel;
         match *p {
-            XPt::Lines(a, b, _) if a == g || b == g => Ordering::Equal,
-            XPt::Lines(a, b, tab) => match k.triple(a, b, g) {
-                Some(key) => mul_sign(mul_sign(key.dsign(), k.cmp(now, &key)), tab),
-                None => mul_sign(k.t_sign(a, b, g).reverse(), tab),
-            },
-            XPt::At(key) => k.side(&key, g),
+            XPt::Lines(a, b, tab) => self.kernel.side_lines(a, b, tab, g, now),
+            XPt::At(key) => self.kernel.side(&key, g),
         }
     }
 
@@ -973,6 +1045,7 @@ impl Wavefront {
         let m = ring.len();
         let tol = MERGE_TOL * self.scale;
         let flat = self.flat_exact(&ring, now).unwrap_or_else(|| {
+            self.fell_back(|c| c.flatness += 1);
             // The float fallback: the mean width (area over perimeter) is below the
             // tolerance. A ring that runs around a loop twice (outer and hole fronts
             // meeting) is flat too.
@@ -998,9 +1071,12 @@ impl Wavefront {
         // Clusters of coincident vertices, each with one node (an existing node of a
         // member when it is already there at time t), and the clusters along every ring
         // edge: exact when every vertex has an exact description, else float.
-        let Clusters { of, reps, chains } = self
-            .exact_clusters(&ring, &pos, now)
-            .unwrap_or_else(|| float_clusters(&pos, tol));
+        let exact = self.exact_clusters(&ring, &pos, now);
+        let exact_pts = exact.is_some();
+        let Clusters { of, reps, chains } = exact.unwrap_or_else(|| {
+            self.fell_back(|c| c.clusters += 1);
+            float_clusters(&pos, tol)
+        });
         let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
         for &r in &reps {
             let here = pos[r];
@@ -1009,7 +1085,12 @@ impl Wavefront {
             let node = if self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal {
                 own
             } else {
-                self.add_node(here, &now.borrowed_at(t))
+                let n = self.add_node(here, &now.borrowed_at(t));
+                let v = &self.verts[ring[r]];
+                if exact_pts && v.exact && !v.spike {
+                    self.node_lines[n] = Some((v.lo, v.right, v.tl));
+                }
+                n
             };
             clusters.push((here, node));
         }
@@ -1055,14 +1136,23 @@ impl Wavefront {
         let b = self.verts[a].next;
         let (pa, pb) = (self.verts[a].at(t), self.verts[b].at(t));
         // A spike tip zips up to its other end.
-        let p = match (self.verts[a].spike, self.verts[b].spike) {
-            (true, false) => pb,
-            (false, true) => pa,
-            _ => [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])],
+        let (p, at) = match (self.verts[a].spike, self.verts[b].spike) {
+            (true, false) => (pb, b),
+            (false, true) => (pa, a),
+            _ => (
+                [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])],
+                if self.verts[a].exact { a } else { b },
+            ),
         };
         let n = self.add_node(p, key);
         self.arc(a, n);
         self.arc(b, n);
+        // The exact lines through the event point: those of the vertex that is there.
+        let va = self.verts[at];
+        let through = (va.exact && !va.spike).then_some((va.lo, va.right));
+        if key.borrowed {
+            self.node_lines[n] = through.map(|(l, r)| (l, r, va.tl));
+        }
         let (prev, next) = (self.verts[a].prev, self.verts[b].next);
         self.verts[a].active = false;
         self.verts[b].active = false;
@@ -1074,7 +1164,7 @@ impl Wavefront {
         }
         // The new vertex's node is the event's.
         let (left, right) = (self.verts[a].left, self.verts[b].right);
-        let (c0, c1) = self.new_vertices(p, key, left, right, n);
+        let (c0, c1) = self.new_vertices(p, key, left, right, n, through);
         self.link(prev, c0);
         self.link(c1, next);
         self.collapse_if_flat(c0, key);
@@ -1086,13 +1176,17 @@ impl Wavefront {
         let n = self.add_node(p, key);
         self.arc(v, n);
         let vv = self.verts[v];
+        if key.borrowed && vv.exact {
+            self.node_lines[n] = Some((vv.lo, vv.right, vv.tl));
+        }
         let y = self.verts[x].next;
         let e = self.verts[x].right;
         self.verts[v].active = false;
-        let (v1, v1b) = self.new_vertices(p, key, vv.left, e, n);
+        let through = vv.exact.then_some((vv.lo, vv.right));
+        let (v1, v1b) = self.new_vertices(p, key, vv.left, e, n, through);
         self.link(vv.prev, v1);
         self.link(v1b, y);
-        let (v2, v2b) = self.new_vertices(p, key, e, vv.right, n);
+        let (v2, v2b) = self.new_vertices(p, key, e, vv.right, n, through);
         self.link(x, v2);
         self.link(v2b, vv.next);
         self.collapse_if_flat(v1, key);
@@ -1177,10 +1271,12 @@ impl StraightSkeleton {
             rings,
             weights: weights.to_vec(),
             node_keys: Vec::new(),
+            node_lines: Vec::new(),
             walls: Vec::new(),
             steps: Vec::new(),
             derived: Vec::new(),
             derived_at: Vec::new(),
+            fallbacks: FloatFallbacks::default(),
         };
         sk.build()?;
         Ok(sk)
@@ -1198,7 +1294,7 @@ impl StraightSkeleton {
             Some(w) => (pts[w.vertex], w.edge, w.up),
             None => {
                 let k = e - pts.len() - self.walls.len();
-                (self.derived_at[k], self.derived[k].2, self.derived[k].3)
+                (self.derived_at[k], self.derived[k].edge, self.derived[k].up)
             }
         };
         let (_, [dx, dy], _) = self.line_of(edge);
@@ -1311,6 +1407,7 @@ impl StraightSkeleton {
         let kernel = EventKernel::new(&pts, &next, &self.weights, &self.walls);
         let mut wf = Wavefront {
             node_keys: vec![Key::zero(); n],
+            node_lines: vec![None; n],
             arc_moving: Vec::new(),
             kernel,
             edges,
@@ -1329,6 +1426,7 @@ impl StraightSkeleton {
             derived_at: Vec::new(),
             scale,
             speed_tol: 1e-12 * self.weights.iter().copied().fold(0.0, f64::max),
+            fallbacks: Cell::new(FloatFallbacks::default()),
         };
         // The first and last wavefront vertex of every input vertex (two at a step).
         let mut ends = vec![(0, 0); n];
@@ -1390,7 +1488,8 @@ impl StraightSkeleton {
         self.steps = wf.steps;
         self.derived = wf.kernel.derived_walls();
         self.derived_at = wf.derived_at;
-        self.merge_coincident(&wf.node_keys, &wf.arc_moving, &wf.kernel);
+        self.fallbacks = wf.fallbacks.get();
+        self.merge_coincident(&wf.node_keys, &wf.node_lines, &wf.arc_moving, &wf.kernel);
         self.faces = self.trace_faces();
         Ok(())
     }
@@ -1400,7 +1499,13 @@ impl StraightSkeleton {
     /// coincide. Arcs between antiparallel edges are excluded: they are the instant
     /// collapse of a zero-width region and have a length. Then drops loops and duplicate
     /// arcs.
-    fn merge_coincident(&mut self, keys: &[Key], moving: &[bool], kernel: &EventKernel) {
+    fn merge_coincident(
+        &mut self,
+        keys: &[Key],
+        lines: &[NodeLines],
+        moving: &[bool],
+        kernel: &EventKernel,
+    ) {
         let mut parent: Vec<usize> = (0..self.nodes.len()).collect();
         fn find(p: &mut [usize], mut i: usize) -> usize {
             while p[i] != i {
@@ -1426,14 +1531,21 @@ impl StraightSkeleton {
         let mut remap = vec![usize::MAX; self.nodes.len()];
         let mut nodes = Vec::new();
         let mut node_keys = Vec::new();
+        let mut node_lines: Vec<NodeLines> = Vec::new();
         for i in 0..self.nodes.len() {
             let r = find(&mut parent, i);
             if remap[r] == usize::MAX {
                 remap[r] = nodes.len();
                 nodes.push(self.nodes[r]);
                 node_keys.push(keys[r]);
+                node_lines.push(None);
             }
             remap[i] = remap[r];
+            // Merged nodes coincide: the lines of any member describe the point, at
+            // the time of the representative's key (equal to the member's).
+            if node_lines[remap[i]].is_none() && keys[r].borrowed {
+                node_lines[remap[i]] = lines[i].filter(|_| keys[i].def != KeyDef::Float);
+            }
         }
         let mut arcs: Vec<SkeletonArc> = Vec::new();
         // Arcs on a step wall bound its zero-area face: two of them may join the same
@@ -1455,6 +1567,7 @@ impl StraightSkeleton {
         }
         self.nodes = nodes;
         self.node_keys = node_keys;
+        self.node_lines = node_lines;
         self.arcs = arcs;
     }
 
@@ -1493,6 +1606,11 @@ impl StraightSkeleton {
                 SkeletonFace { edge: e, nodes }
             })
             .collect()
+    }
+
+    /// How often this build decided something in floats (see [`FloatFallbacks`]).
+    pub fn float_fallbacks(&self) -> FloatFallbacks {
+        self.fallbacks
     }
 
     /// Nodes that are events (not input vertices).
@@ -1687,9 +1805,11 @@ impl StraightSkeleton {
     /// lies exactly on the offset lines of both edges of every arc at it, at its time.
     /// That is CGAL's invariant "a node's time is its distance to its defining edges
     /// over their weights", decided by the exact predicates rather than a tolerance.
-    /// Nodes of float events (vertices between parallel edges) and nodes that took the
-    /// time of another event (flat collapses) are skipped; the result counts the
-    /// checked nodes.
+    /// A node that took the time of another event (an edge whose lines meet at all
+    /// times, a spike zipping up, a flat collapse) is checked at the point where two
+    /// lines of the vertex that made it meet at that time. Nodes of float events, and
+    /// nodes of a borrowed time without such lines, are skipped; the result counts the
+    /// checked nodes (all event nodes in the 20 000 stress builds).
     ///
     /// # Errors
     /// [`SkeletonError::Invalid`] naming the first node off a line.
@@ -1704,7 +1824,13 @@ impl StraightSkeleton {
         for (k, a) in self.arcs.iter().enumerate() {
             for node in [a.from, a.to] {
                 for e in [a.left_edge, a.right_edge] {
-                    match kernel.on_line(&self.node_keys[node], e) {
+                    let key = &self.node_keys[node];
+                    let on = kernel.on_line(key, e).or_else(|| {
+                        let (l, r, t) =
+                            self.node_lines[node].filter(|_| key.def != KeyDef::Float)?;
+                        Some(kernel.side_lines(l, r, t, e, key) == Ordering::Equal)
+                    });
+                    match on {
                         Some(true) => checked[node] = true,
                         Some(false) => {
                             return Err(SkeletonError::Invalid(format!(
