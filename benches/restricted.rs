@@ -4,26 +4,12 @@
 //! at 1e3, 1e4 and 1e5 on one thread and on the pool: `cargo run --release --example
 //! restricted_timing`.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use powerpack::polygon::{Containment, Domain};
-use powerpack::power::RegularTriangulation;
-use powerpack::predicates::{Point2, WeightedPoint};
-use rand::{Rng, SeedableRng};
+#[path = "support/timing_sites.rs"]
+mod timing_sites;
 
-fn sites_in(domain: &Domain, n: usize) -> Vec<WeightedPoint> {
-    let (lo, hi) = domain.bbox();
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(n as u64);
-    let spacing = (domain.area() / n as f64).sqrt();
-    let mut sites = Vec::with_capacity(n);
-    while sites.len() < n {
-        let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
-        if domain.contains(&q) == Containment::Inside {
-            let r = rng.gen_range(0.0..0.4 * spacing);
-            sites.push(WeightedPoint::new(q.x, q.y, r * r));
-        }
-    }
-    sites
-}
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use powerpack::polygon::Domain;
+use powerpack::power::RegularTriangulation;
 
 fn bench(c: &mut Criterion) {
     let bunny = Domain::embedded("bunny").expect("embedded shape");
@@ -32,7 +18,7 @@ fn bench(c: &mut Criterion) {
         let domain = bunny
             .scaled((n as f64 / 1000.0).sqrt())
             .expect("positive scale");
-        let sites = sites_in(&domain, n);
+        let sites = timing_sites::weighted_sites_in(&domain, n);
         let t = RegularTriangulation::new(&sites).expect("valid sites");
         g.throughput(Throughput::Elements(n as u64));
         g.bench_with_input(BenchmarkId::new("triangulation", n), &sites, |b, s| {

@@ -6,10 +6,11 @@
 //! `RESTRICTED_TIMING_SIZES` (comma-separated) picks other site counts.
 //! `cargo run --release --example restricted_timing`
 
-use powerpack::polygon::{Containment, Domain};
+#[path = "../benches/support/timing_sites.rs"]
+mod timing_sites;
+
+use powerpack::polygon::Domain;
 use powerpack::power::RegularTriangulation;
-use powerpack::predicates::{Point2, WeightedPoint};
-use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
 fn main() {
@@ -35,17 +36,7 @@ fn main() {
     for n in sizes {
         let k = (n as f64 / 1000.0).sqrt();
         let domain = bunny.scaled(k).unwrap();
-        let (lo, hi) = domain.bbox();
-        let mut rng = rand_pcg::Pcg64::seed_from_u64(n as u64);
-        let spacing = (domain.area() / n as f64).sqrt();
-        let mut sites = Vec::with_capacity(n);
-        while sites.len() < n {
-            let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
-            if domain.contains(&q) == Containment::Inside {
-                let r = rng.gen_range(0.0..0.4 * spacing);
-                sites.push(WeightedPoint::new(q.x, q.y, r * r));
-            }
-        }
+        let sites = timing_sites::weighted_sites_in(&domain, n);
         // The fastest of several runs of each, since the machine is shared.
         let (mut tri, mut res1, mut res) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut d = None;

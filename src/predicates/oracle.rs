@@ -132,6 +132,23 @@ pub fn power_compare(x: &Point2, a: &WeightedPoint, b: &WeightedPoint) -> Sign {
     sign(&(pow(&qx, &qy, a) - pow(&qx, &qy, b)))
 }
 
+/// Where the segment `q0 q1` crosses the power bisector of `a` and `b`, as rationals.
+fn crossing(
+    q0: &Point2,
+    q1: &Point2,
+    a: &WeightedPoint,
+    b: &WeightedPoint,
+) -> (Rational, Rational) {
+    let (x0, y0, x1, y1) = (q(q0.x), q(q0.y), q(q1.x), q(q1.y));
+    let f0 = pow(&x0, &y0, a) - pow(&x0, &y0, b);
+    let f1 = pow(&x1, &y1, a) - pow(&x1, &y1, b);
+    let denom = Rational::from(&f0 - &f1);
+    let t = f0 / denom;
+    let x: Rational = &t * Rational::from(&x1 - &x0) + &x0;
+    let y: Rational = &t * Rational::from(&y1 - &y0) + &y0;
+    (x, y)
+}
+
 /// Exact [`super::power_compare_at_crossing`], by constructing the crossing point as a
 /// rational.
 pub fn power_compare_at_crossing(
@@ -141,13 +158,7 @@ pub fn power_compare_at_crossing(
     b: &WeightedPoint,
     c: &WeightedPoint,
 ) -> Sign {
-    let (x0, y0, x1, y1) = (q(q0.x), q(q0.y), q(q1.x), q(q1.y));
-    let f0 = pow(&x0, &y0, a) - pow(&x0, &y0, b);
-    let f1 = pow(&x1, &y1, a) - pow(&x1, &y1, b);
-    let denom = Rational::from(&f0 - &f1);
-    let t = f0 / denom;
-    let x: Rational = &t * Rational::from(&x1 - &x0) + &x0;
-    let y: Rational = &t * Rational::from(&y1 - &y0) + &y0;
+    let (x, y) = crossing(q0, q1, a, b);
     sign(&(pow(&x, &y, a) - pow(&x, &y, c)))
 }
 
@@ -161,13 +172,7 @@ pub fn orient_at_crossing(
     a: &WeightedPoint,
     b: &WeightedPoint,
 ) -> Sign {
-    let (x0, y0, x1, y1) = (q(q0.x), q(q0.y), q(q1.x), q(q1.y));
-    let f0 = pow(&x0, &y0, a) - pow(&x0, &y0, b);
-    let f1 = pow(&x1, &y1, a) - pow(&x1, &y1, b);
-    let denom = Rational::from(&f0 - &f1);
-    let t = f0 / denom;
-    let x: Rational = &t * Rational::from(&x1 - &x0) + &x0;
-    let y: Rational = &t * Rational::from(&y1 - &y0) + &y0;
+    let (x, y) = crossing(q0, q1, a, b);
     let (ux, uy): (Rational, Rational) = (q(p1.x) - q(p0.x), q(p1.y) - q(p0.y));
     let (vx, vy): (Rational, Rational) = (x - q(p0.x), y - q(p0.y));
     sign(&(ux * vy - uy * vx))
