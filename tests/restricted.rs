@@ -413,23 +413,11 @@ fn holes_cut_by_a_cell_join_its_outer_ring_and_holes_inside_stay_holes() {
 proptest::proptest! {
     #![proptest_config(proptest::test_runner::Config::with_cases(256))]
 
-    /// Stitching and clipping agree on random sites in every embedded shape, some
-    /// outside it, at several weight scales.
-    #[test]
-    fn stitching_matches_clipping_on_random_sites(
-        shape in 0usize..7,
-        n in 3usize..400,
-        seed in 0u64..1_000_000,
-        weight in proptest::sample::select(vec![0.0, 100.0, 5000.0, 50_000.0]),
-    ) {
-        let domain = Domain::embedded(embedded_names()[shape]).unwrap();
-        check_stitching_matches_clipping(&domain, &random_sites(&domain, n, seed, weight));
-    }
-
     /// Every piece lies in its site's power region: each vertex of each ring, and each
     /// edge midpoint, is no farther in power distance from its site than from any other
     /// site (constructions, so up to a rounding tolerance). And in the domain: a bridge
-    /// between the pieces of a split cell would run outside it.
+    /// between the pieces of a split cell would run outside it. And stitched cells agree
+    /// with the same cells clipped ring by ring.
     #[test]
     fn pieces_lie_in_their_power_region(
         shape in 0usize..7,
@@ -439,6 +427,7 @@ proptest::proptest! {
     ) {
         let domain = Domain::embedded(embedded_names()[shape]).unwrap();
         let sites = random_sites(&domain, n, seed, weight);
+        check_stitching_matches_clipping(&domain, &sites);
         let d = RegularTriangulation::new(&sites).unwrap().restricted_to(&domain);
         let (lo, hi) = domain.bbox();
         let scale = (hi.x - lo.x).max(hi.y - lo.y);
