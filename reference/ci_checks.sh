@@ -8,3 +8,4 @@ cargo build --release --quiet
 seed=${POWERPACK_LIVE_SEED:-$(date +%s)}
 echo "live check seed $seed"
 reference/live_check_rt2.sh target/release/powerpack "$seed"
+reference/live_check_restricted.sh target/release/powerpack "$seed"

@@ -3,6 +3,8 @@
 
     gen_restricted_cases.py [--out DIR]     fixed suite -> reference/restricted/cases/*.pts
                                             (+ reference/restricted/manifest.tsv)
+    gen_restricted_cases.py --random SEED --out DIR
+                                            a fresh batch for live_check_restricted.sh
 
 Every case is a weighted-points file (`x y w` per line) for one of the 7 embedded
 shapes (assets/shapes/*.json). The shape is the file-name prefix before `__`
@@ -410,6 +412,48 @@ def fixed_cases():
     return cases
 
 
+def random_cases(seed):
+    """A fresh batch of 10 cases: random shapes, families and sizes (uniform, weighted,
+    negative weights, clustered, mostly outside, and the exact-tie placements that make
+    the restricted diagram clip rather than stitch)."""
+    rng = Rng(seed)
+    shapes = {name: Shape(name) for name in SHAPES}
+    cases = []
+
+    def add(family, shape, pts):
+        cases.append((shape, f"{shape}__live{len(cases)}_{family}_n{len(pts)}",
+                      f"live batch, seed {seed}", pts))
+
+    def pick():
+        return SHAPES[rng.randint(0, len(SHAPES) - 1)]
+
+    for _ in range(2):
+        name = pick()
+        n = rng.randint(50, 2000)
+        add("uniform_weighted", name, uniform(rng, shapes[name], n, quarter_spacing_sq(shapes[name], n)))
+    name = pick()
+    n = rng.randint(50, 1000)
+    add("uniform_negative", name, uniform(rng, shapes[name], n, quarter_spacing_sq(shapes[name], n), -1.0))
+    name = pick()
+    add("uniform_w0", name, uniform(rng, shapes[name], rng.randint(20, 2000)))
+    name = pick()
+    n = rng.randint(100, 1500)
+    add("clustered", name, clustered(rng, shapes[name], n, rng.randint(2, 6),
+                                     quarter_spacing_sq(shapes[name], n), 0.01 + 0.05 * rng.uniform()))
+    name = pick()
+    s = shapes[name]
+    add("mostly_outside", name, outside_only(rng, s, 300, 0.0) + inside_only(rng, s, rng.randint(1, 30), 0.0))
+    name = pick()
+    add("bisector_vertices", name, bisector_pairs(shapes[name], 0.0))
+    name = pick()
+    add("centres_on_vertices", name, centre_quads(shapes[name], 0.0))
+    name = pick()
+    step = [60, 100, 150][rng.randint(0, 2)]
+    add("grid", name, grid(shapes[name], step, -step // 2, 0.0))
+    add("teapot_hole", "teapot", uniform(rng, shapes["teapot"], rng.randint(20, 400)))
+    return [c for c in cases if 20 <= len(c[3]) <= 4000]
+
+
 def write_case(path, shape, name, desc, pts):
     with open(path, "w", newline="\n") as f:
         f.write(f"# powerpack restricted reference case: {name}\n")
@@ -423,8 +467,14 @@ def write_case(path, shape, name, desc, pts):
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=os.path.join(HERE, "restricted", "cases"))
+    ap.add_argument("--random", type=int, metavar="SEED",
+                    help="write a fresh random batch into --out instead of the fixed suite")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
+    if a.random is not None:
+        for shape, name, desc, pts in random_cases(a.random):
+            write_case(os.path.join(a.out, name + ".pts"), shape, name, desc, pts)
+        return 0
     cases = fixed_cases()
     names = set()
     for shape, name, desc, pts in cases:
