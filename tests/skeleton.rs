@@ -1648,6 +1648,67 @@ proptest! {
     }
 }
 
+/// One polygon of `stress_counts_integer_stars`: an integer star ring (scaled by 1, 3 or
+/// 1/2) and its weights (integers 1..3 when `trial % 4 == 1`, else 1); `None` when the
+/// ring has fewer than 3 distinct vertices. Trial `k` of a seed is the `k`-th call on
+/// that seed's generator.
+fn stress_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, Vec<f64>)> {
+    let n = rng.gen_range(5..16);
+    let scale = [1.0, 3.0, 0.5][trial % 3];
+    let mut ring: Vec<Point2> = Vec::new();
+    for i in 0..n {
+        let a = i as f64 * TAU / n as f64;
+        let r = rng.gen_range(4..10) as f64;
+        let q = Point2::new((r * a.cos()).round() * scale, (r * a.sin()).round() * scale);
+        if ring.last() != Some(&q) {
+            ring.push(q);
+        }
+    }
+    while ring.len() > 1 && ring.first() == ring.last() {
+        ring.pop();
+    }
+    if ring.len() < 3 {
+        return None;
+    }
+    let weighted = trial % 4 == 1;
+    let w: Vec<f64> = (0..ring.len())
+        .map(|_| {
+            if weighted {
+                rng.gen_range(1..4) as f64
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    Some((ring, w))
+}
+
+/// The polygon of trial `trial` of `stress_counts_integer_stars` with seed `seed`.
+fn stress_trial(seed: u64, trial: usize) -> (Vec<Point2>, Vec<f64>) {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    for k in 0..trial {
+        stress_star(&mut rng, k);
+    }
+    stress_star(&mut rng, trial).expect("a ring")
+}
+
+/// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.
+#[test]
+#[ignore]
+fn stress_one() {
+    let env = |k: &str| std::env::var(k).unwrap().parse::<u64>().unwrap();
+    let (ring, w) = stress_trial(env("STRESS_SEED"), env("STRESS_TRIAL") as usize);
+    eprintln!("{ring:?}\n{w:?}");
+    match StraightSkeleton::with_weights(&ring, &[], &w) {
+        Err(e) => eprintln!("error: {e}"),
+        Ok(sk) => {
+            eprintln!("validate: {:?}", sk.validate());
+            eprintln!("validate_exact: {:?}", sk.validate_exact());
+            eprintln!("float: {:?}", sk.float_fallbacks());
+        }
+    }
+}
+
 /// Not a pass/fail test: counts how often the skeleton of harsh random input (integer
 /// star polygons: collinear edges and exact ties everywhere; a quarter with integer
 /// weights 1..3, so parallel edges at different speeds) fails `validate()` /
@@ -1673,33 +1734,10 @@ fn stress_counts_integer_stars() {
     // Event nodes, and those `validate_exact` checks.
     let (mut nodes, mut checked) = (0usize, 0usize);
     for trial in 0..trials {
-        let n = rng.gen_range(5..16);
-        let scale = [1.0, 3.0, 0.5][trial % 3];
-        let mut ring: Vec<Point2> = Vec::new();
-        for i in 0..n {
-            let a = i as f64 * TAU / n as f64;
-            let r = rng.gen_range(4..10) as f64;
-            let q = Point2::new((r * a.cos()).round() * scale, (r * a.sin()).round() * scale);
-            if ring.last() != Some(&q) {
-                ring.push(q);
-            }
-        }
-        while ring.len() > 1 && ring.first() == ring.last() {
-            ring.pop();
-        }
-        if ring.len() < 3 {
+        let Some((ring, w)) = stress_star(&mut rng, trial) else {
             continue;
-        }
+        };
         let weighted = trial % 4 == 1;
-        let w: Vec<f64> = (0..ring.len())
-            .map(|_| {
-                if weighted {
-                    rng.gen_range(1..4) as f64
-                } else {
-                    1.0
-                }
-            })
-            .collect();
         match StraightSkeleton::with_weights(&ring, &[], &w) {
             Err(powerpack::skeleton::SkeletonError::NoProgress { active }) => {
                 eprintln!("trial {trial}: stopped with {active} active vertices: {ring:?} {w:?}");
