@@ -1692,6 +1692,28 @@ fn stress_trial(seed: u64, trial: usize) -> (Vec<Point2>, Vec<f64>) {
     stress_star(&mut rng, trial).expect("a ring")
 }
 
+/// Trials 58353 and 69989 of seed 3 (weighted): two parallel edges of one direction
+/// become neighbours (an edge between them collapses), which makes a step wall through
+/// the event point, and at the same instant one of them collapses too. The wall then
+/// has zero length between two lines that are not parallel; kept (it used to count as
+/// growing from zero), both its vertices turned reflex and the ring inverted, so the
+/// wavefront stopped with a triangle that never collapses.
+#[test]
+fn zero_length_wall_between_non_parallel_fronts_is_gone() {
+    for trial in [58353, 69989] {
+        let (ring, w) = stress_trial(3, trial);
+        let sk = StraightSkeleton::with_weights(&ring, &[], &w)
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+        sk.validate()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+        let checked = sk
+            .validate_exact()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+        assert_eq!(checked, sk.interior_nodes().count(), "trial {trial}");
+        assert!(sk.float_fallbacks().none(), "trial {trial}");
+    }
+}
+
 /// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.
 #[test]
 #[ignore]

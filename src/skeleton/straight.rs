@@ -574,8 +574,12 @@ impl Wavefront {
                 // more offset lines concurrent, e.g. two edges of a tip collapsing at
                 // once) is gone from the wavefront polygon even if it would grow again:
                 // the skeleton after `now` is that of the offset polygon, which has no
-                // such edge. A step wall (speed 0) born at a point grows from zero.
-                let gone_now = when == Ordering::Equal && self.edges[e].w > 0.0;
+                // such edge. A step wall (speed 0) born at a point grows from zero, but
+                // only while it joins two parallel fronts: once a neighbour collapsed at
+                // the same instant (lines `l`, `r` not parallel), it is gone too, else
+                // the fronts on both sides of it turn reflex there and the ring inverts.
+                let gone_now = when == Ordering::Equal
+                    && (self.edges[e].w > 0.0 || k.turn(l, r) != Ordering::Equal);
                 if !(shrink || gone_now) {
                     continue;
                 }
