@@ -1714,6 +1714,20 @@ fn zero_length_wall_between_non_parallel_fronts_is_gone() {
     }
 }
 
+/// Trial 33813 of seed 1 (weighted): a spike is born on a step wall where a third front
+/// ends exactly at the tip, so the spike zips up a front of zero length. That made a
+/// second node at the tip's point, joined to it by an arc between antiparallel edges
+/// (never merged), and the float position of the second node, 1e-15 off the wall,
+/// crossed the arc on the wall's other side (`validate` failed, `validate_exact` not).
+#[test]
+fn spike_zipping_a_zero_length_front_ends_at_its_own_node() {
+    let (ring, w) = stress_trial(1, 33813);
+    let sk = StraightSkeleton::with_weights(&ring, &[], &w).unwrap();
+    sk.validate().unwrap();
+    assert_eq!(sk.validate_exact().unwrap(), sk.interior_nodes().count());
+    assert!(sk.float_fallbacks().none());
+}
+
 /// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.
 #[test]
 #[ignore]

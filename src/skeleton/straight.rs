@@ -1148,13 +1148,32 @@ impl Wavefront {
                 if self.verts[a].exact { a } else { b },
             ),
         };
-        let n = self.add_node(p, key);
+        // A spike tip whose other end is exactly at the tip now (the front it zips up
+        // has zero length): the event is the tip's own node. A node of its own there
+        // would be joined to the tip's by an arc between antiparallel edges, which is
+        // never merged (it is the collapse of a zero-width region), though its length
+        // is zero: its float ends may then cross other arcs.
+        let tip = match (self.verts[a].spike, self.verts[b].spike) {
+            (true, false) => Some((a, b)),
+            (false, true) => Some((b, a)),
+            _ => None,
+        };
+        let same = tip.and_then(|(s, o)| {
+            let vo = &self.verts[o];
+            if !vo.exact || vo.spike {
+                return None;
+            }
+            let xp = self.exact_point(s, key)?;
+            let on = |g: usize| self.side_of(&xp, g, key) == Ordering::Equal;
+            (on(vo.lo) && on(vo.right)).then_some(self.verts[s].node)
+        });
+        let n = same.unwrap_or_else(|| self.add_node(p, key));
         self.arc(a, n);
         self.arc(b, n);
         // The exact lines through the event point: those of the vertex that is there.
         let va = self.verts[at];
         let through = (va.exact && !va.spike).then_some((va.lo, va.right));
-        if key.borrowed {
+        if key.borrowed && same.is_none() {
             self.node_lines[n] = through.map(|(l, r)| (l, r, va.tl));
         }
         let (prev, next) = (self.verts[a].prev, self.verts[b].next);
