@@ -1697,11 +1697,12 @@ fn stress_trial(seed: u64, trial: usize) -> (Vec<Point2>, Vec<f64>) {
 /// the event point, and at the same instant one of them collapses too. The wall then
 /// has zero length between two lines that are not parallel; kept (it used to count as
 /// growing from zero), both its vertices turned reflex and the ring inverted, so the
-/// wavefront stopped with a triangle that never collapses.
+/// wavefront stopped with a triangle that never collapses. Trial 1481 of seed 5
+/// (weighted) stopped too and builds with the same change alone.
 #[test]
 fn zero_length_wall_between_non_parallel_fronts_is_gone() {
-    for trial in [58353, 69989] {
-        let (ring, w) = stress_trial(3, trial);
+    for (seed, trial) in [(3, 58353), (3, 69989), (5, 1481)] {
+        let (ring, w) = stress_trial(seed, trial);
         let sk = StraightSkeleton::with_weights(&ring, &[], &w)
             .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
         sk.validate()
