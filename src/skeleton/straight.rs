@@ -48,6 +48,12 @@
 //! 20 000 made one.
 //! Whether a ring can be flat at all, and which vertices are spikes, is exact. The MIC
 //! does not depend on this module: `mic.rs` is exact-certified on its own.
+//!
+//! Known gap (weighted input only): a wall reached by a parallel front of its direction
+//! gets a step, so the region beyond the wall's wavefront edge is left to other fronts;
+//! after a vertex between two walls, a split can cut off a ring of walls only, which
+//! never collapses, and the build ends with [`SkeletonError::NoProgress`]. This happens
+//! in 2 of the 500 000 stress builds of seeds 1 to 5 (100 000 each).
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
