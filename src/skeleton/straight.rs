@@ -48,6 +48,12 @@
 //! 20 000 made one.
 //! Whether a ring can be flat at all, and which vertices are spikes, is exact. The MIC
 //! does not depend on this module: `mic.rs` is exact-certified on its own.
+//!
+//! Known gap (weighted input only): a wall reached by a parallel front of its direction
+//! gets a step, so the region beyond the wall's wavefront edge is left to other fronts;
+//! after a vertex between two walls, a split can cut off a ring of walls only, which
+//! never collapses, and the build ends with [`SkeletonError::NoProgress`]. This happens
+//! in 2 of the 500 000 stress builds of seeds 1 to 5 (100 000 each).
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
@@ -574,8 +580,12 @@ impl Wavefront {
                 // more offset lines concurrent, e.g. two edges of a tip collapsing at
                 // once) is gone from the wavefront polygon even if it would grow again:
                 // the skeleton after `now` is that of the offset polygon, which has no
-                // such edge. A step wall (speed 0) born at a point grows from zero.
-                let gone_now = when == Ordering::Equal && self.edges[e].w > 0.0;
+                // such edge. A step wall (speed 0) born at a point grows from zero, but
+                // only while it joins two parallel fronts: once a neighbour collapsed at
+                // the same instant (lines `l`, `r` not parallel), it is gone too, else
+                // the fronts on both sides of it turn reflex there and the ring inverts.
+                let gone_now = when == Ordering::Equal
+                    && (self.edges[e].w > 0.0 || k.turn(l, r) != Ordering::Equal);
                 if !(shrink || gone_now) {
                     continue;
                 }
@@ -1144,13 +1154,32 @@ impl Wavefront {
                 if self.verts[a].exact { a } else { b },
             ),
         };
-        let n = self.add_node(p, key);
+        // A spike tip whose other end is exactly at the tip now (the front it zips up
+        // has zero length): the event is the tip's own node. A node of its own there
+        // would be joined to the tip's by an arc between antiparallel edges, which is
+        // never merged (it is the collapse of a zero-width region), though its length
+        // is zero: its float ends may then cross other arcs.
+        let tip = match (self.verts[a].spike, self.verts[b].spike) {
+            (true, false) => Some((a, b)),
+            (false, true) => Some((b, a)),
+            _ => None,
+        };
+        let same = tip.and_then(|(s, o)| {
+            let vo = &self.verts[o];
+            if !vo.exact || vo.spike {
+                return None;
+            }
+            let xp = self.exact_point(s, key)?;
+            let on = |g: usize| self.side_of(&xp, g, key) == Ordering::Equal;
+            (on(vo.lo) && on(vo.right)).then_some(self.verts[s].node)
+        });
+        let n = same.unwrap_or_else(|| self.add_node(p, key));
         self.arc(a, n);
         self.arc(b, n);
         // The exact lines through the event point: those of the vertex that is there.
         let va = self.verts[at];
         let through = (va.exact && !va.spike).then_some((va.lo, va.right));
-        if key.borrowed {
+        if key.borrowed && same.is_none() {
             self.node_lines[n] = through.map(|(l, r)| (l, r, va.tl));
         }
         let (prev, next) = (self.verts[a].prev, self.verts[b].next);
