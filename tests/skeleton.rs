@@ -1816,3 +1816,88 @@ fn stress_counts_integer_stars() {
     );
     eprintln!("event nodes checked exactly: {checked} of {nodes}");
 }
+
+/// Not a pass/fail test: like `stress_counts_integer_stars`, for integer star polygons
+/// with one to three small integer star holes (validated as a domain first, so holes that
+/// cross the outer ring or each other are skipped), a quarter of them weighted.
+/// `cargo test --release --test skeleton stress_counts_with_holes -- --ignored --nocapture`
+/// (`STRESS_SEED`, `STRESS_TRIALS` as there).
+#[test]
+#[ignore]
+fn stress_counts_with_holes() {
+    use powerpack::polygon::Domain;
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
+    let trials = env("STRESS_TRIALS", 20000) as usize;
+    let star = |rng: &mut rand_pcg::Pcg64, c: (f64, f64), r: std::ops::Range<i32>, n: usize| {
+        let mut ring: Vec<Point2> = Vec::new();
+        for i in 0..n {
+            let a = i as f64 * TAU / n as f64;
+            let k = rng.gen_range(r.clone()) as f64;
+            let q = Point2::new(c.0 + (k * a.cos()).round(), c.1 + (k * a.sin()).round());
+            if ring.last() != Some(&q) && ring.first() != Some(&q) {
+                ring.push(q);
+            }
+        }
+        ring
+    };
+    let (mut built, mut ok, mut bad, mut stuck, mut skipped) = (0, 0, 0, 0, 0);
+    let mut floats = 0;
+    for trial in 0..trials {
+        let n = rng.gen_range(6..16);
+        let outer = star(&mut rng, (0.0, 0.0), 8..14, n);
+        let holes: Vec<Vec<Point2>> = (0..rng.gen_range(1..4))
+            .map(|_| {
+                let c = (rng.gen_range(-5..6) as f64, rng.gen_range(-5..6) as f64);
+                let n = rng.gen_range(3..8);
+                star(&mut rng, c, 1..4, n)
+            })
+            .collect();
+        let Ok(domain) = Domain::new(outer, holes) else {
+            skipped += 1;
+            continue;
+        };
+        let edges: usize = domain.rings().map(|r| r.len()).sum();
+        let weighted = trial % 4 == 1;
+        let w: Vec<f64> = (0..edges)
+            .map(|_| {
+                if weighted {
+                    rng.gen_range(1..4) as f64
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let holes: Vec<Vec<Point2>> = domain.holes().iter().map(|h| h.to_vec()).collect();
+        built += 1;
+        match StraightSkeleton::with_weights(domain.outer(), &holes, &w) {
+            Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
+                eprintln!("trial {trial} (weighted {weighted}): stopped");
+                stuck += 1;
+            }
+            Err(e) => panic!("trial {trial}: {e}"),
+            Ok(sk) => {
+                floats += usize::from(!sk.float_fallbacks().none());
+                if sk.validate().is_ok() && sk.validate_exact().is_ok() {
+                    ok += 1;
+                } else {
+                    eprintln!(
+                        "trial {trial} (weighted {weighted}): {:?} / {:?}",
+                        sk.validate(),
+                        sk.validate_exact()
+                    );
+                    bad += 1;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "built {built} (skipped {skipped}): ok {ok}, invalid {bad}, stopped {stuck}; \
+         builds with float decisions {floats}"
+    );
+}
