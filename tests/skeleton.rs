@@ -1817,23 +1817,14 @@ fn stress_counts_integer_stars() {
     eprintln!("event nodes checked exactly: {checked} of {nodes}");
 }
 
-/// Not a pass/fail test: like `stress_counts_integer_stars`, for integer star polygons
-/// with one to three small integer star holes (validated as a domain first, so holes that
-/// cross the outer ring or each other are skipped), a quarter of them weighted.
-/// `cargo test --release --test skeleton stress_counts_with_holes -- --ignored --nocapture`
-/// (`STRESS_SEED`, `STRESS_TRIALS` as there).
-#[test]
-#[ignore]
-fn stress_counts_with_holes() {
+type HolesCase = (Vec<Point2>, Vec<Vec<Point2>>, Vec<f64>);
+
+/// One polygon of `stress_counts_with_holes`: an integer star ring with one to three
+/// small integer star holes and its weights (integers 1..3 when `trial % 4 == 1`, else
+/// 1); `None` when the rings do not make a valid `Domain` (holes that cross the outer
+/// ring or each other). Trial `k` of a seed is the `k`-th call on that seed's generator.
+fn stress_holes(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<HolesCase> {
     use powerpack::polygon::Domain;
-    let env = |k: &str, d: u64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
-    let trials = env("STRESS_TRIALS", 20000) as usize;
     let star = |rng: &mut rand_pcg::Pcg64, c: (f64, f64), r: std::ops::Range<i32>, n: usize| {
         let mut ring: Vec<Point2> = Vec::new();
         for i in 0..n {
@@ -1846,36 +1837,114 @@ fn stress_counts_with_holes() {
         }
         ring
     };
+    let n = rng.gen_range(6..16);
+    let outer = star(rng, (0.0, 0.0), 8..14, n);
+    let holes: Vec<Vec<Point2>> = (0..rng.gen_range(1..4))
+        .map(|_| {
+            let c = (rng.gen_range(-5..6) as f64, rng.gen_range(-5..6) as f64);
+            let n = rng.gen_range(3..8);
+            star(rng, c, 1..4, n)
+        })
+        .collect();
+    let domain = Domain::new(outer, holes).ok()?;
+    let edges: usize = domain.rings().map(|r| r.len()).sum();
+    let weighted = trial % 4 == 1;
+    let w: Vec<f64> = (0..edges)
+        .map(|_| {
+            if weighted {
+                rng.gen_range(1..4) as f64
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let holes: Vec<Vec<Point2>> = domain.holes().iter().map(|h| h.to_vec()).collect();
+    Some((domain.outer().to_vec(), holes, w))
+}
+
+/// The polygon of trial `trial` of `stress_counts_with_holes` with seed `seed`.
+fn stress_holes_trial(seed: u64, trial: usize) -> HolesCase {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    for k in 0..trial {
+        stress_holes(&mut rng, k);
+    }
+    stress_holes(&mut rng, trial).expect("a valid domain")
+}
+
+/// Trials 25236 and 78440 of seed 1 and 73046 and 88751 of seed 2 of
+/// `stress_counts_with_holes` (unweighted): a reflex vertex of one hole meets a reflex
+/// vertex of another hole exactly, head-on. The hit was at an end of a front whose piece
+/// there would not shrink, and the front on the other side of that end was not
+/// approached at all, so no event took it: the two holes passed through each other and
+/// the wavefront stopped. The node counts are CGAL's (reference/build/ss2) where given.
+#[test]
+fn reflex_vertices_meeting_head_on_are_a_vertex_event() {
+    for (seed, trial, cgal) in [
+        (1, 25236, Some(14)),
+        (1, 78440, Some(16)),
+        (2, 73046, Some(22)),
+        (2, 88751, None),
+    ] {
+        let (outer, holes, w) = stress_holes_trial(seed, trial);
+        let sk = StraightSkeleton::with_weights(&outer, &holes, &w)
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+        sk.validate()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+        let checked = sk
+            .validate_exact()
+            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+        assert_eq!(checked, sk.interior_nodes().count(), "trial {trial}");
+        if let Some(n) = cgal {
+            assert_eq!(sk.interior_nodes().count(), n, "trial {trial}");
+        }
+        assert!(sk.float_fallbacks().none(), "trial {trial}");
+    }
+}
+
+/// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED` of
+/// `stress_counts_with_holes`.
+#[test]
+#[ignore]
+fn stress_holes_one() {
+    let env = |k: &str| std::env::var(k).unwrap().parse::<u64>().unwrap();
+    let (outer, holes, w) = stress_holes_trial(env("STRESS_SEED"), env("STRESS_TRIAL") as usize);
+    eprintln!("{outer:?}\n{holes:?}\n{w:?}");
+    match StraightSkeleton::with_weights(&outer, &holes, &w) {
+        Err(e) => eprintln!("error: {e}"),
+        Ok(sk) => {
+            eprintln!("validate: {:?}", sk.validate());
+            eprintln!("validate_exact: {:?}", sk.validate_exact());
+            eprintln!("float: {:?}", sk.float_fallbacks());
+        }
+    }
+}
+
+/// Not a pass/fail test: like `stress_counts_integer_stars`, for integer star polygons
+/// with one to three small integer star holes (validated as a domain first, so holes that
+/// cross the outer ring or each other are skipped), a quarter of them weighted.
+/// `cargo test --release --test skeleton stress_counts_with_holes -- --ignored --nocapture`
+/// (`STRESS_SEED`, `STRESS_TRIALS` as there; one trial: `stress_holes_one`).
+#[test]
+#[ignore]
+fn stress_counts_with_holes() {
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
+    let trials = env("STRESS_TRIALS", 20000) as usize;
     let (mut built, mut ok, mut bad, mut stuck, mut skipped) = (0, 0, 0, 0, 0);
     let mut floats = 0;
     for trial in 0..trials {
-        let n = rng.gen_range(6..16);
-        let outer = star(&mut rng, (0.0, 0.0), 8..14, n);
-        let holes: Vec<Vec<Point2>> = (0..rng.gen_range(1..4))
-            .map(|_| {
-                let c = (rng.gen_range(-5..6) as f64, rng.gen_range(-5..6) as f64);
-                let n = rng.gen_range(3..8);
-                star(&mut rng, c, 1..4, n)
-            })
-            .collect();
-        let Ok(domain) = Domain::new(outer, holes) else {
+        let Some((outer, holes, w)) = stress_holes(&mut rng, trial) else {
             skipped += 1;
             continue;
         };
-        let edges: usize = domain.rings().map(|r| r.len()).sum();
         let weighted = trial % 4 == 1;
-        let w: Vec<f64> = (0..edges)
-            .map(|_| {
-                if weighted {
-                    rng.gen_range(1..4) as f64
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        let holes: Vec<Vec<Point2>> = domain.holes().iter().map(|h| h.to_vec()).collect();
         built += 1;
-        match StraightSkeleton::with_weights(domain.outer(), &holes, &w) {
+        match StraightSkeleton::with_weights(&outer, &holes, &w) {
             Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
                 eprintln!("trial {trial} (weighted {weighted}): stopped");
                 stuck += 1;

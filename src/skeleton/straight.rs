@@ -1,10 +1,12 @@
 //! The (weighted) straight skeleton of a polygon with holes, by wavefront propagation.
 //!
 //! Every input edge moves inward along its unit normal at its weight (speed); the
-//! wavefront vertices slide along the intersections of consecutive offset lines. Two
+//! wavefront vertices slide along the intersections of consecutive offset lines. Three
 //! kinds of events change its topology: an *edge event* (a wavefront edge shrinks to a
-//! point) and a *split event* (a reflex vertex hits a non-adjacent wavefront edge, which
-//! splits a wavefront ring in two, or joins a hole's ring with the outer one). The
+//! point), a *split event* (a reflex vertex hits a non-adjacent wavefront edge, which
+//! splits a wavefront ring in two, or joins a hole's ring with the outer one or another
+//! hole's) and a *vertex event* (two reflex vertices meet head-on, where neither front
+//! at the one is approached by the other so that a split would take the hit). The
 //! simulation is event by event, each event found by scanning every candidate again
 //! (quadratic per event): simple, and it handles many simultaneous events (regular
 //! polygons) by processing them one at a time at the same time, each leaving a
@@ -233,8 +235,19 @@ impl Vert {
 
 #[derive(Clone, Copy, Debug)]
 enum Event {
-    Edge { a: usize },
-    Split { v: usize, x: usize },
+    Edge {
+        a: usize,
+    },
+    Split {
+        v: usize,
+        x: usize,
+    },
+    /// Reflex vertex `v` meets reflex vertex `z` head-on (neither front at `z` takes
+    /// the hit).
+    Vertex {
+        v: usize,
+        z: usize,
+    },
 }
 
 fn mul_sign(a: Ordering, b: Ordering) -> Ordering {
@@ -733,10 +746,33 @@ impl Wavefront {
                             })
                     };
                     let e = vx.right;
-                    if at_x != at_y
-                        && ((at_x && !shrinks(vx.lo, vv.right, vx.tl, k.turn(e, vv.right)))
-                            || (at_y && !shrinks(vv.left, vy.ro, k.turn(vv.left, e), vy.tr)))
-                    {
+                    if at_x && !at_y && !shrinks(vx.lo, vv.right, vx.tl, k.turn(e, vv.right)) {
+                        continue;
+                    }
+                    if at_y && !at_x && !shrinks(vv.left, vy.ro, k.turn(vv.left, e), vy.tr) {
+                        // Nor the front on the other side of `y` (its piece next to
+                        // `y` would not shrink either): two reflex vertices meet
+                        // head-on, a vertex event of `v` and `y`.
+                        let z = vx.next;
+                        let f = vy.right;
+                        let other = self.verts[vy.next];
+                        let approaches = k
+                            .triple_if(vv.lo, vv.right, f, vv.tl.reverse())
+                            .is_some_and(|q| mul_sign(q.dsign(), vv.tl) == Ordering::Less);
+                        let takes = approaches
+                            && other.exact
+                            && k.side(&key, other.ro) != other.tr.reverse()
+                            && shrinks(vy.lo, vv.right, vy.tl, k.turn(f, vv.right));
+                        if vy.turn == Ordering::Less
+                            && vy.exact
+                            && !takes
+                            && z != vv.prev
+                            && z != vv.next
+                            && vy.next != v
+                        {
+                            best = Some((key, Event::Vertex { v, z }));
+                            best_float = false;
+                        }
                         continue;
                     }
                 }
@@ -1222,6 +1258,32 @@ impl Wavefront {
         self.collapse_if_flat(v2, key);
     }
 
+    /// Reflex vertices `v` and `z` meet at one point: their rings are joined there (or
+    /// one ring is split in two), with the vertices `(v.left, z.right)` and
+    /// `(z.left, v.right)`.
+    fn vertex_event(&mut self, v: usize, z: usize, key: &Key) {
+        let t = key.approx;
+        let p = self.verts[v].at(t);
+        let n = self.add_node(p, key);
+        self.arc(v, n);
+        self.arc(z, n);
+        let (vv, vz) = (self.verts[v], self.verts[z]);
+        if key.borrowed && vv.exact {
+            self.node_lines[n] = Some((vv.lo, vv.right, vv.tl));
+        }
+        self.verts[v].active = false;
+        self.verts[z].active = false;
+        let through = vv.exact.then_some((vv.lo, vv.right));
+        let (c1, c1b) = self.new_vertices(p, key, vv.left, vz.right, n, through);
+        self.link(vv.prev, c1);
+        self.link(c1b, vz.next);
+        let (c2, c2b) = self.new_vertices(p, key, vz.left, vv.right, n, through);
+        self.link(vz.prev, c2);
+        self.link(c2b, vv.next);
+        self.collapse_if_flat(c1, key);
+        self.collapse_if_flat(c2, key);
+    }
+
     fn link(&mut self, a: usize, b: usize) {
         self.verts[a].next = b;
         self.verts[b].prev = a;
@@ -1505,6 +1567,7 @@ impl StraightSkeleton {
             match ev {
                 Event::Edge { a } => wf.edge_event(a, &t),
                 Event::Split { v, x } => wf.split_event(v, x, &t),
+                Event::Vertex { v, z } => wf.vertex_event(v, z, &t),
             }
             now = t;
         }
