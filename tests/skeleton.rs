@@ -1872,8 +1872,9 @@ fn stress_holes_trial(seed: u64, trial: usize) -> HolesCase {
 }
 
 /// Trials 25236 and 78440 of seed 1 and 73046 and 88751 of seed 2 of
-/// `stress_counts_with_holes` (unweighted): a reflex vertex of one hole meets a reflex
-/// vertex of another hole exactly, head-on. The hit was at an end of a front whose piece
+/// `stress_counts_with_holes` (unweighted; trial 9156 of seed 1 stopped too and builds
+/// with the same change): a reflex vertex of one hole meets a reflex vertex of another
+/// hole exactly, head-on. The hit was at an end of a front whose piece
 /// there would not shrink, and the front on the other side of that end was not
 /// approached at all, so no event took it: the two holes passed through each other and
 /// the wavefront stopped. The node counts are CGAL's (reference/build/ss2) where given.
@@ -1884,6 +1885,7 @@ fn reflex_vertices_meeting_head_on_are_a_vertex_event() {
         (1, 78440, Some(16)),
         (2, 73046, Some(22)),
         (2, 88751, None),
+        (1, 9156, Some(24)),
     ] {
         let (outer, holes, w) = stress_holes_trial(seed, trial);
         let sk = StraightSkeleton::with_weights(&outer, &holes, &w)
@@ -1915,6 +1917,23 @@ fn stress_holes_one() {
             eprintln!("validate: {:?}", sk.validate());
             eprintln!("validate_exact: {:?}", sk.validate_exact());
             eprintln!("float: {:?}", sk.float_fallbacks());
+            if std::env::var_os("STRESS_FACES").is_some() {
+                for f in &sk.faces {
+                    let p: Vec<Point2> = f
+                        .nodes
+                        .iter()
+                        .map(|&k| sk.nodes[k].position_approx)
+                        .collect();
+                    let a: f64 = (0..p.len())
+                        .map(|i| {
+                            let (u, v) = (p[i], p[(i + 1) % p.len()]);
+                            u.x * v.y - v.x * u.y
+                        })
+                        .sum::<f64>()
+                        / 2.0;
+                    eprintln!("face {}: area {a} nodes {:?}", f.edge, f.nodes);
+                }
+            }
         }
     }
 }
