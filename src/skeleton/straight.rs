@@ -60,12 +60,11 @@
 //! Known gap (weighted input with holes): a fast front can be split by a hole's
 //! vertex and close again behind the hole, so its face surrounds the hole and the
 //! hole's faces. [`SkeletonFace`] is one cycle, which cannot describe such a face:
-//! `validate` then reports a face that does not close, though `validate_exact` passes
-//! (trial 15685 of seed 1 of `stress_counts_with_holes`, tests/skeleton.rs: traced
-//! without the arcs that have the face on both sides, the faces cover the polygon plus
-//! exactly the hole and its faces).
-//! Trials 20217 and 74273 of that run (weighted) fail `validate` too, not yet
-//! confirmed to be this.
+//! `validate` then reports a face that does not close or faces that cover more than
+//! the polygon, though `validate_exact` passes (trials 15685, 20217 and 74273 of seed 1
+//! of `stress_counts_with_holes`, tests/skeleton.rs: traced without the arcs that have
+//! the face on both sides, the faces cover the polygon plus exactly one hole and its
+//! faces).
 
 use super::radical::{DerivedWall, EventKernel, Key, KeyDef, Wall};
 use crate::predicates::domain::validate_point2;
