@@ -415,8 +415,7 @@ struct Scratch {
     origins: Vec<usize>,
     /// Some side test since the last reset found a vertex exactly on a bisector.
     degenerate: bool,
-    /// A stitched cell's shares, its edges' neighbours and the stitcher's buffers.
-    cell_shares: Vec<Share>,
+    /// A stitched cell's edges' neighbours and the stitcher's buffers.
     edges: Vec<usize>,
     stitch: StitchScratch,
 }
@@ -521,6 +520,7 @@ impl RegularTriangulation {
         }
         // Each cell's shares together, by edge (a cell gets at most one share per edge).
         shares.sort_unstable_by_key(|(i, sh)| (*i, sh.e));
+        let (share_cells, shares): (Vec<u32>, Vec<Share>) = shares.into_iter().unzip();
         // Cells the boundary touches are clipped. Every other cell lies wholly inside or
         // wholly outside the domain, as does each connected group of them: one exact
         // containment test of a cell vertex per group decides.
@@ -578,12 +578,8 @@ impl RegularTriangulation {
             .map_init(Scratch::default, |scratch, &i| {
                 let clipper = Clipper::<K>::new(&sites, &table, i);
                 if stitching && !degenerate[i] && stars.dimension() == 2 {
-                    let lo = shares.partition_point(|(c, _)| (*c as usize) < i);
-                    let hi = shares.partition_point(|(c, _)| (*c as usize) <= i);
-                    scratch.cell_shares.clear();
-                    scratch
-                        .cell_shares
-                        .extend(shares[lo..hi].iter().map(|(_, sh)| *sh));
+                    let lo = share_cells.partition_point(|&c| (c as usize) < i);
+                    let hi = share_cells.partition_point(|&c| (c as usize) <= i);
                     let v = stars.vertex_of(i);
                     let nb = stars.vertex_neighbours(v);
                     // Counterclockwise from the first edge: the one after the gap of an
@@ -597,9 +593,9 @@ impl RegularTriangulation {
                         pieces,
                         stitch: st,
                         edges,
-                        cell_shares,
                         ..
                     } = scratch;
+                    let cell_shares = &shares[lo..hi];
                     if let Some((count, outer)) =
                         stitch(&clipper, edges, stars.bounded(v), cell_shares, st, pieces)
                     {
