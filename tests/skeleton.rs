@@ -20,6 +20,25 @@ fn assert_valid_skeleton(ring: &[Point2]) {
         .unwrap_or_else(|e| panic!("{ring:?}: {e}"));
 }
 
+/// Builds the weighted skeleton and checks it: planar, every event node checked exactly,
+/// no float decision. `what` names the case in a failure.
+fn assert_exact_skeleton(
+    outer: &[Point2],
+    holes: &[Vec<Point2>],
+    w: &[f64],
+    what: &str,
+) -> StraightSkeleton {
+    let sk =
+        StraightSkeleton::with_weights(outer, holes, w).unwrap_or_else(|e| panic!("{what}: {e}"));
+    sk.validate().unwrap_or_else(|e| panic!("{what}: {e}"));
+    let checked = sk
+        .validate_exact()
+        .unwrap_or_else(|e| panic!("{what}: {e}"));
+    assert_eq!(checked, sk.interior_nodes().count(), "{what}");
+    assert!(sk.float_fallbacks().none(), "{what}");
+    sk
+}
+
 fn regular(n: usize, radius: f64, phase: f64, cx: f64, cy: f64) -> Vec<Point2> {
     (0..n)
         .map(|i| {
@@ -1685,11 +1704,34 @@ fn stress_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, 
 
 /// The polygon of trial `trial` of `stress_counts_integer_stars` with seed `seed`.
 fn stress_trial(seed: u64, trial: usize) -> (Vec<Point2>, Vec<f64>) {
+    replay(seed, trial, stress_star)
+}
+
+/// The random source and trial count of a stress run: `STRESS_SEED` (default 12345) and
+/// `STRESS_TRIALS` (default 20 000).
+fn stress_run() -> (rand_pcg::Pcg64, usize) {
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
+    (rng, env("STRESS_TRIALS", 20000) as usize)
+}
+
+/// Trial `trial` of a stress generator with seed `seed`: the earlier trials drawn and
+/// dropped, so the random sequence is the stress run's.
+fn replay<T>(
+    seed: u64,
+    trial: usize,
+    mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> Option<T>,
+) -> T {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
     for k in 0..trial {
-        stress_star(&mut rng, k);
+        generate(&mut rng, k);
     }
-    stress_star(&mut rng, trial).expect("a ring")
+    generate(&mut rng, trial).expect("the trial builds a polygon")
 }
 
 /// Trials 58353 and 69989 of seed 3 (weighted): two parallel edges of one direction
@@ -1703,15 +1745,7 @@ fn stress_trial(seed: u64, trial: usize) -> (Vec<Point2>, Vec<f64>) {
 fn zero_length_wall_between_non_parallel_fronts_is_gone() {
     for (seed, trial) in [(3, 58353), (3, 69989), (5, 1481)] {
         let (ring, w) = stress_trial(seed, trial);
-        let sk = StraightSkeleton::with_weights(&ring, &[], &w)
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        sk.validate()
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        let checked = sk
-            .validate_exact()
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        assert_eq!(checked, sk.interior_nodes().count(), "trial {trial}");
-        assert!(sk.float_fallbacks().none(), "trial {trial}");
+        assert_exact_skeleton(&ring, &[], &w, &format!("seed {seed} trial {trial}"));
     }
 }
 
@@ -1723,10 +1757,7 @@ fn zero_length_wall_between_non_parallel_fronts_is_gone() {
 #[test]
 fn spike_zipping_a_zero_length_front_ends_at_its_own_node() {
     let (ring, w) = stress_trial(1, 33813);
-    let sk = StraightSkeleton::with_weights(&ring, &[], &w).unwrap();
-    sk.validate().unwrap();
-    assert_eq!(sk.validate_exact().unwrap(), sk.interior_nodes().count());
-    assert!(sk.float_fallbacks().none());
+    assert_exact_skeleton(&ring, &[], &w, "seed 1 trial 33813");
 }
 
 /// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.
@@ -1735,13 +1766,35 @@ fn spike_zipping_a_zero_length_front_ends_at_its_own_node() {
 fn stress_one() {
     let env = |k: &str| std::env::var(k).unwrap().parse::<u64>().unwrap();
     let (ring, w) = stress_trial(env("STRESS_SEED"), env("STRESS_TRIAL") as usize);
-    eprintln!("{ring:?}\n{w:?}");
-    match StraightSkeleton::with_weights(&ring, &[], &w) {
+    print_build(&ring, &[], &w);
+}
+
+/// Prints a build's input and its checks (and with `STRESS_FACES` each face's area).
+fn print_build(outer: &[Point2], holes: &[Vec<Point2>], w: &[f64]) {
+    eprintln!("{outer:?}\n{holes:?}\n{w:?}");
+    match StraightSkeleton::with_weights(outer, holes, w) {
         Err(e) => eprintln!("error: {e}"),
         Ok(sk) => {
             eprintln!("validate: {:?}", sk.validate());
             eprintln!("validate_exact: {:?}", sk.validate_exact());
             eprintln!("float: {:?}", sk.float_fallbacks());
+            if std::env::var_os("STRESS_FACES").is_some() {
+                for f in &sk.faces {
+                    let p: Vec<Point2> = f
+                        .nodes
+                        .iter()
+                        .map(|&k| sk.nodes[k].position_approx)
+                        .collect();
+                    let a: f64 = (0..p.len())
+                        .map(|i| {
+                            let (u, v) = (p[i], p[(i + 1) % p.len()]);
+                            u.x * v.y - v.x * u.y
+                        })
+                        .sum::<f64>()
+                        / 2.0;
+                    eprintln!("face {}: area {a} nodes {:?}", f.edge, f.nodes);
+                }
+            }
         }
     }
 }
@@ -1757,14 +1810,7 @@ fn stress_one() {
 #[test]
 #[ignore]
 fn stress_counts_integer_stars() {
-    let env = |k: &str, d: u64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
-    let trials = env("STRESS_TRIALS", 20000) as usize;
+    let (mut rng, trials) = stress_run();
     let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
     // Builds with at least one float decision of each kind, and with any.
     let mut float = [0usize; 6];
@@ -1864,11 +1910,7 @@ fn stress_holes(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<HolesCase> {
 
 /// The polygon of trial `trial` of `stress_counts_with_holes` with seed `seed`.
 fn stress_holes_trial(seed: u64, trial: usize) -> HolesCase {
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    for k in 0..trial {
-        stress_holes(&mut rng, k);
-    }
-    stress_holes(&mut rng, trial).expect("a valid domain")
+    replay(seed, trial, stress_holes)
 }
 
 /// Trials 25236 and 78440 of seed 1 and 73046 and 88751 of seed 2 of
@@ -1888,18 +1930,11 @@ fn reflex_vertices_meeting_head_on_are_a_vertex_event() {
         (1, 9156, Some(24)),
     ] {
         let (outer, holes, w) = stress_holes_trial(seed, trial);
-        let sk = StraightSkeleton::with_weights(&outer, &holes, &w)
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        sk.validate()
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        let checked = sk
-            .validate_exact()
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        assert_eq!(checked, sk.interior_nodes().count(), "trial {trial}");
+        let what = format!("seed {seed} trial {trial}");
+        let sk = assert_exact_skeleton(&outer, &holes, &w, &what);
         if let Some(n) = cgal {
-            assert_eq!(sk.interior_nodes().count(), n, "trial {trial}");
+            assert_eq!(sk.interior_nodes().count(), n, "{what}");
         }
-        assert!(sk.float_fallbacks().none(), "trial {trial}");
     }
 }
 
@@ -1910,32 +1945,7 @@ fn reflex_vertices_meeting_head_on_are_a_vertex_event() {
 fn stress_holes_one() {
     let env = |k: &str| std::env::var(k).unwrap().parse::<u64>().unwrap();
     let (outer, holes, w) = stress_holes_trial(env("STRESS_SEED"), env("STRESS_TRIAL") as usize);
-    eprintln!("{outer:?}\n{holes:?}\n{w:?}");
-    match StraightSkeleton::with_weights(&outer, &holes, &w) {
-        Err(e) => eprintln!("error: {e}"),
-        Ok(sk) => {
-            eprintln!("validate: {:?}", sk.validate());
-            eprintln!("validate_exact: {:?}", sk.validate_exact());
-            eprintln!("float: {:?}", sk.float_fallbacks());
-            if std::env::var_os("STRESS_FACES").is_some() {
-                for f in &sk.faces {
-                    let p: Vec<Point2> = f
-                        .nodes
-                        .iter()
-                        .map(|&k| sk.nodes[k].position_approx)
-                        .collect();
-                    let a: f64 = (0..p.len())
-                        .map(|i| {
-                            let (u, v) = (p[i], p[(i + 1) % p.len()]);
-                            u.x * v.y - v.x * u.y
-                        })
-                        .sum::<f64>()
-                        / 2.0;
-                    eprintln!("face {}: area {a} nodes {:?}", f.edge, f.nodes);
-                }
-            }
-        }
-    }
+    print_build(&outer, &holes, &w);
 }
 
 /// Not a pass/fail test: like `stress_counts_integer_stars`, for integer star polygons
@@ -1946,14 +1956,7 @@ fn stress_holes_one() {
 #[test]
 #[ignore]
 fn stress_counts_with_holes() {
-    let env = |k: &str, d: u64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("STRESS_SEED", 12345));
-    let trials = env("STRESS_TRIALS", 20000) as usize;
+    let (mut rng, trials) = stress_run();
     let (mut built, mut ok, mut bad, mut stuck, mut skipped) = (0, 0, 0, 0, 0);
     let mut floats = 0;
     for trial in 0..trials {
