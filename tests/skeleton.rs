@@ -1885,6 +1885,32 @@ fn nearly_collinear_edges_keep_their_nodes_on_their_lines() {
     }
 }
 
+/// Trials of `stress_counts_nudged_stars` at its default seed with an event of three
+/// offset lines so nearly parallel that even double-double loses the point (off its
+/// lines by up to 0.05 on an extent of about 30): times and points are now rounded from
+/// the exact values there.
+#[test]
+fn nodes_of_three_nearly_parallel_lines_are_rounded_from_exact_values() {
+    let trials = [
+        3253, 3771, 4306, 6404, 8332, 9688, 10021, 10219, 12258, 15500, 16820, 18009, 18727,
+    ];
+    for trial in trials {
+        let (ring, w) = replay(12345, trial, nudged_star);
+        assert_exact_skeleton(&ring, &[], &w, &format!("nudged trial {trial}"));
+    }
+}
+
+/// Trials of `stress_counts_nudged_stars` at its default seed where a vertex passes
+/// within about 1e-16 of another event's node: the node's float position then lies on
+/// either side of the vertex's arc, which `validate` took for a crossing.
+#[test]
+fn a_node_on_another_arc_is_not_a_crossing() {
+    for trial in [471, 4631, 6955, 19596] {
+        let (ring, w) = replay(12345, trial, nudged_star);
+        assert_exact_skeleton(&ring, &[], &w, &format!("nudged trial {trial}"));
+    }
+}
+
 /// A star of [`stress_star`], each coordinate and weight times `1 + k eps` for a random
 /// `k` in -4..=4.
 fn nudged_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, Vec<f64>)> {

@@ -700,11 +700,20 @@ pub(crate) struct EventKernel {
     alg_memo: RefCell<Memo<[u32; 3], (Terms, Terms)>>,
     /// Exact turns that needed the integer path, by edge pair.
     turn_memo: RefCell<Memo<(u32, u32), Ordering>>,
+    /// Event points and times rounded from the exact values (see [`Self::point_exact`]).
+    point_memo: RefCell<PointMemo>,
+    time_memo: RefCell<Memo<[u32; 3], f64>>,
 }
+
+type PointMemo = HashMap<([u32; 3], Option<(usize, usize)>), Option<[f64; 2]>>;
 
 /// The scaled integers of every edge and the radicands.
 #[derive(Debug)]
 struct ExactData {
+    /// The powers of two that made the coordinates and the weights integers: a scaled
+    /// point is the input's times `2^cs`, a scaled time the input's times `2^(cs - ws)`.
+    cs: i32,
+    ws: i32,
     nx: Vec<Int>,
     ny: Vec<Int>,
     c: Vec<Int>,
@@ -720,6 +729,108 @@ fn shift_of(vals: impl Iterator<Item = f64>) -> i32 {
         .max()
         .unwrap_or(0)
 }
+
+/// `f64` values in their order as integers (both zeros at 0), for bisecting over floats.
+fn float_rank(x: f64) -> i64 {
+    let b = x.to_bits() as i64;
+    if b < 0 {
+        -(b & i64::MAX)
+    } else {
+        b
+    }
+}
+
+fn float_of_rank(r: i64) -> f64 {
+    if r < 0 {
+        -f64::from_bits(r.unsigned_abs())
+    } else {
+        f64::from_bits(r as u64)
+    }
+}
+
+/// The sign of `num / den - (q_1 + q_2 + ...) 2^k` for floats `q_i` (`dsign` is the
+/// sign of `den`).
+fn ratio_cmp(num: &Alg<'_>, den: &Alg<'_>, dsign: Ordering, qs: &[f64], k: i32) -> Ordering {
+    let r = num.rads;
+    // q 2^k = m 2^(e + k); scale both sides by 2^sh to keep every integer exact.
+    let sh = qs
+        .iter()
+        .filter(|q| **q != 0.0)
+        .map(|q| -(decompose(*q).1 + k))
+        .fold(0, i32::max);
+    let q = qs.iter().fold(Int::zero(), |acc, q| {
+        acc.add(&Int::from_f64_scaled(*q, k + sh))
+    });
+    let lhs = num.mul(&Alg::int(r, Int::from_f64_scaled(1.0, sh)));
+    let rhs = den.mul(&Alg::int(r, q));
+    mul_sign(lhs.sub(&rhs).sign(), dsign)
+}
+
+/// The float nearest to the exact `num / den 2^-k`, a construction: bisection over the
+/// floats with exact signs, starting from `guess +- err` (any bracket works; a good one
+/// saves steps). Values beyond the float range end at `+-f64::MAX`.
+fn round_ratio(num: &Alg<'_>, den: &Alg<'_>, dsign: Ordering, k: i32, guess: f64, err: f64) -> f64 {
+    let cmp = |r: i64| ratio_cmp(num, den, dsign, &[float_of_rank(r)], k);
+    let (min, max) = (float_rank(-f64::MAX), float_rank(f64::MAX));
+    let ends = if guess.is_finite() && err.is_finite() {
+        (
+            float_rank(guess - err).max(min),
+            float_rank(guess + err).min(max),
+        )
+    } else {
+        (min, max)
+    };
+    let mut lo = if cmp(ends.0) == Ordering::Less {
+        min
+    } else {
+        ends.0
+    };
+    let mut hi = if cmp(ends.1) == Ordering::Greater {
+        max
+    } else {
+        ends.1
+    };
+    for end in [lo, hi] {
+        if cmp(end) == Ordering::Equal {
+            return float_of_rank(end);
+        }
+    }
+    // The value lies strictly between lo and hi; the ranks span more than an i64 holds
+    // as a difference.
+    while (hi as i128) - (lo as i128) > 1 {
+        let mid = ((lo as i128 + hi as i128) / 2) as i64;
+        match cmp(mid) {
+            Ordering::Equal => return float_of_rank(mid),
+            Ordering::Greater => lo = mid,
+            Ordering::Less => hi = mid,
+        }
+    }
+    let (a, b) = (float_of_rank(lo), float_of_rank(hi));
+    // The nearer of the two neighbours: compare with their midpoint (ties to even).
+    match ratio_cmp(num, den, dsign, &[a, b], k - 1) {
+        Ordering::Less => a,
+        Ordering::Greater => b,
+        Ordering::Equal if lo % 2 == 0 => a,
+        Ordering::Equal => b,
+    }
+}
+
+/// A bound on the error of the double-double quotient `n / d` rounded to a float
+/// (infinite where `d` may be zero).
+fn dd_quotient_err(n: &Dd, d: &Dd) -> f64 {
+    let dv = (d.hi + d.lo).abs() - d.e;
+    let q = ((n.hi + n.lo) / (d.hi + d.lo)).abs();
+    let err = (n.e + q * d.e) / dv * (1.0 + 8.0 * U) + 2.0 * U * q;
+    if dv > 0.0 && err.is_finite() {
+        err
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// A float quotient's error this small (relative to `scale`) keeps it; above, it is
+/// rounded from the exact values.
+const QUOTIENT_REL: f64 = 1.0 / (1u64 << 42) as f64;
 
 fn mul_sign(a: Ordering, b: Ordering) -> Ordering {
     match (a, b) {
@@ -753,6 +864,8 @@ impl EventKernel {
             td_memo: RefCell::new(Memo::default()),
             dd_memo: RefCell::new(Memo::default()),
             turn_memo: RefCell::new(Memo::default()),
+            point_memo: RefCell::new(PointMemo::default()),
+            time_memo: RefCell::new(Memo::default()),
             alg_memo: RefCell::new(Memo::default()),
             xtab: Vec::new(),
         };
@@ -1166,9 +1279,10 @@ impl EventKernel {
 
     /// The float point of an event, a construction: for a triple's own time, `D P / D`
     /// of its three lines; for a borrowed time, where lines `through` meet then. Evaluated
-    /// in double-double and rounded once, so it stays accurate where the lines are nearly
-    /// parallel (a solve in f64 loses all digits there). `None` for a float time, without
-    /// lines, or when the divisor is not clearly nonzero.
+    /// in double-double where that is accurate to a relative `2^-42` (a solve in f64
+    /// loses all digits where the lines are nearly parallel), else rounded from the exact
+    /// values by bisection. `None` for a float time, without lines, or when the lines do
+    /// not meet in one point.
     pub(crate) fn point_approx(
         &self,
         k: &Key,
@@ -1185,11 +1299,76 @@ impl EventKernel {
             let (xn, yn) = point_of(s.map(|i| &self.dd[i as usize]));
             (xn, yn, self.dd_td(&s).1)
         };
-        w.sign().filter(|o| *o != Ordering::Equal)?;
         let value = |x: &Dd| x.hi + x.lo;
-        let (w, x, y) = (value(&w), value(&xn), value(&yn));
-        let p = [x / w, y / w];
-        p.iter().all(|v| v.is_finite()).then_some(p)
+        let guess = [value(&xn) / value(&w), value(&yn) / value(&w)];
+        let err = [dd_quotient_err(&xn, &w), dd_quotient_err(&yn, &w)];
+        let scale = guess[0].abs().max(guess[1].abs());
+        if err.iter().all(|e| *e <= QUOTIENT_REL * scale) {
+            return Some(guess);
+        }
+        self.point_exact(k, s, through, guess, err)
+    }
+
+    /// [`Self::point_approx`] from the exact values.
+    fn point_exact(
+        &self,
+        k: &Key,
+        s: [u32; 3],
+        through: Option<(usize, usize)>,
+        guess: [f64; 2],
+        err: [f64; 2],
+    ) -> Option<[f64; 2]> {
+        let memo_key = (s, through.filter(|_| k.borrowed));
+        if let Some(p) = self.point_memo.borrow().get(&memo_key) {
+            return *p;
+        }
+        let (xn, yn, w) = if k.borrowed {
+            let (a, b) = through?;
+            let (t, d) = self.exact_key(k);
+            point_of_lines(&self.alg_line(a), &self.alg_line(b), &t, &d)
+        } else {
+            let l = s.map(|i| self.alg_line(i as usize));
+            let (xn, yn) = point_of([&l[0], &l[1], &l[2]]);
+            (xn, yn, self.exact_td(&s).1)
+        };
+        let wsign = w.sign();
+        let cs = self.exact().cs;
+        let p = (wsign != Ordering::Equal).then(|| {
+            [
+                round_ratio(&xn, &w, wsign, cs, guess[0], err[0]),
+                round_ratio(&yn, &w, wsign, cs, guess[1], err[1]),
+            ]
+        });
+        self.point_memo.borrow_mut().insert(memo_key, p);
+        p
+    }
+
+    /// The key with its float time accurate to a relative `2^-42`: `T / D` as the filter
+    /// or double-double gives it where their bounds allow, else rounded from the exact
+    /// values by bisection (three nearly parallel lines). For the events that become
+    /// nodes; the event scan keeps the cheaper approximation.
+    pub(crate) fn refined(&self, k: Key) -> Key {
+        let KeyDef::Triple(s) = k.def else {
+            return k;
+        };
+        let tight = |x: &Ef| x.e <= 1e-12 * x.v.abs();
+        if k.borrowed || (tight(&k.t) && tight(&k.d)) {
+            return k;
+        }
+        let (tt, dd) = self.dd_td(&s);
+        let guess = (tt.hi + tt.lo) / (dd.hi + dd.lo);
+        let err = dd_quotient_err(&tt, &dd);
+        if err <= QUOTIENT_REL * guess.abs() {
+            return k.with_approx(guess);
+        }
+        if let Some(t) = self.time_memo.borrow().get(&s) {
+            return k.with_approx(*t);
+        }
+        let (t, d) = self.exact_td(&s);
+        let x = self.exact();
+        let r = round_ratio(&t, &d, k.dsign, x.cs - x.ws, guess, err);
+        self.time_memo.borrow_mut().insert(s, r);
+        k.with_approx(r)
     }
 
     fn dd_key(&self, k: &Key) -> (Dd, Dd) {
@@ -1349,6 +1528,8 @@ impl ExactData {
         let ws = shift_of(weights.iter().copied());
         let int = |v: f64, s: i32| Int::from_f64_scaled(v, s);
         let mut k = ExactData {
+            cs,
+            ws,
             nx: Vec::new(),
             ny: Vec::new(),
             c: Vec::new(),
@@ -1555,6 +1736,51 @@ mod tests {
         for f in 0..k.ef.len() {
             assert_eq!(k.side(&key2, f), k2.side_exact(&key2, f));
             assert_eq!(k.side(&key, f), k2.side_exact(&key, f));
+        }
+    }
+
+    #[test]
+    fn exact_quotients_round_to_the_nearest_float() {
+        let int = |v: f64| Int::from_f64_scaled(v, 0);
+        let rads = Radicands {
+            m: vec![int(2.0)],
+            root: vec![ef_sqrt(Ef::exact(2.0))],
+        };
+        let (one, three) = (Alg::int(&rads, int(1.0)), Alg::int(&rads, int(3.0)));
+        let neg_three = Alg::int(&rads, int(-3.0));
+        let root2 = Alg::root(&rads, 0);
+        let (gt, lt) = (Ordering::Greater, Ordering::Less);
+        // Good, bad and useless brackets all end at the nearest float.
+        for (guess, err) in [
+            (0.3333, 1e-3),
+            (0.5, 1e-3),
+            (f64::NAN, 1.0),
+            (0.0, f64::INFINITY),
+        ] {
+            assert_eq!(round_ratio(&one, &three, gt, 0, guess, err), 1.0 / 3.0);
+        }
+        assert_eq!(round_ratio(&one, &neg_three, lt, 0, 0.0, 1.0), -1.0 / 3.0);
+        // The value is `num / den 2^-k`.
+        assert_eq!(round_ratio(&one, &three, gt, 2, 1.0, 1.0), 1.0 / 12.0);
+        assert_eq!(round_ratio(&one, &three, gt, -3, 1.0, 1.0), 8.0 / 3.0);
+        assert_eq!(
+            round_ratio(&root2, &one, gt, 0, 1.0, 1.0),
+            std::f64::consts::SQRT_2
+        );
+        assert_eq!(round_ratio(&three, &three, gt, 0, 7.0, 1.0), 1.0);
+        // Ranks are monotone across zero and the extremes.
+        let xs = [
+            -f64::MAX,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -0.0,
+            5e-324,
+            1.0,
+            f64::MAX,
+        ];
+        for w in xs.windows(2) {
+            assert!(float_rank(w[0]) < float_rank(w[1]));
+            assert_eq!(float_of_rank(float_rank(w[1])), w[1]);
         }
     }
 

@@ -1786,7 +1786,8 @@ impl StraightSkeleton {
             let t = if wf.kernel.cmp(&t, &now) == Ordering::Less {
                 now.borrowed_at(now.approx)
             } else {
-                t
+                let t = wf.kernel.refined(t);
+                t.with_approx(t.approx.max(now.approx))
             };
             match ev {
                 Event::Edge { a } => wf.edge_event(a, &t),
@@ -1909,14 +1910,14 @@ impl StraightSkeleton {
 
     /// Checks the planar structure: every input vertex has one arc (two at a step);
     /// arcs go forward in time; `nodes - arcs = 1 - holes - steps` (Euler, a step's
-    /// face counted); no two arcs cross (exact `orient2d` on the node positions, for
-    /// arcs longer than the check's tolerance `1e-7` times the polygon's extent and
-    /// without endpoints that close: node positions are float constructions, and
-    /// simultaneous-looking events of rounded input, such as a regular n-gon's, leave
-    /// nodes far closer than their error; an arc ending on a step's zero-width face is
-    /// not tested against that face's arcs); every face closes; face areas add up to
-    /// the polygon's; every arc endpoint lies on the offset lines of both its edges (a
-    /// wall's line does not move).
+    /// face counted); no two arcs cross by more than the check's tolerance `1e-7` times
+    /// the polygon's extent (each endpoint that far from the other arc's line, for
+    /// arcs longer than the tolerance and without endpoints that close: node positions
+    /// are float constructions, and simultaneous-looking events of rounded input, such
+    /// as a regular n-gon's, leave nodes far closer than their error; an arc ending on
+    /// a step's zero-width face is not tested against that face's arcs); every face
+    /// closes; face areas add up to the polygon's; every arc endpoint lies on the
+    /// offset lines of both its edges (a wall's line does not move).
     ///
     /// # Errors
     /// [`SkeletonError::Invalid`] naming the first failed check.
@@ -2022,18 +2023,29 @@ impl StraightSkeleton {
                 {
                     continue;
                 }
-                let p = |k: usize| self.nodes[k].position_approx;
-                let o1 = orient2d(&p(a.from), &p(a.to), &p(b.from));
-                let o2 = orient2d(&p(a.from), &p(a.to), &p(b.to));
-                let o3 = orient2d(&p(b.from), &p(b.to), &p(a.from));
-                let o4 = orient2d(&p(b.from), &p(b.to), &p(a.to));
-                if o1 != Sign::Zero
-                    && o2 != Sign::Zero
-                    && o1 != o2
-                    && o3 != Sign::Zero
-                    && o4 != Sign::Zero
-                    && o3 != o4
-                {
+                // The side of node `r` of the arc `(x, y)`, zero within the tolerance: a
+                // node may lie on another arc (a near-simultaneous event), and its float
+                // position then falls on either side.
+                let side = |x: usize, y: usize, r: usize| {
+                    let (p, q, r) = (
+                        self.nodes[x].position_approx,
+                        self.nodes[y].position_approx,
+                        self.nodes[r].position_approx,
+                    );
+                    let d = ((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x))
+                        / (q.x - p.x).hypot(q.y - p.y);
+                    if d.abs() <= tol {
+                        Ordering::Equal
+                    } else {
+                        d.total_cmp(&0.0)
+                    }
+                };
+                let o1 = side(a.from, a.to, b.from);
+                let o2 = side(a.from, a.to, b.to);
+                let o3 = side(b.from, b.to, a.from);
+                let o4 = side(b.from, b.to, a.to);
+                let zero = Ordering::Equal;
+                if o1 != zero && o2 != zero && o1 != o2 && o3 != zero && o4 != zero && o3 != o4 {
                     return bad(format!("arcs {:?} and {:?} cross", a, b));
                 }
             }
