@@ -6,7 +6,7 @@ use powerpack::predicates::{orient2d, Point2, Sign};
 use powerpack::skeleton::exact::{line_clearance_exact, segment_clearance_exact};
 use powerpack::skeleton::{
     convex_mic, disc_inside_convex, disc_inside_polygon, polygon_mic, polygon_mic_with, Circle,
-    MicOptions, SkeletonArc,
+    MicOptions, SkeletonArc, SkeletonError,
 };
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -1786,6 +1786,22 @@ fn spike_zipping_a_zero_length_front_ends_at_its_own_node() {
     assert_exact_skeleton(&ring, &[], &w, "seed 1 trial 33813");
 }
 
+/// Trial 85553 of seed 4 (weighted): three walls of steps end up enclosing a triangle on
+/// their slow sides after every edge that would sweep it has collapsed. The build ends
+/// with the typed error that says so (it used to be `NoProgress`, "a bug"); the known
+/// gap of the step convention (see the module documentation of `skeleton::straight`).
+#[test]
+fn walls_enclosing_a_region_no_edge_sweeps_are_a_typed_error() {
+    let (ring, w) = stress_trial(4, 85553);
+    match StraightSkeleton::with_weights(&ring, &[], &w) {
+        Err(SkeletonError::EnclosedByWalls { active: 3 }) => {}
+        other => panic!("expected EnclosedByWalls with 3 vertices, got {other:?}"),
+    }
+    // The same ring at one speed builds.
+    let sk = StraightSkeleton::new(&ring, &[]).unwrap();
+    sk.validate().unwrap();
+}
+
 /// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.
 #[test]
 #[ignore]
@@ -1944,8 +1960,8 @@ fn stress_counts_stars(
         };
         let weighted = trial % 4 == 1;
         match StraightSkeleton::with_weights(&ring, &[], &w) {
-            Err(powerpack::skeleton::SkeletonError::NoProgress { active }) => {
-                eprintln!("trial {trial}: stopped with {active} active vertices: {ring:?} {w:?}");
+            Err(e @ (SkeletonError::NoProgress { .. } | SkeletonError::EnclosedByWalls { .. })) => {
+                eprintln!("trial {trial}: stopped: {e}: {ring:?} {w:?}");
                 stuck += 1;
                 stuck_w += usize::from(weighted);
             }
@@ -2124,8 +2140,8 @@ fn stress_counts_with_holes() {
         let weighted = trial % 4 == 1;
         built += 1;
         match StraightSkeleton::with_weights(&outer, &holes, &w) {
-            Err(powerpack::skeleton::SkeletonError::NoProgress { .. }) => {
-                eprintln!("trial {trial} (weighted {weighted}): stopped");
+            Err(e @ (SkeletonError::NoProgress { .. } | SkeletonError::EnclosedByWalls { .. })) => {
+                eprintln!("trial {trial} (weighted {weighted}): stopped: {e}");
                 stuck += 1;
             }
             Err(e) => panic!("trial {trial}: {e}"),

@@ -52,10 +52,12 @@
 //! edge's stretch on the other side has zero length now, or the ring collapses flat
 //! along it at this instant (both exact tests).
 //!
-//! Known gap (weighted input only): a ring of walls only can still be left when an
-//! edge collapses between two walls and a split cuts off the walls' corner; the build
-//! then ends with [`SkeletonError::NoProgress`]. This happens in 1 of the 500 000
-//! stress builds of seeds 1 to 5 (100 000 each): trial 85553 of seed 4.
+//! Known gap (weighted input only): walls that cross can still enclose a region on
+//! their slow sides after every edge that would sweep it has collapsed: the walls do
+//! not move, so nothing reaches it, and the build ends with the typed error
+//! [`SkeletonError::EnclosedByWalls`]. This happens in 1 of the 1 000 000 stress builds
+//! of seeds 1 to 10 (100 000 each): trial 85553 of seed 4. A wall that moved (a
+//! positive speed for the step) would sweep it, but changes every step's skeleton.
 //!
 //! Faces: a fast front can be split by a hole's vertex and close again behind the hole,
 //! so its face reaches around the hole and the hole's faces. The two parts of the front
@@ -187,6 +189,15 @@ pub enum SkeletonError {
     WeightCount { expected: usize, got: usize },
     #[error("the wavefront stopped with {active} active vertices; this is a bug")]
     NoProgress { active: usize },
+    /// Collinear neighbouring edges of different weights are joined by steps whose walls
+    /// do not move (see the module documentation); in rare input the walls alone
+    /// enclose a region after every edge that would sweep it has collapsed.
+    #[error(
+        "the walls of steps between collinear edges of different weights enclose a region \
+         that no edge sweeps ({active} wavefront vertices left); give collinear \
+         neighbouring edges the same weight"
+    )]
+    EnclosedByWalls { active: usize },
     #[error("invalid skeleton: {0}")]
     Invalid(String),
 }
@@ -676,6 +687,20 @@ impl Wavefront {
             }
         }
         self.meet(a, b, t)
+    }
+
+    /// The error of a wavefront that cannot go on: [`SkeletonError::EnclosedByWalls`]
+    /// when every vertex left lies between two walls, else
+    /// [`SkeletonError::NoProgress`].
+    fn stopped(&self) -> SkeletonError {
+        let left: Vec<&Vert> = self.verts.iter().filter(|v| v.active).collect();
+        let wall = |e: usize| self.edges[e].w == 0.0;
+        let active = left.len();
+        if left.iter().all(|v| wall(v.left) && wall(v.right)) {
+            SkeletonError::EnclosedByWalls { active }
+        } else {
+            SkeletonError::NoProgress { active }
+        }
     }
 
     fn add_node(&mut self, p: [f64; 2], key: &Key) -> usize {
@@ -1525,7 +1550,8 @@ impl StraightSkeleton {
     ///
     /// # Errors
     /// As [`StraightSkeleton::new`], plus a wrong number of weights or a weight that is
-    /// not finite and positive.
+    /// not finite and positive, and [`SkeletonError::EnclosedByWalls`] for the rare
+    /// collinear edges of different weights whose steps' walls enclose a region.
     pub fn with_weights(
         outer: &[Point2],
         holes: &[Vec<Point2>],
@@ -1780,8 +1806,7 @@ impl StraightSkeleton {
                 break;
             }
             let Some((t, ev)) = wf.next_event(&now) else {
-                let active = wf.verts.iter().filter(|v| v.active).count();
-                return Err(SkeletonError::NoProgress { active });
+                return Err(wf.stopped());
             };
             let t = if wf.kernel.cmp(&t, &now) == Ordering::Less {
                 now.borrowed_at(now.approx)
@@ -1796,9 +1821,8 @@ impl StraightSkeleton {
             }
             now = t;
         }
-        let active = wf.verts.iter().filter(|v| v.active).count();
-        if active > 0 {
-            return Err(SkeletonError::NoProgress { active });
+        if wf.verts.iter().any(|v| v.active) {
+            return Err(wf.stopped());
         }
         self.nodes = wf.nodes;
         self.arcs = wf.arcs;
