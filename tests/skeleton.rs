@@ -2129,11 +2129,75 @@ fn stress_holes_one() {
 #[test]
 #[ignore]
 fn stress_counts_with_holes() {
+    stress_counts_holes(stress_holes);
+}
+
+/// Not a pass/fail test: `stress_counts_with_holes` with every coordinate (and every
+/// weight of a weighted polygon) moved as in `stress_counts_nudged_stars` (polygons the
+/// nudge makes invalid are skipped). `cargo test --release --test skeleton
+/// stress_counts_nudged_with_holes -- --ignored --nocapture` (`STRESS_SEED`,
+/// `STRESS_TRIALS` as there; one trial: `stress_nudged_holes_one`).
+#[test]
+#[ignore]
+fn stress_counts_nudged_with_holes() {
+    stress_counts_holes(nudged_holes);
+}
+
+/// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED` of
+/// `stress_counts_nudged_with_holes`.
+#[test]
+#[ignore]
+fn stress_nudged_holes_one() {
+    let env = |k: &str| std::env::var(k).unwrap().parse::<u64>().unwrap();
+    let (outer, holes, w) = replay(
+        env("STRESS_SEED"),
+        env("STRESS_TRIAL") as usize,
+        nudged_holes,
+    );
+    print_build(&outer, &holes, &w);
+}
+
+/// Trials of `stress_counts_nudged_with_holes` (unweighted) where a flat ring collapses
+/// (antiparallel fronts meet) next to a vertex between nearly parallel lines, which
+/// races along them: its float track put its node up to 0.25 off (nodes off their lines,
+/// arcs crossing). Nodes of a collapse, and of a wall's takeover, now come from the
+/// vertex's lines.
+#[test]
+fn vertices_racing_along_nearly_parallel_lines_are_placed_from_their_lines() {
+    for (seed, trial) in [(1, 79343), (2, 69523), (3, 45006), (3, 46930)] {
+        let (outer, holes, w) = replay(seed, trial, nudged_holes);
+        assert_exact_skeleton(&outer, &holes, &w, &format!("seed {seed} trial {trial}"));
+    }
+}
+
+/// A polygon of [`stress_holes`], each coordinate and weight times `1 + k eps` for a
+/// random `k` in -4..=4; `None` when that makes the rings invalid.
+fn nudged_holes(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<HolesCase> {
+    let (outer, holes, w) = stress_holes(rng, trial)?;
+    let mut nudge = |x: f64| x * (1.0 + rng.gen_range(-4..=4) as f64 * f64::EPSILON);
+    let mut ring = |r: &[Point2]| -> Vec<Point2> {
+        r.iter()
+            .map(|p| Point2::new(nudge(p.x), nudge(p.y)))
+            .collect()
+    };
+    let outer = ring(&outer);
+    let holes: Vec<Vec<Point2>> = holes.iter().map(|h| ring(h)).collect();
+    let weighted = trial % 4 == 1;
+    let w = w
+        .iter()
+        .map(|&x| if weighted { nudge(x) } else { x })
+        .collect();
+    powerpack::polygon::Domain::new(outer.clone(), holes.clone()).ok()?;
+    Some((outer, holes, w))
+}
+
+/// The counts of `stress_counts_with_holes` for the polygons of `generate`.
+fn stress_counts_holes(mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> Option<HolesCase>) {
     let (mut rng, trials) = stress_run();
     let (mut built, mut ok, mut bad, mut stuck, mut skipped) = (0, 0, 0, 0, 0);
     let mut floats = 0;
     for trial in 0..trials {
-        let Some((outer, holes, w)) = stress_holes(&mut rng, trial) else {
+        let Some((outer, holes, w)) = generate(&mut rng, trial) else {
             skipped += 1;
             continue;
         };

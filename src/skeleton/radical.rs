@@ -820,7 +820,8 @@ fn round_ratio(num: &Alg<'_>, den: &Alg<'_>, dsign: Ordering, k: i32, guess: f64
 fn dd_quotient_err(n: &Dd, d: &Dd) -> f64 {
     let dv = (d.hi + d.lo).abs() - d.e;
     let q = ((n.hi + n.lo) / (d.hi + d.lo)).abs();
-    let err = (n.e + q * d.e) / dv * (1.0 + 8.0 * U) + 2.0 * U * q;
+    // Three roundings: hi + lo of each operand, and the division.
+    let err = (n.e + q * d.e) / dv * (1.0 + 8.0 * U) + 3.0 * U * q;
     if dv > 0.0 && err.is_finite() {
         err
     } else {
@@ -1351,7 +1352,8 @@ impl EventKernel {
         let KeyDef::Triple(s) = k.def else {
             return k;
         };
-        let tight = |x: &Ef| x.e <= 1e-12 * x.v.abs();
+        // Each operand within 2^-44 keeps the quotient within 2^-42.
+        let tight = |x: &Ef| x.e <= x.v.abs() / (1u64 << 44) as f64;
         if k.borrowed || (tight(&k.t) && tight(&k.d)) {
             return k;
         }

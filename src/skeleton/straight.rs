@@ -590,7 +590,7 @@ impl Wavefront {
             return a;
         }
         let t = key.approx;
-        let at = vq.at(t);
+        let at = self.vertex_point(q, key).unwrap_or_else(|| vq.at(t));
         let node = if self.kernel.cmp(&self.node_keys[vq.node], key) == Ordering::Equal {
             vq.node
         } else {
@@ -680,11 +680,10 @@ impl Wavefront {
             KeyDef::Triple(_) => through?,
             _ => return None,
         };
-        // Unit normals this far from parallel lose at most ~4 digits in the solve.
+        // Unit normals this far from parallel lose at most ~4 digits in the solve; below,
+        // the f64 solve is no point at all.
         if spread(a, b) < 1e-4 {
-            if let Some(p) = self.kernel.point_approx(key, through) {
-                return Some(p);
-            }
+            return self.kernel.point_approx(key, through);
         }
         self.meet(a, b, t)
     }
@@ -701,6 +700,14 @@ impl Wavefront {
         } else {
             SkeletonError::NoProgress { active }
         }
+    }
+
+    /// The float point of vertex `v` at the time of `key`, built from the vertex's two
+    /// exact lines (see [`Self::event_point`]); `None` without them.
+    fn vertex_point(&self, v: usize, key: &Key) -> Option<[f64; 2]> {
+        let vv = &self.verts[v];
+        let through = (vv.exact && !vv.spike).then_some((vv.lo, vv.right))?;
+        self.event_point(&key.borrowed_at(key.approx), Some(through))
     }
 
     fn add_node(&mut self, p: [f64; 2], key: &Key) -> usize {
@@ -1335,8 +1342,13 @@ impl Wavefront {
             float_clusters(&pos, tol)
         });
         let mut clusters: Vec<([f64; 2], usize)> = Vec::with_capacity(reps.len());
-        for &r in &reps {
-            let here = pos[r];
+        for (c, &r) in reps.iter().enumerate() {
+            // From the lines of a member where it has them: a vertex between nearly
+            // parallel lines races along them, and its float track is far off.
+            let here = (0..m)
+                .filter(|&i| of[i] == c)
+                .find_map(|i| self.vertex_point(ring[i], now))
+                .unwrap_or(pos[r]);
             let own = self.verts[ring[r]].node;
             // A vertex whose node is of this time has not moved: it is at that node.
             let node = if self.kernel.cmp(&self.node_keys[own], now) == Ordering::Equal {
@@ -1808,11 +1820,14 @@ impl StraightSkeleton {
             let Some((t, ev)) = wf.next_event(&now) else {
                 return Err(wf.stopped());
             };
-            let t = if wf.kernel.cmp(&t, &now) == Ordering::Less {
-                now.borrowed_at(now.approx)
-            } else {
-                let t = wf.kernel.refined(t);
-                t.with_approx(t.approx.max(now.approx))
+            // An event exactly now keeps now's float time (simultaneous nodes share it).
+            let t = match wf.kernel.cmp(&t, &now) {
+                Ordering::Less => now.borrowed_at(now.approx),
+                Ordering::Equal => t.with_approx(now.approx),
+                Ordering::Greater => {
+                    let t = wf.kernel.refined(t);
+                    t.with_approx(t.approx.max(now.approx))
+                }
             };
             match ev {
                 Event::Edge { a } => wf.edge_event(a, &t),
@@ -1822,7 +1837,9 @@ impl StraightSkeleton {
             now = t;
         }
         if wf.verts.iter().any(|v| v.active) {
-            return Err(wf.stopped());
+            // Out of steps with events left: a loop, whatever the vertices are between.
+            let active = wf.verts.iter().filter(|v| v.active).count();
+            return Err(SkeletonError::NoProgress { active });
         }
         self.nodes = wf.nodes;
         self.arcs = wf.arcs;
