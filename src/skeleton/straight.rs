@@ -21,13 +21,16 @@
 //! are all decided by exact predicates on the input coordinates, weights and edge lengths
 //! (f64 filter, double-double filter, then exact integer arithmetic with square roots).
 //! Event times and node positions are float constructions (`time`, `position_approx`):
-//! an event's time is its `T / D` (in double-double where the f64 bounds say digits were
-//! lost), and its point is where the two least parallel of its lines meet then (in
-//! double-double where even those are nearly parallel), not a vertex's track, whose
-//! velocity grows without bound as its edges get nearly parallel. Where all three lines
-//! are nearly parallel to within about the double-double precision, the point can still
-//! be off (`stress_counts_nudged_stars`, tests/skeleton.rs); `validate_exact` does not
-//! depend on these constructions.
+//! an event's time is its `T / D`, and its point is where the two least parallel of its
+//! lines meet then (also for the nodes of a flat collapse and of a wall's takeover, from
+//! a vertex's two lines), not a vertex's track, whose velocity grows without bound as
+//! its edges get nearly parallel. A time is kept from the f64 or double-double filter
+//! when its error bound is within a relative `2^-42`, and so is the point of two nearly
+//! parallel lines (an f64 solve of lines further apart loses at most about 4 digits);
+//! otherwise either is rounded to the nearest float from the exact values, by bisection
+//! with exact signs (three lines nearly parallel beyond double-double precision;
+//! `stress_counts_nudged_stars`, tests/skeleton.rs). `validate_exact` does not depend
+//! on these constructions.
 //!
 //! Collinear input edges: the vertex between them moves along the perpendicular there,
 //! a *wall* (an exact line of speed 0, numbered after the input edges). With equal
