@@ -164,3 +164,34 @@ fn bad_weights_fail_with_a_message_and_no_nodes_file() {
         assert!(!out.exists(), "{weights}: a nodes file was written");
     }
 }
+
+/// Trial 85553 of seed 4 of `stress_counts_integer_stars` (tests/skeleton.rs): the walls
+/// of its steps enclose a region no edge sweeps. The CLI says so, exits 2 and writes
+/// neither the nodes file nor the picture.
+#[test]
+fn walls_enclosing_a_region_fail_with_a_message_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let ring = "[[4.5,0],[2.5,1.5],[2,2.5],[0.5,3],[-1,3.5],[-2,2.5],[-3,1.5],[-3.5,0],\
+                [-3,-1.5],[-2,-2.5],[-1,-3.5],[0.5,-3],[2,-2.5],[2,-1]]";
+    let poly = dir.path().join("star.json");
+    std::fs::write(&poly, format!(r#"{{"outer":{ring}}}"#)).unwrap();
+    let (nodes, svg) = (dir.path().join("out.nodes"), dir.path().join("out.svg"));
+    let r = run(&[
+        "skeleton",
+        "--polygon",
+        poly.to_str().unwrap(),
+        "--weights",
+        "1,1,3,2,3,1,1,2,3,3,3,1,1,2",
+        "--nodes",
+        nodes.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(err.contains("enclose a region"), "{err}");
+    assert!(!nodes.exists() && !svg.exists());
+    // Equal weights build.
+    let r = run(&["skeleton", "--polygon", poly.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+}
