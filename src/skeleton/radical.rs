@@ -582,6 +582,9 @@ pub(crate) struct Key {
     /// Taken over from another event at the same time: the triple gives the time but not
     /// the position.
     pub(crate) borrowed: bool,
+    /// `approx` is known to be within a relative `2^-38` of the time (see
+    /// [`EventKernel::refined`]).
+    rounded: bool,
 }
 
 impl Key {
@@ -593,6 +596,7 @@ impl Key {
             dsign: Ordering::Greater,
             approx: 0.0,
             borrowed: false,
+            rounded: true,
         }
     }
 
@@ -604,13 +608,15 @@ impl Key {
             dsign: Ordering::Greater,
             approx: t,
             borrowed: false,
+            rounded: false,
         }
     }
 
     /// The same exact time with another float construction of its value.
     pub(crate) fn with_approx(mut self, t: f64) -> Key {
-        if self.def != KeyDef::Zero {
+        if self.def != KeyDef::Zero && self.approx != t {
             self.approx = t;
+            self.rounded = false;
         }
         self
     }
@@ -831,7 +837,7 @@ fn dd_quotient_err(n: &Dd, d: &Dd) -> f64 {
 
 /// A float quotient's error this small (relative to `scale`) keeps it; above, it is
 /// rounded from the exact values.
-const QUOTIENT_REL: f64 = 1.0 / (1u64 << 42) as f64;
+const QUOTIENT_REL: f64 = 1.0 / (1u64 << 38) as f64;
 
 fn mul_sign(a: Ordering, b: Ordering) -> Ordering {
     match (a, b) {
@@ -1253,11 +1259,13 @@ impl EventKernel {
                 Some(Ordering::Less | Ordering::Equal)
             )
         };
-        let approx = if loose(&t) || loose(&d) {
+        let (approx, rounded) = if loose(&t) || loose(&d) {
             let (tt, dd) = self.dd_td(&s);
-            (tt.hi + tt.lo) / (dd.hi + dd.lo)
+            let q = (tt.hi + tt.lo) / (dd.hi + dd.lo);
+            (q, dd_quotient_err(&tt, &dd) <= QUOTIENT_REL * q.abs())
         } else {
-            t.v / d.v
+            // Each operand within 1e-12 keeps the quotient within 2^-38 (3.6e-12).
+            (t.v / d.v, true)
         };
         Ok(Key {
             def: KeyDef::Triple(s),
@@ -1266,6 +1274,7 @@ impl EventKernel {
             dsign,
             approx,
             borrowed: false,
+            rounded,
         })
     }
 
@@ -1280,7 +1289,7 @@ impl EventKernel {
 
     /// The float point of an event, a construction: for a triple's own time, `D P / D`
     /// of its three lines; for a borrowed time, where lines `through` meet then. Evaluated
-    /// in double-double where that is accurate to a relative `2^-42` (a solve in f64
+    /// in double-double where that is accurate to a relative `2^-38` (a solve in f64
     /// loses all digits where the lines are nearly parallel), else rounded from the exact
     /// values by bisection. `None` for a float time, without lines, or when the lines do
     /// not meet in one point.
@@ -1344,7 +1353,7 @@ impl EventKernel {
         p
     }
 
-    /// The key with its float time accurate to a relative `2^-42`: `T / D` as the filter
+    /// The key with its float time accurate to a relative `2^-38`: `T / D` as the filter
     /// or double-double gives it where their bounds allow, else rounded from the exact
     /// values by bisection (three nearly parallel lines). For the events that become
     /// nodes; the event scan keeps the cheaper approximation.
@@ -1352,25 +1361,32 @@ impl EventKernel {
         let KeyDef::Triple(s) = k.def else {
             return k;
         };
-        // Each operand within 2^-44 keeps the quotient within 2^-42.
-        let tight = |x: &Ef| x.e <= x.v.abs() / (1u64 << 44) as f64;
-        if k.borrowed || (tight(&k.t) && tight(&k.d)) {
+        if k.borrowed || k.rounded {
             return k;
         }
         let (tt, dd) = self.dd_td(&s);
         let guess = (tt.hi + tt.lo) / (dd.hi + dd.lo);
         let err = dd_quotient_err(&tt, &dd);
         if err <= QUOTIENT_REL * guess.abs() {
-            return k.with_approx(guess);
+            return Key {
+                rounded: true,
+                ..k.with_approx(guess)
+            };
         }
         if let Some(t) = self.time_memo.borrow().get(&s) {
-            return k.with_approx(*t);
+            return Key {
+                rounded: true,
+                ..k.with_approx(*t)
+            };
         }
         let (t, d) = self.exact_td(&s);
         let x = self.exact();
         let r = round_ratio(&t, &d, k.dsign, x.cs - x.ws, guess, err);
         self.time_memo.borrow_mut().insert(s, r);
-        k.with_approx(r)
+        Key {
+            rounded: true,
+            ..k.with_approx(r)
+        }
     }
 
     fn dd_key(&self, k: &Key) -> (Dd, Dd) {

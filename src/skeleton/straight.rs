@@ -25,7 +25,7 @@
 //! lines meet then (also for the nodes of a flat collapse and of a wall's takeover, from
 //! a vertex's two lines), not a vertex's track, whose velocity grows without bound as
 //! its edges get nearly parallel. A time is kept from the f64 or double-double filter
-//! when its error bound is within a relative `2^-42`, and so is the point of two nearly
+//! when its error bound is within a relative `2^-38`, and so is the point of two nearly
 //! parallel lines (an f64 solve of lines further apart loses at most about 4 digits);
 //! otherwise either is rounded to the nearest float from the exact values, by bisection
 //! with exact signs (three lines nearly parallel beyond double-double precision;
