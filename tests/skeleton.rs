@@ -1927,6 +1927,51 @@ fn a_node_on_another_arc_is_not_a_crossing() {
     }
 }
 
+/// Stars of [`stress_star`] (some nudged, half weighted) scaled to the ends of the input
+/// domain (magnitudes 2.4e-181 to 3.3e150) and weights scaled far from 1: the builds are
+/// exact at any scale, and `validate` runs its float checks on a copy scaled by a power
+/// of two (at 1e-170 the products of two coordinates underflowed, and every build
+/// failed it).
+#[test]
+fn tiny_and_huge_polygons_validate() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(99);
+    let scales = [
+        3e-181,
+        1e-170,
+        2f64.powi(-500),
+        3.7e-7,
+        2f64.powi(480),
+        3e149,
+    ];
+    let weight_scales = [1.0, 2f64.powi(-300), 2f64.powi(300), 1e-100];
+    for trial in 0..240 {
+        let Some((ring, w)) = stress_star(&mut rng, trial) else {
+            continue;
+        };
+        let s = scales[trial % scales.len()];
+        let ws = weight_scales[(trial / scales.len()) % weight_scales.len()];
+        let nudged = trial % 3 == 0;
+        let mut k = |x: f64| {
+            if nudged {
+                x * (1.0 + rng.gen_range(-4..=4) as f64 * f64::EPSILON)
+            } else {
+                x
+            }
+        };
+        let ring: Vec<Point2> = ring
+            .iter()
+            .map(|p| Point2::new(k(p.x * s), k(p.y * s)))
+            .collect();
+        let w: Vec<f64> = w.iter().map(|x| k(x * ws)).collect();
+        assert_exact_skeleton(
+            &ring,
+            &[],
+            &w,
+            &format!("trial {trial} at {s:e}, weights {ws:e}"),
+        );
+    }
+}
+
 /// A star of [`stress_star`], each coordinate and weight times `1 + k eps` for a random
 /// `k` in -4..=4.
 fn nudged_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, Vec<f64>)> {

@@ -1966,6 +1966,39 @@ impl StraightSkeleton {
     /// # Errors
     /// [`SkeletonError::Invalid`] naming the first failed check.
     pub fn validate(&self) -> Result<(), SkeletonError> {
+        // The float checks multiply coordinates, which underflows or overflows for tiny
+        // or huge input: they run on a copy scaled by a power of two (exactly) to an
+        // extent near 1. Times scale with the coordinates; weights do not change.
+        let scale = self
+            .global_points()
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0, f64::max);
+        // The binary exponent (input magnitudes are normal floats).
+        let e = ((scale.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+        if (-16..=16).contains(&e) {
+            return self.validate_float();
+        }
+        let f = 2f64.powi(-e);
+        let at = |p: Point2| Point2::new(p.x * f, p.y * f);
+        let mut unit = self.clone();
+        for r in &mut unit.rings {
+            for p in r.iter_mut() {
+                *p = at(*p);
+            }
+        }
+        for node in &mut unit.nodes {
+            node.position_approx = at(node.position_approx);
+            node.time *= f;
+        }
+        for p in &mut unit.derived_at {
+            *p = at(*p);
+        }
+        unit.validate_float()
+    }
+
+    /// [`Self::validate`] at the skeleton's own scale.
+    fn validate_float(&self) -> Result<(), SkeletonError> {
         let bad = |m: String| Err(SkeletonError::Invalid(m));
         let pts = self.global_points();
         let n = pts.len();
