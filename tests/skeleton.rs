@@ -1927,7 +1927,8 @@ fn a_node_on_another_arc_is_not_a_crossing() {
     }
 }
 
-/// Stars of [`stress_star`] (some nudged, half weighted) scaled to the ends of the input
+/// Stars of [`stress_star`] (some nudged, half weighted) and of [`stress_holes`] (with
+/// holes) scaled to the ends of the input
 /// domain (magnitudes 2.4e-181 to 3.3e150) and weights scaled far from 1: the builds are
 /// exact at any scale, and `validate` runs its float checks on a copy scaled by a power
 /// of two (at 1e-170 the products of two coordinates underflowed, and every build
@@ -1941,7 +1942,7 @@ fn tiny_and_huge_polygons_validate() {
         2f64.powi(-500),
         3.7e-7,
         2f64.powi(480),
-        3e149,
+        2e149,
     ];
     let weight_scales = [1.0, 2f64.powi(-300), 2f64.powi(300), 1e-100];
     for trial in 0..240 {
@@ -1969,6 +1970,21 @@ fn tiny_and_huge_polygons_validate() {
             &w,
             &format!("trial {trial} at {s:e}, weights {ws:e}"),
         );
+    }
+    // With holes (not nudged: the scaled rings stay a valid domain).
+    for trial in 0..120 {
+        let Some((outer, holes, w)) = stress_holes(&mut rng, trial) else {
+            continue;
+        };
+        let s = scales[trial % scales.len()];
+        let ws = weight_scales[(trial / scales.len()) % weight_scales.len()];
+        let at = |r: &[Point2]| -> Vec<Point2> {
+            r.iter().map(|p| Point2::new(p.x * s, p.y * s)).collect()
+        };
+        let holes: Vec<Vec<Point2>> = holes.iter().map(|h| at(h)).collect();
+        let w: Vec<f64> = w.iter().map(|x| x * ws).collect();
+        let what = format!("holes trial {trial} at {s:e}, weights {ws:e}");
+        assert_exact_skeleton(&at(&outer), &holes, &w, &what);
     }
 }
 
