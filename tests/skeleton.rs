@@ -1928,11 +1928,10 @@ fn a_node_on_another_arc_is_not_a_crossing() {
 }
 
 /// Stars of [`stress_star`] (some nudged, half weighted) and of [`stress_holes`] (with
-/// holes) scaled to the ends of the input
-/// domain (magnitudes 2.4e-181 to 3.3e150) and weights scaled far from 1: the builds are
-/// exact at any scale, and `validate` runs its float checks on a copy scaled by a power
-/// of two (at 1e-170 the products of two coordinates underflowed, and every build
-/// failed it).
+/// holes) scaled to the ends of the input domain (magnitudes 2.4e-181 to 3.3e150), and
+/// weights scaled far from 1: the builds are exact at any scale, and `validate` runs its
+/// float checks on a copy scaled by a power of two (at 1e-170 the products of two
+/// coordinates underflowed, and every build failed it).
 #[test]
 fn tiny_and_huge_polygons_validate() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(99);
