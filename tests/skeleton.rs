@@ -1802,6 +1802,62 @@ fn walls_enclosing_a_region_no_edge_sweeps_are_a_typed_error() {
     sk.validate().unwrap();
 }
 
+/// The holes of one polygon.
+type HolesOf = Vec<Vec<Point2>>;
+
+/// Rings that are not a polygon with holes are a typed error, checked exactly before
+/// the build (a self-intersecting ring used to stop the wavefront with `NoProgress`, "a
+/// bug", or build a skeleton with float decisions): a bow tie, a pentagram (it turns
+/// left at every vertex, like a convex ring, but winds twice), a spike one ulp wide, a
+/// hole outside the outer ring and a hole touching it.
+#[test]
+fn rings_that_are_not_a_polygon_are_a_typed_error() {
+    let p =
+        |v: &[(f64, f64)]| -> Vec<Point2> { v.iter().map(|&(x, y)| Point2::new(x, y)).collect() };
+    let square = p(&[(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)]);
+    let pentagram: Vec<Point2> = (0..5)
+        .map(|k| {
+            let a = (2 * k) as f64 * TAU / 5.0;
+            Point2::new(a.cos(), a.sin())
+        })
+        .collect();
+    let spike = p(&[
+        (5.0, 0.0),
+        (4.0, 2.0),
+        (4.0, 1.9999999999999998),
+        (6.0, 7.0),
+        (-3.0, 4.0),
+    ]);
+    let cases: Vec<(&str, Vec<Point2>, HolesOf)> = vec![
+        (
+            "bow tie",
+            p(&[(0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0)]),
+            vec![],
+        ),
+        ("pentagram", pentagram, vec![]),
+        ("spike", spike, vec![]),
+        (
+            "hole outside",
+            square.clone(),
+            vec![p(&[(5.0, 1.0), (5.0, 2.0), (6.0, 1.0)])],
+        ),
+        (
+            "hole touching",
+            square.clone(),
+            vec![p(&[(0.0, 1.0), (1.0, 2.0), (1.0, 1.0)])],
+        ),
+    ];
+    for (what, outer, holes) in cases {
+        match StraightSkeleton::new(&outer, &holes) {
+            Err(SkeletonError::NotSimple(m)) => assert!(!m.is_empty(), "{what}"),
+            other => panic!("{what}: expected NotSimple, got {other:?}"),
+        }
+    }
+    // The square itself, and a hole inside it, build.
+    let hole = p(&[(1.0, 1.0), (1.0, 2.0), (2.0, 1.0)]);
+    assert_exact_skeleton(&square, &[hole], &[1.0; 7], "square with a hole");
+}
+
 /// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.
 #[test]
 #[ignore]
@@ -2010,6 +2066,8 @@ fn stress_counts_stars(
 ) {
     let (mut rng, trials) = stress_run();
     let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
+    // Inputs the build rejects (not a polygon): none of the stars should be.
+    let mut rejected = 0;
     // Builds with at least one float decision of each kind, and with any.
     let mut float = [0usize; 7];
     // Event nodes, and those `validate_exact` checks.
@@ -2025,7 +2083,10 @@ fn stress_counts_stars(
                 stuck += 1;
                 stuck_w += usize::from(weighted);
             }
-            Err(_) => continue,
+            Err(e) => {
+                eprintln!("trial {trial}: rejected: {e}: {ring:?}");
+                rejected += 1;
+            }
             Ok(sk) => {
                 let f = sk.float_fallbacks();
                 let kinds = [
@@ -2059,7 +2120,10 @@ fn stress_counts_stars(
             }
         }
     }
-    eprintln!("ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted)");
+    eprintln!(
+        "ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted), \
+         rejected {rejected}"
+    );
     eprintln!(
         "builds with float decisions: {} (vertices {}, events {}, spike zips {}, flatness {}, \
          clusters {}, rotations {})",

@@ -41,6 +41,7 @@ mod shape_json;
 mod svg;
 mod sweep;
 mod validate;
+pub(crate) use validate::validate_rings;
 mod wkt;
 
 pub use domain::Domain;

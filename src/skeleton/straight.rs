@@ -186,6 +186,12 @@ pub enum SkeletonError {
     },
     #[error("ring {ring} has zero area")]
     ZeroArea { ring: usize },
+    /// The rings are not a polygon with holes: a ring crosses or touches itself or
+    /// another ring, a vertex repeats, or a hole lies outside the outer ring or inside
+    /// another hole (the checks of [`crate::polygon::Domain::new`], whose message this
+    /// is, with the input's edge and vertex numbers).
+    #[error("{0}")]
+    NotSimple(String),
     #[error("edge {edge}: weight {value} must be finite and positive")]
     BadWeight { edge: usize, value: f64 },
     #[error("{expected} weights are needed (one per edge), {got} were given")]
@@ -302,6 +308,28 @@ fn orientation(ring: &[Point2]) -> Sign {
         })
         .unwrap_or(0);
     orient2d(&ring[(k + n - 1) % n], &ring[k], &ring[(k + 1) % n])
+}
+
+/// Whether a counterclockwise ring turns strictly left at every vertex and winds once
+/// (the x-component of its edges changes sign exactly twice around it), which makes it
+/// simple: the fast path of the input check for the convex cells that are most input.
+fn strictly_convex(ring: &[Point2]) -> bool {
+    let n = ring.len();
+    let left = (0..n)
+        .all(|i| orient2d(&ring[(i + n - 1) % n], &ring[i], &ring[(i + 1) % n]) == Sign::Positive);
+    if !left {
+        return false;
+    }
+    // Edge directions turn monotonically, so the sign of dx flips twice per winding.
+    let signs: Vec<bool> = (0..n)
+        .map(|i| ring[(i + 1) % n].x - ring[i].x)
+        .filter(|dx| *dx != 0.0)
+        .map(|dx| dx > 0.0)
+        .collect();
+    let flips = (0..signs.len())
+        .filter(|&i| signs[i] != signs[(i + 1) % signs.len()])
+        .count();
+    flips == 2
 }
 
 /// Two lines that meet at a node's point at its time, and the sign of their turn.
@@ -1552,7 +1580,8 @@ impl StraightSkeleton {
     ///
     /// # Errors
     /// Bad coordinates, repeated consecutive vertices, fewer than 3 vertices or zero
-    /// area in a ring; [`SkeletonError::NoProgress`] is a bug.
+    /// area in a ring; [`SkeletonError::NotSimple`] for rings that cross, touch or lie
+    /// outside each other (checked exactly); [`SkeletonError::NoProgress`] is a bug.
     pub fn new(outer: &[Point2], holes: &[Vec<Point2>]) -> Result<Self, SkeletonError> {
         let n = outer.len() + holes.iter().map(|h| h.len()).sum::<usize>();
         Self::with_weights(outer, holes, &vec![1.0; n])
@@ -1605,6 +1634,15 @@ impl StraightSkeleton {
             }
             reversed.push(flip);
             rings.push(ring);
+        }
+        // Simple rings, apart from each other, holes inside the outer ring (exact): the
+        // wavefront of other input has no meaning and would stop or cross itself.
+        if !(holes.is_empty() && strictly_convex(&rings[0])) {
+            let views: Vec<&[Point2]> = std::iter::once(outer)
+                .chain(holes.iter().map(|h| h.as_slice()))
+                .collect();
+            crate::polygon::validate_rings(&views)
+                .map_err(|e| SkeletonError::NotSimple(e.to_string()))?;
         }
         let total: usize = rings.iter().map(|r| r.len()).sum();
         if weights.len() != total {
