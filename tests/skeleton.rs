@@ -2060,6 +2060,55 @@ fn nudged_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, 
     Some((ring, w))
 }
 
+/// Not a pass/fail test: `stress_counts_integer_stars` on stars where about a third of
+/// the vertices have a twin 1 to 3 ulps away in x, y or both: edges of 1e-16 next to
+/// long ones, at every angle. Twins that make the ring cross itself are dropped before
+/// the build (as `Domain::new` decides). `cargo test --release --test skeleton
+/// stress_counts_short_edges -- --ignored --nocapture` (`STRESS_SEED`, `STRESS_TRIALS` as
+/// there).
+#[test]
+#[ignore]
+fn stress_counts_short_edges() {
+    stress_counts_stars(short_edge_star);
+}
+
+/// A star of [`stress_star`] with twins (see `stress_counts_short_edges`); `None` when
+/// the twins make it cross itself.
+fn short_edge_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, Vec<f64>)> {
+    let (ring, w) = stress_star(rng, trial)?;
+    let step = |x: f64, up: bool| {
+        if x == 0.0 {
+            x
+        } else if (x > 0.0) == up {
+            f64::from_bits(x.to_bits() + 1)
+        } else {
+            f64::from_bits(x.to_bits() - 1)
+        }
+    };
+    let (mut out, mut ws) = (Vec::new(), Vec::new());
+    for (p, &wp) in ring.iter().zip(&w) {
+        out.push(*p);
+        ws.push(wp);
+        if rng.gen_bool(0.3) {
+            let mut q = *p;
+            for _ in 0..rng.gen_range(1..4) {
+                match rng.gen_range(0..4) {
+                    0 => q.x = step(q.x, true),
+                    1 => q.y = step(q.y, true),
+                    2 => q.x = step(q.x, false),
+                    _ => (q.x, q.y) = (step(q.x, true), step(q.y, false)),
+                }
+            }
+            if q != *p {
+                out.push(q);
+                ws.push(wp);
+            }
+        }
+    }
+    powerpack::polygon::Domain::new(out.clone(), vec![]).ok()?;
+    Some((out, ws))
+}
+
 /// The counts of `stress_counts_integer_stars` for the polygons of `generate`.
 fn stress_counts_stars(
     mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> Option<(Vec<Point2>, Vec<f64>)>,
