@@ -6,7 +6,7 @@ use powerpack::predicates::{orient2d, Point2, Sign};
 use powerpack::skeleton::exact::{line_clearance_exact, segment_clearance_exact};
 use powerpack::skeleton::{
     convex_mic, disc_inside_convex, disc_inside_polygon, polygon_mic, polygon_mic_with, Circle,
-    MicOptions, SkeletonArc, SkeletonError,
+    MicOptions, SkeletonArc, SkeletonError, WEIGHT_RANGE,
 };
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -1856,6 +1856,66 @@ fn rings_that_are_not_a_polygon_are_a_typed_error() {
     // The square itself, and a hole inside it, build.
     let hole = p(&[(1.0, 1.0), (1.0, 2.0), (2.0, 1.0)]);
     assert_exact_skeleton(&square, &[hole], &[1.0; 7], "square with a hole");
+}
+
+/// Offset times are distances over weights. Weights up to 2^960 times the extent
+/// either way build and validate (one edge that slow or fast, or all: times up to 2^951
+/// and down to 2^-950 on a unit L-shape);
+/// beyond that the times would be no float (the first fuzz finding of the `skeleton`
+/// target: weights of 5e-312 on a polygon of 3e150, whose time overflowed to
+/// `f64::MAX`, and `validate` failed) and the weight is the typed error
+/// `WeightOutOfRange`, naming the edge and the range.
+#[test]
+fn weights_whose_times_are_no_float_are_a_typed_error() {
+    let l_shape = |s: f64| -> Vec<Point2> {
+        [(0.0, 0.0), (3.0, 0.0), (3.0, 2.0), (1.0, 2.0), (0.0, 2.0)]
+            .iter()
+            .map(|&(x, y)| Point2::new(x * s, y * s))
+            .collect()
+    };
+    for (s, w) in [
+        (1.0, 2f64.powi(-950)),
+        (1.0, 2f64.powi(950)),
+        (2f64.powi(490), 2f64.powi(-450)),
+        (2f64.powi(-590), 2f64.powi(360)),
+    ] {
+        for k in 0..6 {
+            // Edge k at weight w, or (k = 5) every edge.
+            let ws: Vec<f64> = (0..5)
+                .map(|i| if i == k || k == 5 { w } else { 1.0 })
+                .collect();
+            let what = format!("scale {s:e}, weight {w:e} on edge {k}");
+            let sk = assert_exact_skeleton(&l_shape(s), &[], &ws, &what);
+            let latest = sk.nodes.iter().map(|n| n.time).fold(0.0, f64::max);
+            if k == 5 {
+                // The L-shape's last event is at time 1 times s / w.
+                assert_eq!(latest, s / w, "{what}");
+            }
+        }
+    }
+    for (s, w) in [
+        (1.0, 2f64.powi(-962)),
+        (1.0, 2f64.powi(962)),
+        (2f64.powi(497), 5e-312),
+    ] {
+        let mut ws = vec![1.0; 5];
+        ws[3] = w;
+        match StraightSkeleton::with_weights(&l_shape(s), &[], &ws) {
+            Err(SkeletonError::WeightOutOfRange {
+                edge,
+                value,
+                min,
+                max,
+            }) => {
+                assert_eq!((edge, value), (3, w));
+                assert!(min > 0.0 && max > min && !(min..=max).contains(&w));
+                let extent = 3.0 * s;
+                let want = (extent / WEIGHT_RANGE, (extent * WEIGHT_RANGE).min(f64::MAX));
+                assert_eq!((min, max), want);
+            }
+            other => panic!("scale {s:e}, weight {w:e}: expected WeightOutOfRange, got {other:?}"),
+        }
+    }
 }
 
 /// Not a pass/fail test: builds and prints trial `STRESS_TRIAL` of seed `STRESS_SEED`.

@@ -23,4 +23,5 @@ pub use mic::{
 pub use mic::{convex_mic_naive, polygon_mic_naive_with};
 pub use straight::{
     FloatFallbacks, SkeletonArc, SkeletonError, SkeletonFace, SkeletonNode, StraightSkeleton,
+    WEIGHT_RANGE,
 };

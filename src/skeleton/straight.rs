@@ -80,6 +80,25 @@ use std::cmp::Ordering;
 /// [`FloatFallbacks`]). Every other decision is exact.
 pub const MERGE_TOL: f64 = 1e-9;
 
+/// How far the polygon's extent over a weight may be from 1 (either way): 2^960. Every
+/// event time is at most the extent's diagonal over the smallest weight, and one at the
+/// extent over the largest weight stays a normal float even for edges 2^52 times
+/// shorter, so times never overflow and keep their precision.
+pub const WEIGHT_RANGE: f64 = 9.7453140114e288;
+
+/// The weights [`StraightSkeleton::with_weights`] accepts for this outer ring (the holes
+/// lie inside it): `[extent / WEIGHT_RANGE, extent * WEIGHT_RANGE]`, each end rounded
+/// to a float (0 and `f64::MAX` when beyond them).
+fn weight_bounds(outer: &[Point2]) -> (f64, f64) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in outer {
+        lo = [lo[0].min(p.x), lo[1].min(p.y)];
+        hi = [hi[0].max(p.x), hi[1].max(p.y)];
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    (extent / WEIGHT_RANGE, (extent * WEIGHT_RANGE).min(f64::MAX))
+}
+
 /// How often one build decided something in floats, with the tolerance [`MERGE_TOL`]
 /// (see the module documentation): a diagnostic, all zero on most input.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -194,6 +213,18 @@ pub enum SkeletonError {
     NotSimple(String),
     #[error("edge {edge}: weight {value} must be finite and positive")]
     BadWeight { edge: usize, value: f64 },
+    /// Offset times are distances over weights; a weight this far from the polygon's
+    /// extent makes times that are no float (see [`WEIGHT_RANGE`]).
+    #[error(
+        "edge {edge}: weight {value:e} is outside [{min:e}, {max:e}], where the offset \
+         times of this polygon are floats"
+    )]
+    WeightOutOfRange {
+        edge: usize,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     #[error("{expected} weights are needed (one per edge), {got} were given")]
     WeightCount { expected: usize, got: usize },
     #[error("the wavefront stopped with {active} active vertices; this is a bug")]
@@ -1657,6 +1688,19 @@ impl StraightSkeleton {
             .find(|(_, w)| !(w.is_finite() && **w > 0.0))
         {
             return Err(SkeletonError::BadWeight { edge, value });
+        }
+        let (min, max) = weight_bounds(&rings[0]);
+        if let Some((edge, &value)) = weights
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(min..=max).contains(*w))
+        {
+            return Err(SkeletonError::WeightOutOfRange {
+                edge,
+                value,
+                min,
+                max,
+            });
         }
         let mut sk = StraightSkeleton {
             nodes: Vec::new(),

@@ -12,6 +12,8 @@ use crate::optimize::psd::Psd;
 use crate::polygon::{Domain, ShapeFormat};
 use crate::power::RegularTriangulation;
 use crate::predicates::{Point2, WeightedPoint};
+use crate::skeleton::{SkeletonError, StraightSkeleton};
+use crate::stress::generators::{next_down, next_up};
 
 /// Sites at most this many per case, so that a fuzz iteration stays fast.
 const MAX_SITES: usize = 96;
@@ -218,15 +220,106 @@ pub fn mic(data: &[u8]) {
     check::check_domain_mic(&domain, &mut tally).unwrap_or_else(|e| panic!("{e}"));
 }
 
+/// A ring of `n` vertices on the small grid times `scale`, each coordinate moved by
+/// 0 to 3 ulps when `nudge` is set; with `star` the vertices are taken in angular order
+/// around their mean (a star-shaped ring, most often simple), else as read.
+fn skeleton_ring(b: &mut Bytes<'_>, n: usize, scale: f64, star: bool, nudge: bool) -> Vec<Point2> {
+    let moved = |v: f64, b: &mut Bytes<'_>| {
+        let mut v = v;
+        if nudge && v != 0.0 {
+            let k = b.u8();
+            for _ in 0..k % 4 {
+                v = if k & 0x80 != 0 {
+                    next_up(v)
+                } else {
+                    next_down(v)
+                };
+            }
+        }
+        v
+    };
+    let mut ring: Vec<Point2> = (0..n)
+        .map(|_| {
+            let (x, y) = (b.small() * scale, b.small() * scale);
+            Point2::new(moved(x, b), moved(y, b))
+        })
+        .collect();
+    if star {
+        let (mx, my) = ring.iter().fold((0.0, 0.0), |(x, y), p| {
+            (x + p.x / n as f64, y + p.y / n as f64)
+        });
+        ring.sort_by(|p, q| {
+            let a = (p.y - my).atan2(p.x - mx);
+            let c = (q.y - my).atan2(q.x - mx);
+            a.total_cmp(&c)
+        });
+    }
+    ring
+}
+
+/// The outer ring, holes and weights [`skeleton`] reads from `data`.
+pub fn skeleton_input(data: &[u8]) -> (Vec<Point2>, Vec<Vec<Point2>>, Vec<f64>) {
+    let mut b = Bytes::new(data);
+    let mode = b.u8();
+    let scale = [1.0, 0.5, 2f64.powi(-500), 2f64.powi(497)][(mode % 4) as usize];
+    let (star, nudge) = (mode & 0x10 == 0, mode & 0x20 != 0);
+    let head = b.u8();
+    let outer = skeleton_ring(&mut b, 3 + (head % 12) as usize, scale, star, nudge);
+    let holes: Vec<Vec<Point2>> = (0..(head >> 4) % 3)
+        .map(|_| {
+            let m = 3 + (b.u8() % 5) as usize;
+            skeleton_ring(&mut b, m, scale * 0.25, true, nudge)
+        })
+        .collect();
+    let edges = outer.len() + holes.iter().map(Vec::len).sum::<usize>();
+    let weights: Vec<f64> = match (mode >> 6) % 4 {
+        0 => vec![1.0; edges],
+        3 => (0..edges)
+            .map(|_| {
+                let mut w = [0u8; 8];
+                w.iter_mut().for_each(|x| *x = b.u8());
+                f64::from_le_bytes(w)
+            })
+            .collect(),
+        _ => (0..edges)
+            .map(|_| [0.5, 1.0, 1.5, 2.0, 3.0][(b.u8() % 5) as usize])
+            .collect(),
+    };
+    (outer, holes, weights)
+}
+
+/// Straight skeleton of a small polygon: up to 14 vertices on the small grid (collinear
+/// and parallel edges, exact ties), up to two holes on a grid four times finer, the
+/// coordinates optionally nudged by a few ulps, at scales 1, 2^-500 or 2^497, with equal
+/// weights, weights from {1/2, 1, 3/2, 2, 3} or raw `f64` bits. A build must pass
+/// `validate()` and `validate_exact()`; a refusal must be a typed error about the input,
+/// or [`SkeletonError::EnclosedByWalls`] (the known gap of steps). `NoProgress` and
+/// `Invalid` are findings.
+pub fn skeleton(data: &[u8]) {
+    let (outer, holes, weights) = skeleton_input(data);
+    let sk = match StraightSkeleton::with_weights(&outer, &holes, &weights) {
+        Ok(sk) => sk,
+        Err(SkeletonError::NoProgress { active }) => {
+            panic!("the wavefront stopped with {active} active vertices")
+        }
+        Err(SkeletonError::Invalid(e)) => panic!("the build's own check failed: {e}"),
+        Err(_) => return,
+    };
+    sk.validate().unwrap_or_else(|e| panic!("validate(): {e}"));
+    sk.validate_exact()
+        .unwrap_or_else(|e| panic!("validate_exact(): {e}"));
+}
+
 /// A fuzz body: bytes in, panics on a finding.
 pub type FuzzBody = fn(&[u8]);
 
 /// Every fuzz body by target name (as in `fuzz/fuzz_targets/`).
-pub const TARGETS: [(&str, FuzzBody); 6] = [
+pub const TARGETS: [(&str, FuzzBody); 7] = [
     ("shape_parse", shape),
     ("points_parse", points),
     ("psd_parse", psd),
     ("triangulation_grid", triangulation),
     ("restricted", restricted),
     ("mic", mic),
+    ("skeleton", skeleton),
 ];
