@@ -2035,8 +2035,8 @@ impl StraightSkeleton {
     }
 
     /// Checks the planar structure: every input vertex has one arc (two at a step);
-    /// arcs go forward in time; `nodes - arcs = 1 - holes - steps` (Euler, a step's
-    /// face counted); no two arcs cross by more than the check's tolerance `1e-7` times
+    /// arcs go forward in time (within a relative 1e-7); `nodes - arcs = 1 - holes -
+    /// steps` (Euler, a step's face counted); no two arcs cross by more than the check's tolerance `1e-7` times
     /// the polygon's extent (each endpoint that far from the other arc's line, for
     /// arcs longer than the tolerance and without endpoints that close: node positions
     /// are float constructions, and simultaneous-looking events of rounded input, such
@@ -2050,7 +2050,8 @@ impl StraightSkeleton {
     pub fn validate(&self) -> Result<(), SkeletonError> {
         // The float checks multiply coordinates, which underflows or overflows for tiny
         // or huge input: they run on a copy scaled by a power of two (exactly) to an
-        // extent near 1. Times scale with the coordinates; weights do not change.
+        // extent near 1. The weights scale with the coordinates, so the times, which
+        // [`WEIGHT_RANGE`] keeps floats, stay as they are.
         let scale = self
             .global_points()
             .iter()
@@ -2071,7 +2072,9 @@ impl StraightSkeleton {
         }
         for node in &mut unit.nodes {
             node.position_approx = at(node.position_approx);
-            node.time *= f;
+        }
+        for w in &mut unit.weights {
+            *w *= f;
         }
         for p in &mut unit.derived_at {
             *p = at(*p);
@@ -2095,7 +2098,8 @@ impl StraightSkeleton {
             degree[a.from] += 1;
             degree[a.to] += 1;
             let (f, t) = (self.nodes[a.from], self.nodes[a.to]);
-            if f.time > t.time + tol {
+            // Times are floats within a relative 2^-38 of the exact ones.
+            if f.time > t.time + 1e-7 * f.time.max(t.time) {
                 return bad(format!("arc {k} goes back in time"));
             }
             for node in [f, t] {
