@@ -195,3 +195,26 @@ fn walls_enclosing_a_region_fail_with_a_message_and_no_output() {
     let r = run(&["skeleton", "--polygon", poly.to_str().unwrap()]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
 }
+
+/// A weight so small that the offset times would overflow: exit 2, the edge and the
+/// accepted range named, no output files.
+#[test]
+fn a_weight_beyond_the_float_times_fails_with_a_message_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let poly = dir.path().join("square.json");
+    std::fs::write(&poly, r#"{"outer":[[0,0],[4,0],[4,4],[0,4]]}"#).unwrap();
+    let svg = dir.path().join("out.svg");
+    let r = run(&[
+        "skeleton",
+        "--polygon",
+        poly.to_str().unwrap(),
+        "--weights",
+        "1,1e-300,1,1",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(err.contains("edge 1: weight 1e-300 is outside"), "{err}");
+    assert!(!svg.exists());
+}
