@@ -1802,6 +1802,42 @@ fn walls_enclosing_a_region_no_edge_sweeps_are_a_typed_error() {
     sk.validate().unwrap();
 }
 
+/// The four inputs of the `skeleton` fuzz corpus (2026-12-21) that end in
+/// `EnclosedByWalls`: nearly convex 13-gons at scale 2^497 with steps on three or four
+/// of their sides. The same gap as above, pinned: each ends in the typed error at
+/// its own scale and at the integer scale (the fuzz grid, scale 1), and builds with
+/// equal weights. A change of the step convention that sweeps such regions makes this
+/// test fail, and then these are the inputs to check.
+#[test]
+fn fuzz_inputs_whose_walls_enclose_a_region_are_the_typed_error() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/skeleton_enclosed");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 4, "{}", dir.display());
+    for f in files {
+        let (outer, holes, w) =
+            powerpack::stress::fuzz::skeleton_input(&std::fs::read(&f).unwrap());
+        let unit: Vec<Point2> = outer
+            .iter()
+            .map(|p| Point2::new(p.x * 2f64.powi(-497), p.y * 2f64.powi(-497)))
+            .collect();
+        assert!(unit
+            .iter()
+            .all(|p| p.x == p.x.trunc() && p.y == p.y.trunc()));
+        for ring in [&outer, &unit] {
+            match StraightSkeleton::with_weights(ring, &holes, &w) {
+                Err(SkeletonError::EnclosedByWalls { .. }) => {}
+                other => panic!("{}: expected EnclosedByWalls, got {other:?}", f.display()),
+            }
+            let sk = StraightSkeleton::new(ring, &holes).unwrap();
+            sk.validate().unwrap();
+        }
+    }
+}
+
 /// The holes of one polygon.
 type HolesOf = Vec<Vec<Point2>>;
 
