@@ -246,6 +246,11 @@ enum Command {
         /// node, sorted (the format of the CGAL harnesses reference/cgal/ss2*.cpp).
         #[arg(long, value_name = "FILE")]
         nodes: Option<PathBuf>,
+        /// Write the whole skeleton to this file as JSON: nodes (position, time, input
+        /// vertex), arcs (endpoints, the edge or wall on each side) and the face of every
+        /// edge, vertices and edges numbered as for `--weights`.
+        #[arg(long, value_name = "FILE")]
+        json: Option<PathBuf>,
     },
     /// Power cells of weighted sites restricted to a shape: one CSV row per input site,
     /// `site,area,cx,cy,pieces,neighbours` (neighbours `;`-separated; empty cells have
@@ -1316,24 +1321,40 @@ fn weights_in_ring_order(domain: &powerpack::polygon::Domain, w: Vec<f64>) -> Ve
     out
 }
 
+/// The files `powerpack skeleton` may write.
+struct SkeletonOutputs<'a> {
+    svg: Option<&'a Path>,
+    nodes: Option<&'a Path>,
+    json: Option<&'a Path>,
+}
+
 fn skeleton(
     name: Option<&str>,
     polygon: Option<&Path>,
-    svg: Option<&Path>,
     weights: Option<&str>,
-    nodes: Option<&Path>,
+    out: SkeletonOutputs<'_>,
 ) -> Result<(), CliError> {
     use powerpack::skeleton::StraightSkeleton;
     let domain = load_domain(name, polygon)?;
-    let s = match weights {
+    let edges = domain.rings().map(<[_]>::len).sum::<usize>();
+    let (s, file_weights) = match weights {
         Some(arg) => {
-            let w = weights_in_ring_order(&domain, parse_weights(arg)?);
-            StraightSkeleton::with_weights(domain.outer(), domain.holes(), &w)?
+            let as_read = parse_weights(arg)?;
+            let w = weights_in_ring_order(&domain, as_read.clone());
+            let s = StraightSkeleton::with_weights(domain.outer(), domain.holes(), &w)?;
+            (s, as_read)
         }
-        None => StraightSkeleton::new(domain.outer(), domain.holes())?,
+        None => (
+            StraightSkeleton::new(domain.outer(), domain.holes())?,
+            vec![1.0; edges],
+        ),
     };
     s.validate()?;
-    if let Some(path) = nodes {
+    // Every output is made before any is written, so a failure writes none.
+    let json = out
+        .json
+        .map(|_| powerpack::io::skeleton_json::to_json(&domain, &s, &file_weights));
+    if let Some(path) = out.nodes {
         let mut events: Vec<[f64; 3]> = s
             .interior_nodes()
             .map(|n| [n.position_approx.x, n.position_approx.y, n.time])
@@ -1355,7 +1376,10 @@ fn skeleton(
             d.time
         );
     }
-    match svg {
+    if let (Some(path), Some(text)) = (out.json, json) {
+        write_output(Some(path), &text)?;
+    }
+    match out.svg {
         Some(path) => write_output(Some(path), &s.to_svg()),
         None => Ok(()),
     }
@@ -1529,12 +1553,16 @@ fn main() -> ExitCode {
             svg,
             weights,
             nodes,
+            json,
         } => skeleton(
             name.as_deref(),
             polygon.as_deref(),
-            svg.as_deref(),
             weights.as_deref(),
-            nodes.as_deref(),
+            SkeletonOutputs {
+                svg: svg.as_deref(),
+                nodes: nodes.as_deref(),
+                json: json.as_deref(),
+            },
         ),
         Command::Stress {
             cases,
