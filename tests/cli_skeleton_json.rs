@@ -5,7 +5,18 @@
 //! lines of the file edges named on its sides, at the file's weights.
 
 use serde_json::Value;
-use std::process::Command;
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// `powerpack skeleton --polygon POLY ARGS... --json OUT`.
+fn skeleton_json(poly: &Path, args: &[&str], out: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_powerpack"))
+        .args(["skeleton", "--polygon", poly.to_str().unwrap()])
+        .args(args)
+        .args(["--json", out.to_str().unwrap()])
+        .output()
+        .unwrap()
+}
 
 /// The file's rings: outer clockwise, the hole counterclockwise.
 const OUTER: [(f64, f64); 6] = [
@@ -53,12 +64,7 @@ fn the_json_skeleton_uses_the_files_numbering_for_vertices_edges_and_weights() {
     .unwrap();
     let weights: Vec<String> = WEIGHTS.iter().map(f64::to_string).collect();
     let out = dir.path().join("sk.json");
-    let r = Command::new(env!("CARGO_BIN_EXE_powerpack"))
-        .args(["skeleton", "--polygon", poly.to_str().unwrap()])
-        .args(["--weights", &weights.join(",")])
-        .args(["--json", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = skeleton_json(&poly, &["--weights", &weights.join(",")], &out);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
 
@@ -149,11 +155,7 @@ fn a_failed_skeleton_writes_no_json() {
     let poly = dir.path().join("bowtie.json");
     std::fs::write(&poly, r#"{"outer":[[0,0],[2,2],[2,0],[0,2]]}"#).unwrap();
     let out = dir.path().join("sk.json");
-    let r = Command::new(env!("CARGO_BIN_EXE_powerpack"))
-        .args(["skeleton", "--polygon", poly.to_str().unwrap()])
-        .args(["--json", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = skeleton_json(&poly, &[], &out);
     assert_eq!(r.status.code(), Some(2));
     assert!(!out.exists());
 }
@@ -167,11 +169,7 @@ fn the_json_skeleton_names_a_steps_wall_by_its_file_vertex() {
     let poly = dir.path().join("rect.json");
     std::fs::write(&poly, r#"{"outer":[[0,0],[0,2],[4,2],[4,0],[2,0]]}"#).unwrap();
     let out = dir.path().join("sk.json");
-    let r = Command::new(env!("CARGO_BIN_EXE_powerpack"))
-        .args(["skeleton", "--polygon", poly.to_str().unwrap()])
-        .args(["--weights", "1,1,1,2,1", "--json", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = skeleton_json(&poly, &["--weights", "1,1,1,2,1"], &out);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let nodes = doc["nodes"].as_array().unwrap();
