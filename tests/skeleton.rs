@@ -1802,24 +1802,21 @@ fn walls_enclosing_a_region_no_edge_sweeps_are_a_typed_error() {
     sk.validate().unwrap();
 }
 
-/// The four inputs of the `skeleton` fuzz corpus (2026-12-21) that end in
-/// `EnclosedByWalls`: nearly convex 13-gons at scale 2^497 with steps on three or four
-/// of their sides. The same gap as above, pinned: each ends in the typed error at
-/// its own scale and at the integer scale (the fuzz grid, scale 1), and builds with
-/// equal weights. A change of the step convention that sweeps such regions makes this
-/// test fail, and then these are the inputs to check.
-#[test]
-fn fuzz_inputs_whose_walls_enclose_a_region_are_the_typed_error() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/skeleton_enclosed");
+/// The inputs of a fixtures folder of `skeleton` fuzz inputs (`skeleton_input`), each
+/// also on the integer grid (the fuzz grid, scale 1; they were found at 2^497).
+fn fuzz_fixtures(folder: &str) -> Vec<(String, Vec<Point2>, HolesOf, Vec<f64>)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(folder);
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
         .collect();
     files.sort();
-    assert_eq!(files.len(), 4, "{}", dir.display());
+    let mut out = Vec::new();
     for f in files {
-        let (outer, holes, w) =
-            powerpack::stress::fuzz::skeleton_input(&std::fs::read(&f).unwrap());
+        let data = std::fs::read(&f).unwrap();
+        let (outer, holes, w) = powerpack::stress::fuzz::skeleton_input(&data);
         let unit: Vec<Point2> = outer
             .iter()
             .map(|p| Point2::new(p.x * 2f64.powi(-497), p.y * 2f64.powi(-497)))
@@ -1827,14 +1824,78 @@ fn fuzz_inputs_whose_walls_enclose_a_region_are_the_typed_error() {
         assert!(unit
             .iter()
             .all(|p| p.x == p.x.trunc() && p.y == p.y.trunc()));
-        for ring in [&outer, &unit] {
-            match StraightSkeleton::with_weights(ring, &holes, &w) {
-                Err(SkeletonError::EnclosedByWalls { .. }) => {}
-                other => panic!("{}: expected EnclosedByWalls, got {other:?}", f.display()),
-            }
-            let sk = StraightSkeleton::new(ring, &holes).unwrap();
-            sk.validate().unwrap();
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        out.push((format!("{name} at 2^497"), outer, holes.clone(), w.clone()));
+        out.push((format!("{name} at 1"), unit, holes, w));
+    }
+    out
+}
+
+/// A moving edge reaches the line of a wall of its direction while, at the same
+/// instant, an antiparallel front elsewhere on that line collapses against the wall.
+/// The step used to stay there (as if the whole ring collapsed flat along the stretch),
+/// and the region beyond the wall, whose fronts were gone, was enclosed by walls:
+/// `EnclosedByWalls` on these nearly convex 13-gons with 4 or 5 steps, found by the
+/// `skeleton` fuzz target. The edge now takes over the wall's stretch and
+/// sweeps it. The first is the 13-gon below on the integer grid.
+#[test]
+fn a_takeover_goes_on_past_a_flat_collapse_elsewhere_on_its_line() {
+    let ring: Vec<Point2> = [
+        (-8, -3),
+        (-7, -3),
+        (-7, -8),
+        (-2, -8),
+        (5, -8),
+        (7, -8),
+        (7, -3),
+        (7, -1),
+        (7, 0),
+        (7, 3),
+        (2, 7),
+        (0, 7),
+        (-8, 7),
+    ]
+    .iter()
+    .map(|&(x, y)| Point2::new(f64::from(x), f64::from(y)))
+    .collect();
+    let w = [
+        0.5, 0.5, 3.0, 0.5, 0.5, 1.0, 3.0, 0.5, 0.5, 1.5, 3.0, 1.5, 2.0,
+    ];
+    let sk = assert_exact_skeleton(&ring, &[], &w, "13-gon");
+    // The square [-2, 0] x [-1, 1], enclosed before, is swept by the left edge (edge
+    // 12, speed 2): from x = -2 at t = 3 to x = 0 at t = 4.
+    let at = |x: f64, y: f64, t: f64| {
+        sk.nodes
+            .iter()
+            .any(|n| n.position_approx == Point2::new(x, y) && n.time == t)
+    };
+    assert!(at(-2.0, -1.0, 3.0) && at(0.0, -1.0, 4.0), "{:?}", sk.nodes);
+    let fixtures = fuzz_fixtures("skeleton_takeover");
+    assert_eq!(fixtures.len(), 6);
+    for (what, outer, holes, w) in fixtures {
+        assert_exact_skeleton(&outer, &holes, &w, &what);
+    }
+}
+
+/// The `skeleton` fuzz inputs that still end in `EnclosedByWalls` (2026-12-21, after
+/// the fix above): nearly convex 13-gons with 5 steps each. The same gap
+/// as trial 85553 of seed 4, pinned: each ends in the typed error at its own scale and
+/// on the integer grid, and builds with equal weights. A change of the step convention
+/// that sweeps such regions makes this test fail, and then these are the inputs to
+/// check.
+#[test]
+fn fuzz_inputs_whose_walls_enclose_a_region_are_the_typed_error() {
+    let fixtures = fuzz_fixtures("skeleton_enclosed");
+    assert_eq!(fixtures.len(), 4);
+    for (what, outer, holes, w) in fixtures {
+        match StraightSkeleton::with_weights(&outer, &holes, &w) {
+            Err(SkeletonError::EnclosedByWalls { .. }) => {}
+            other => panic!("{what}: expected EnclosedByWalls, got {other:?}"),
         }
+        StraightSkeleton::new(&outer, &holes)
+            .unwrap()
+            .validate()
+            .unwrap();
     }
 }
 

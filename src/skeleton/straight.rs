@@ -633,15 +633,16 @@ impl Wavefront {
                 && self.side_of(&e, vz.lo, key) == Ordering::Equal
                 && self.side_of(&e, vz.right, key) == Ordering::Equal
         });
-        // A front antiparallel to the moving edge, on its line now: the ring collapses
-        // flat at this instant, along the stretch taken over, and its arcs would run
-        // through `c`'s node.
+        // The front beyond the wall's stretch is antiparallel to the moving edge and on
+        // its line now: the ring collapses flat at this instant along the stretch taken
+        // over, and its arcs would run through `c`'s node. (A front elsewhere on that
+        // line, which meets only part of it, does not stop the takeover: keeping the
+        // step there left the stretch's far side to fronts already gone.)
         let moving = if wall_left { vc.right } else { vc.left };
+        let beyond = if wall_left { vq.left } else { vq.right };
         let flat_now = event.is_some_and(|e| {
-            self.ring(c).iter().any(|&k| {
-                let f = self.verts[k].right;
-                self.kernel.antiparallel(moving, f) && self.side_of(&e, f, key) == Ordering::Equal
-            })
+            self.kernel.antiparallel(moving, beyond)
+                && self.side_of(&e, beyond, key) == Ordering::Equal
         });
         if small || z_here || flat_now || event.is_none() {
             self.verts[c].active = false;
