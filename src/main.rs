@@ -1301,24 +1301,11 @@ fn parse_weights(arg: &str) -> Result<Vec<f64>, CliError> {
 /// next, outer ring first, then each hole's) in the domain's order, whose rings may have
 /// been reversed to orient them. A wrong count is passed on for `with_weights` to report.
 fn weights_in_ring_order(domain: &powerpack::polygon::Domain, w: Vec<f64>) -> Vec<f64> {
-    let sizes: Vec<usize> = std::iter::once(domain.outer().len())
-        .chain(domain.holes().iter().map(Vec::len))
-        .collect();
-    if w.len() != sizes.iter().sum::<usize>() {
+    let (_, edge) = domain.input_numbers();
+    if w.len() != edge.len() {
         return w;
     }
-    let mut out = Vec::with_capacity(w.len());
-    let mut start = 0;
-    for (r, &m) in sizes.iter().enumerate() {
-        let ring = &w[start..start + m];
-        if domain.ring_reversed(r) {
-            out.extend((0..m).map(|k| ring[m - 1 - k]));
-        } else {
-            out.extend_from_slice(ring);
-        }
-        start += m;
-    }
-    out
+    edge.iter().map(|&e| w[e]).collect()
 }
 
 /// The files `powerpack skeleton` may write.

@@ -1878,11 +1878,10 @@ fn a_takeover_goes_on_past_a_flat_collapse_elsewhere_on_its_line() {
 }
 
 /// The `skeleton` fuzz inputs that still end in `EnclosedByWalls` (2026-12-21, after
-/// the fix above): nearly convex 13-gons with 5 steps each. The same gap
-/// as trial 85553 of seed 4, pinned: each ends in the typed error at its own scale and
-/// on the integer grid, and builds with equal weights. A change of the step convention
-/// that sweeps such regions makes this test fail, and then these are the inputs to
-/// check.
+/// the fix above): nearly convex 13-gons with 5 steps each. The same gap as trial 85553
+/// of seed 4, pinned: each ends in the typed error at its own scale and on the integer
+/// grid, and builds with equal weights. A change of the step convention that sweeps
+/// such regions makes this test fail, and then these are the inputs to check.
 #[test]
 fn fuzz_inputs_whose_walls_enclose_a_region_are_the_typed_error() {
     let fixtures = fuzz_fixtures("skeleton_enclosed");
@@ -1964,6 +1963,7 @@ fn rings_that_are_not_a_polygon_are_a_typed_error() {
 /// `WeightOutOfRange`, naming the edge and the range.
 #[test]
 fn weights_whose_times_are_no_float_are_a_typed_error() {
+    assert_eq!(WEIGHT_RANGE, 2f64.powi(960));
     let l_shape = |s: f64| -> Vec<Point2> {
         [(0.0, 0.0), (3.0, 0.0), (3.0, 2.0), (1.0, 2.0), (0.0, 2.0)]
             .iter()

@@ -57,65 +57,18 @@ struct Skeleton<'a> {
     faces: Vec<Face>,
 }
 
-/// How the domain's (and so the skeleton's) vertex and edge numbers map to the file's:
-/// [`Domain::new`] may reverse a ring, keeping its first vertex.
-struct FileOrder {
-    /// `(start, len, reversed)` of each ring.
-    rings: Vec<(usize, usize, bool)>,
-}
-
-impl FileOrder {
-    fn new(domain: &Domain) -> Self {
-        let mut start = 0;
-        let rings = domain
-            .rings()
-            .enumerate()
-            .map(|(r, ring)| {
-                let span = (start, ring.len(), domain.ring_reversed(r));
-                start += ring.len();
-                span
-            })
-            .collect();
-        FileOrder { rings }
-    }
-
-    fn total(&self) -> usize {
-        self.rings.iter().map(|r| r.1).sum()
-    }
-
-    /// The ring start, the offset in the ring, whether it was reversed and its length,
-    /// for global index `g`.
-    fn locate(&self, g: usize) -> (usize, usize, bool, usize) {
-        let &(start, m, rev) = self
-            .rings
-            .iter()
-            .find(|(s, m, _)| (*s..s + m).contains(&g))
-            .expect("a global index of the domain");
-        (start, g - start, rev, m)
-    }
-
-    fn vertex(&self, g: usize) -> usize {
-        let (start, k, rev, m) = self.locate(g);
-        start + if rev { (m - k) % m } else { k }
-    }
-
-    fn edge(&self, g: usize) -> usize {
-        let (start, k, rev, m) = self.locate(g);
-        start + if rev { (m - 1 - k) % m } else { k }
-    }
-}
-
 /// The skeleton `sk` of `domain` as JSON text (see the module documentation), with the
 /// weights as the file gave them (edge order of the file).
 pub fn to_json(domain: &Domain, sk: &StraightSkeleton, weights: &[f64]) -> String {
-    let order = FileOrder::new(domain);
-    let n = order.total();
+    // The skeleton numbers vertices and edges as the domain does.
+    let (vertex, edge) = domain.input_numbers();
+    let n = vertex.len();
     let side = |e: usize| {
         if e < n {
-            Side::Edge(order.edge(e))
+            Side::Edge(edge[e])
         } else {
             match sk.wall_vertex(e) {
-                Some(v) => Side::WallAtVertex(order.vertex(v)),
+                Some(v) => Side::WallAtVertex(vertex[v]),
                 None => Side::Wall("event"),
             }
         }
@@ -130,7 +83,7 @@ pub fn to_json(domain: &Domain, sk: &StraightSkeleton, weights: &[f64]) -> Strin
                 x: p.position_approx.x,
                 y: p.position_approx.y,
                 time: p.time,
-                input_vertex: p.input_vertex.map(|v| order.vertex(v)),
+                input_vertex: p.input_vertex.map(|v| vertex[v]),
             })
             .collect(),
         arcs: sk
@@ -147,7 +100,7 @@ pub fn to_json(domain: &Domain, sk: &StraightSkeleton, weights: &[f64]) -> Strin
             .faces
             .iter()
             .map(|f| Face {
-                edge: order.edge(f.edge),
+                edge: edge[f.edge],
                 nodes: f.nodes.clone(),
             })
             .collect(),

@@ -103,6 +103,23 @@ impl Domain {
         self.reversed.get(ring).copied().unwrap_or(false)
     }
 
+    /// The input's numbers of the domain's vertices and edges, undoing the reversals of
+    /// [`Domain::new`]: `(vertex, edge)` with `vertex[g]` and `edge[g]` the input's
+    /// global index (outer ring first, then each hole, in input order) of the domain's
+    /// vertex and edge `g` (edge `g` runs from vertex `g` to the next of its ring).
+    pub fn input_numbers(&self) -> (Vec<usize>, Vec<usize>) {
+        let (mut vertex, mut edge) = (Vec::new(), Vec::new());
+        let mut start = 0;
+        for (r, ring) in self.rings().enumerate() {
+            let m = ring.len();
+            let rev = self.ring_reversed(r);
+            vertex.extend((0..m).map(|k| start + if rev { (m - k) % m } else { k }));
+            edge.extend((0..m).map(|k| start + if rev { m - 1 - k } else { k }));
+            start += m;
+        }
+        (vertex, edge)
+    }
+
     /// The name, if the input gave one.
     pub fn name(&self) -> Option<&str> {
         self.name.as_deref()

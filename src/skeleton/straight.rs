@@ -2035,16 +2035,16 @@ impl StraightSkeleton {
             .max_by(|a, b| a.time.total_cmp(&b.time))
     }
 
-    /// Checks the planar structure: every input vertex has one arc (two at a step);
-    /// arcs go forward in time (within a relative 1e-7); `nodes - arcs = 1 - holes -
-    /// steps` (Euler, a step's face counted); no two arcs cross by more than the check's tolerance `1e-7` times
-    /// the polygon's extent (each endpoint that far from the other arc's line, for
-    /// arcs longer than the tolerance and without endpoints that close: node positions
-    /// are float constructions, and simultaneous-looking events of rounded input, such
-    /// as a regular n-gon's, leave nodes far closer than their error; an arc ending on
-    /// a step's zero-width face is not tested against that face's arcs); every face
-    /// closes; face areas add up to the polygon's; every arc endpoint lies on the
-    /// offset lines of both its edges (a wall's line does not move).
+    /// Checks the planar structure: every input vertex has one arc (two at a step); arcs go
+    /// forward in time (within a relative 1e-7); `nodes - arcs = 1 - holes - steps` (Euler,
+    /// a step's face counted); no two arcs cross by more than the check's tolerance `1e-7`
+    /// times the polygon's extent (each endpoint that far from the other arc's line, for
+    /// arcs longer than the tolerance and without endpoints that close: node positions are
+    /// float constructions, and simultaneous-looking events of rounded input, such as a
+    /// regular n-gon's, leave nodes far closer than their error; an arc ending on a step's
+    /// zero-width face is not tested against that face's arcs); every face closes; face
+    /// areas add up to the polygon's; every arc endpoint lies on the offset lines of both
+    /// its edges (a wall's line does not move).
     ///
     /// # Errors
     /// [`SkeletonError::Invalid`] naming the first failed check.
