@@ -24,7 +24,12 @@ fn random_sites(domain: &Domain, n: usize, seed: u64, weight: f64) -> Vec<Weight
 
 fn check_partition(domain: &Domain, sites: &[WeightedPoint]) {
     let t = RegularTriangulation::new(sites).unwrap();
-    let d = t.restricted_to(domain);
+    check_diagram(domain, &t.restricted_to(domain));
+}
+
+/// The cells' areas sum to the domain's within a relative 1e-12 and every shared length
+/// is the same seen from both cells.
+fn check_diagram(domain: &Domain, d: &RestrictedDiagram) {
     let total: f64 = d.cells.iter().flatten().map(|c| c.area).sum();
     let rel = (total - domain.area()).abs() / domain.area();
     assert!(
@@ -66,16 +71,12 @@ fn areas_partition_every_embedded_shape() {
 fn sites_on_domain_vertices_and_a_grid_of_sites() {
     let domain = Domain::embedded("teapot").unwrap();
     // Every domain vertex is a site, plus a few random ones.
-    let mut sites: Vec<WeightedPoint> = domain
-        .rings()
-        .flat_map(|r| {
-            r.iter()
-                .map(|p| WeightedPoint::new(p.x, p.y, 0.0))
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    sites.extend(random_sites(&domain, 30, 5, 0.0));
-    check_partition(&domain, &unit_cell_sites());
+    let sites = teapot_vertex_sites(&domain);
+    assert_eq!(
+        sites.len(),
+        domain.rings().map(|r| r.len()).sum::<usize>() + 30
+    );
+    check_partition(&domain, &sites);
     // An integer grid of equal-weight sites: cocircular everywhere.
     let (lo, hi) = domain.bbox();
     let grid: Vec<WeightedPoint> = (0..20)
@@ -90,6 +91,54 @@ fn sites_on_domain_vertices_and_a_grid_of_sites() {
         })
         .collect();
     check_partition(&domain, &grid);
+}
+
+/// The sites of `sites_on_domain_vertices_and_a_grid_of_sites`: every teapot vertex plus
+/// 30 random sites.
+fn teapot_vertex_sites(domain: &Domain) -> Vec<WeightedPoint> {
+    let mut sites: Vec<WeightedPoint> = domain
+        .rings()
+        .flat_map(|r| {
+            r.iter()
+                .map(|p| WeightedPoint::new(p.x, p.y, 0.0))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    sites.extend(random_sites(&domain, 30, 5, 0.0));
+    sites
+}
+
+// The checker itself must fail on a broken partition: the teapot-vertex diagram with one
+// cell dropped, and with one shared length changed on one side only.
+#[test]
+#[should_panic(expected = "areas sum to")]
+fn check_partition_fails_on_a_missing_cell() {
+    let domain = Domain::embedded("teapot").unwrap();
+    let sites = teapot_vertex_sites(&domain);
+    let mut d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let k = d.cells.iter().position(Option::is_some).unwrap();
+    d.cells[k] = None;
+    check_diagram(&domain, &d);
+}
+
+#[test]
+#[should_panic(expected = " vs ")]
+fn check_partition_fails_on_a_one_sided_neighbour_length() {
+    let domain = Domain::embedded("teapot").unwrap();
+    let sites = teapot_vertex_sites(&domain);
+    let mut d = RegularTriangulation::new(&sites)
+        .unwrap()
+        .restricted_to(&domain);
+    let c = d
+        .cells
+        .iter_mut()
+        .flatten()
+        .find(|c| !c.neighbours.is_empty())
+        .unwrap();
+    c.neighbours[0].1 *= 1.5;
+    check_diagram(&domain, &d);
 }
 
 #[test]
@@ -182,8 +231,6 @@ fn p(x: f64, y: f64) -> Point2 {
     Point2::new(x, y)
 }
 
-/// The site at (0.5, 0.5) among its eight neighbours on a unit grid: its power cell is
-/// the unit square [0, 1]^2.
 /// The diagram of [`unit_cell_sites`] restricted to `domain`.
 fn unit_cell_diagram(domain: &Domain) -> RestrictedDiagram {
     RegularTriangulation::new(&unit_cell_sites())
@@ -198,6 +245,8 @@ fn sorted_ring_areas(c: &RestrictedCell) -> Vec<f64> {
     areas
 }
 
+/// The site at (0.5, 0.5) among its eight neighbours on a unit grid: its power cell is
+/// the unit square [0, 1]^2.
 fn unit_cell_sites() -> Vec<WeightedPoint> {
     let mut sites = vec![WeightedPoint::new(0.5, 0.5, 0.0)];
     for (dx, dy) in [
