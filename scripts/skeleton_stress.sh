@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Every straight-skeleton stress set of the README's table, one block of counts per run
 # (about 9 minutes on one core): each TEST with its default (seed 12345, 20 000 trials)
-# and with seeds 1..K at 100 000 trials. Exits non-zero if a run fails its assertions.
+# and with seeds 1..K at 100 000 trials. Every run asserts the outcome the README
+# documents (StressTally::finish in tests/skeleton.rs: 0 invalid, 0 float decisions, no
+# typed error but EnclosedByWalls on a weighted polygon); the script stops with a
+# non-zero status at the first run that fails. .ci/run runs the default-seed sets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo test --release --test skeleton --no-run --quiet

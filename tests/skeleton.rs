@@ -2074,11 +2074,12 @@ fn print_build(outer: &[Point2], holes: &[Vec<Point2>], w: &[f64]) {
     }
 }
 
-/// Not a pass/fail test: counts how often the skeleton of harsh random input (integer
+/// Counts how often the skeleton of harsh random input (integer
 /// star polygons: collinear edges and exact ties everywhere; a quarter with integer
 /// weights 1..3, so parallel edges at different speeds) fails `validate()` /
 /// `validate_exact()` or stops, and how many builds decided something in floats (per
-/// kind of [`powerpack::skeleton::FloatFallbacks`]). Run with
+/// kind of [`powerpack::skeleton::FloatFallbacks`]), and fails unless the run has the
+/// outcome [`StressTally::finish`] asserts. Run with
 /// `cargo test --release --test skeleton stress_counts -- --ignored --nocapture`
 /// (`STRESS_SEED` and `STRESS_TRIALS` change the seed 12345 and the 20 000 trials;
 /// `STRESS_SHOW_FLOAT` prints the builds with float decisions).
@@ -2088,7 +2089,7 @@ fn stress_counts_integer_stars() {
     stress_counts_stars(stress_star);
 }
 
-/// Not a pass/fail test: `stress_counts_integer_stars` on the same stars with every
+/// `stress_counts_integer_stars` on the same stars with every
 /// coordinate (and every weight of a weighted star) moved by up to 4 units of its last
 /// place, relative: collinear edges become nearly collinear, parallel ones nearly
 /// parallel, equal weights nearly equal and exact ties near ties, which the filters
@@ -2217,7 +2218,7 @@ fn nudged_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point2>, 
     Some((ring, w))
 }
 
-/// Not a pass/fail test: `stress_counts_integer_stars` on stars where about a third of
+/// `stress_counts_integer_stars` on stars where about a third of
 /// the vertices have a twin 1 to 3 ulps away in x, y or both: edges of 1e-16 next to
 /// long ones, at every angle. Twins that make the ring cross itself are dropped before
 /// the build (as `Domain::new` decides). `cargo test --release --test skeleton
@@ -2266,32 +2267,65 @@ fn short_edge_star(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<(Vec<Point
     Some((out, ws))
 }
 
-/// The counts of `stress_counts_integer_stars` for the polygons of `generate`.
-fn stress_counts_stars(
-    mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> Option<(Vec<Point2>, Vec<f64>)>,
-) {
-    let (mut rng, trials) = stress_run();
-    let (mut ok, mut bad, mut stuck, mut bad_w, mut stuck_w) = (0, 0, 0, 0, 0);
-    // Inputs the build rejects (not a polygon): none of the stars should be.
-    let mut rejected = 0;
-    // Builds with at least one float decision of each kind, and with any.
-    let mut float = [0usize; 7];
-    // Event nodes, and those `validate_exact` checks.
-    let (mut nodes, mut checked) = (0usize, 0usize);
-    for trial in 0..trials {
-        let Some((ring, w)) = generate(&mut rng, trial) else {
-            continue;
-        };
-        let weighted = trial % 4 == 1;
-        match StraightSkeleton::with_weights(&ring, &[], &w) {
-            Err(e @ (SkeletonError::NoProgress { .. } | SkeletonError::EnclosedByWalls { .. })) => {
-                eprintln!("trial {trial}: stopped: {e}: {ring:?} {w:?}");
-                stuck += 1;
-                stuck_w += usize::from(weighted);
+/// What a skeleton stress run counted, and the outcome the README documents for every
+/// run: every build valid (`validate()` and `validate_exact()`), no float decision, every
+/// event node checked exactly, at least half the trials made a polygon, and no typed
+/// error but `EnclosedByWalls` on a weighted polygon (walls of steps enclosing a region
+/// that no edge sweeps; README, "Straight skeleton"). `NoProgress` (a bug) or a rejected
+/// input fails the run.
+#[derive(Default)]
+struct StressTally {
+    trials: usize,
+    /// Trials whose generator made a polygon.
+    built: usize,
+    ok: usize,
+    invalid: usize,
+    /// `NoProgress`: the wavefront stopped.
+    no_progress: usize,
+    /// `EnclosedByWalls` on weighted / unweighted polygons.
+    enclosed_weighted: usize,
+    enclosed_unweighted: usize,
+    /// Any other typed error (the input rejected).
+    rejected: usize,
+    /// Builds with at least one float decision of each kind, and with any.
+    float: [usize; 7],
+    /// Event nodes, and those `validate_exact` checks.
+    nodes: usize,
+    checked: usize,
+}
+
+impl StressTally {
+    /// Counts one build of trial `trial` (weighted or not).
+    fn add(
+        &mut self,
+        trial: usize,
+        weighted: bool,
+        built: Result<StraightSkeleton, SkeletonError>,
+        show: &dyn Fn() -> String,
+    ) {
+        self.built += 1;
+        match built {
+            Err(e @ SkeletonError::EnclosedByWalls { .. }) => {
+                eprintln!(
+                    "trial {trial} (weighted {weighted}): stopped: {e}: {}",
+                    show()
+                );
+                if weighted {
+                    self.enclosed_weighted += 1;
+                } else {
+                    self.enclosed_unweighted += 1;
+                }
+            }
+            Err(e @ SkeletonError::NoProgress { .. }) => {
+                eprintln!(
+                    "trial {trial} (weighted {weighted}): stopped: {e}: {}",
+                    show()
+                );
+                self.no_progress += 1;
             }
             Err(e) => {
-                eprintln!("trial {trial}: rejected: {e}: {ring:?}");
-                rejected += 1;
+                eprintln!("trial {trial}: rejected: {e}: {}", show());
+                self.rejected += 1;
             }
             Ok(sk) => {
                 let f = sk.float_fallbacks();
@@ -2303,39 +2337,96 @@ fn stress_counts_stars(
                     f.clusters,
                     f.rotations,
                 ];
-                for (c, k) in float.iter_mut().zip(kinds) {
+                for (c, k) in self.float.iter_mut().zip(kinds) {
                     *c += usize::from(k > 0);
                 }
-                float[6] += usize::from(!f.none());
-                nodes += sk.interior_nodes().count();
-                checked += sk.validate_exact().unwrap_or(0);
+                self.float[6] += usize::from(!f.none());
                 if std::env::var_os("STRESS_SHOW_FLOAT").is_some() && !f.none() {
-                    eprintln!("float trial {trial}: {f:?}: {ring:?} {w:?}");
+                    eprintln!("float trial {trial}: {f:?}: {}", show());
                 }
-                if sk.validate().is_ok() && sk.validate_exact().is_ok() {
-                    ok += 1;
+                self.nodes += sk.interior_nodes().count();
+                let exact = sk.validate_exact();
+                self.checked += *exact.as_ref().unwrap_or(&0);
+                let valid = sk.validate();
+                if valid.is_ok() && exact.is_ok() {
+                    self.ok += 1;
                 } else {
                     eprintln!(
-                        "trial {trial}: {:?} / {:?}: {ring:?} {w:?}",
-                        sk.validate(),
-                        sk.validate_exact()
+                        "trial {trial} (weighted {weighted}): {valid:?} / {exact:?}: {}",
+                        show()
                     );
-                    bad += 1;
-                    bad_w += usize::from(weighted);
+                    self.invalid += 1;
                 }
             }
         }
     }
-    eprintln!(
-        "ok {ok}, invalid {bad} ({bad_w} weighted), stopped {stuck} ({stuck_w} weighted), \
-         rejected {rejected}"
-    );
-    eprintln!(
-        "builds with float decisions: {} (vertices {}, events {}, spike zips {}, flatness {}, \
-         clusters {}, rotations {})",
-        float[6], float[0], float[1], float[2], float[3], float[4], float[5]
-    );
-    eprintln!("event nodes checked exactly: {checked} of {nodes}");
+
+    /// Prints the counts, then asserts the documented outcome.
+    fn finish(&self) {
+        let f = &self.float;
+        eprintln!(
+            "trials {}, built {}: ok {}, invalid {}, NoProgress {}, EnclosedByWalls {} \
+             ({} weighted), rejected {}",
+            self.trials,
+            self.built,
+            self.ok,
+            self.invalid,
+            self.no_progress,
+            self.enclosed_weighted + self.enclosed_unweighted,
+            self.enclosed_weighted,
+            self.rejected
+        );
+        eprintln!(
+            "builds with float decisions: {} (vertices {}, events {}, spike zips {}, \
+             flatness {}, clusters {}, rotations {})",
+            f[6], f[0], f[1], f[2], f[3], f[4], f[5]
+        );
+        eprintln!(
+            "event nodes checked exactly: {} of {}",
+            self.checked, self.nodes
+        );
+        assert!(
+            self.built * 2 >= self.trials && self.built > 0,
+            "only {} of {} trials made a polygon",
+            self.built,
+            self.trials
+        );
+        assert_eq!(self.invalid, 0, "invalid builds");
+        assert_eq!(f[6], 0, "builds with float decisions");
+        assert_eq!(self.no_progress, 0, "NoProgress (the wavefront stopped)");
+        assert_eq!(
+            self.enclosed_unweighted, 0,
+            "EnclosedByWalls on an unweighted polygon (no steps)"
+        );
+        assert_eq!(self.rejected, 0, "inputs rejected with a typed error");
+        assert_eq!(self.checked, self.nodes, "event nodes not checked exactly");
+        assert_eq!(
+            self.ok + self.enclosed_weighted,
+            self.built,
+            "builds unaccounted for"
+        );
+    }
+}
+
+/// The counts of `stress_counts_integer_stars` for the polygons of `generate`, and the
+/// outcome of [`StressTally::finish`] asserted. Trials whose generator makes no polygon
+/// (fewer than 3 distinct vertices, a ring the twins make cross itself) are not built.
+fn stress_counts_stars(
+    mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> Option<(Vec<Point2>, Vec<f64>)>,
+) {
+    let (mut rng, trials) = stress_run();
+    let mut tally = StressTally {
+        trials,
+        ..StressTally::default()
+    };
+    for trial in 0..trials {
+        let Some((ring, w)) = generate(&mut rng, trial) else {
+            continue;
+        };
+        let built = StraightSkeleton::with_weights(&ring, &[], &w);
+        tally.add(trial, trial % 4 == 1, built, &|| format!("{ring:?} {w:?}"));
+    }
+    tally.finish();
 }
 
 type HolesCase = (Vec<Point2>, Vec<Vec<Point2>>, Vec<f64>);
@@ -2451,7 +2542,7 @@ fn stress_holes_one() {
     print_build(&outer, &holes, &w);
 }
 
-/// Not a pass/fail test: like `stress_counts_integer_stars`, for integer star polygons
+/// Like `stress_counts_integer_stars`, for integer star polygons
 /// with one to three small integer star holes (validated as a domain first, so holes that
 /// cross the outer ring or each other are skipped), a quarter of them weighted.
 /// `cargo test --release --test skeleton stress_counts_with_holes -- --ignored --nocapture`
@@ -2462,7 +2553,7 @@ fn stress_counts_with_holes() {
     stress_counts_holes(stress_holes);
 }
 
-/// Not a pass/fail test: `stress_counts_with_holes` with every coordinate (and every
+/// `stress_counts_with_holes` with every coordinate (and every
 /// weight of a weighted polygon) moved as in `stress_counts_nudged_stars` (polygons the
 /// nudge makes invalid are skipped). `cargo test --release --test skeleton
 /// stress_counts_nudged_with_holes -- --ignored --nocapture` (`STRESS_SEED`,
@@ -2521,41 +2612,23 @@ fn nudged_holes(rng: &mut rand_pcg::Pcg64, trial: usize) -> Option<HolesCase> {
     Some((outer, holes, w))
 }
 
-/// The counts of `stress_counts_with_holes` for the polygons of `generate`.
+/// The counts of `stress_counts_with_holes` for the polygons of `generate`, and the
+/// outcome of [`StressTally::finish`] asserted. Trials whose rings make no valid `Domain`
+/// (holes that cross the outer ring or each other) are not built.
 fn stress_counts_holes(mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> Option<HolesCase>) {
     let (mut rng, trials) = stress_run();
-    let (mut built, mut ok, mut bad, mut stuck, mut skipped) = (0, 0, 0, 0, 0);
-    let mut floats = 0;
+    let mut tally = StressTally {
+        trials,
+        ..StressTally::default()
+    };
     for trial in 0..trials {
         let Some((outer, holes, w)) = generate(&mut rng, trial) else {
-            skipped += 1;
             continue;
         };
-        let weighted = trial % 4 == 1;
-        built += 1;
-        match StraightSkeleton::with_weights(&outer, &holes, &w) {
-            Err(e @ (SkeletonError::NoProgress { .. } | SkeletonError::EnclosedByWalls { .. })) => {
-                eprintln!("trial {trial} (weighted {weighted}): stopped: {e}");
-                stuck += 1;
-            }
-            Err(e) => panic!("trial {trial}: {e}"),
-            Ok(sk) => {
-                floats += usize::from(!sk.float_fallbacks().none());
-                if sk.validate().is_ok() && sk.validate_exact().is_ok() {
-                    ok += 1;
-                } else {
-                    eprintln!(
-                        "trial {trial} (weighted {weighted}): {:?} / {:?}",
-                        sk.validate(),
-                        sk.validate_exact()
-                    );
-                    bad += 1;
-                }
-            }
-        }
+        let built = StraightSkeleton::with_weights(&outer, &holes, &w);
+        tally.add(trial, trial % 4 == 1, built, &|| {
+            format!("{outer:?} {holes:?} {w:?}")
+        });
     }
-    eprintln!(
-        "built {built} (skipped {skipped}): ok {ok}, invalid {bad}, stopped {stuck}; \
-         builds with float decisions {floats}"
-    );
+    tally.finish();
 }
