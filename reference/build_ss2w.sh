@@ -6,8 +6,8 @@
 # gitignored) and compiles against its headers, with the system's boost, GMP and MPFR.
 # Rebuilds only when ss2w.cpp or this script is newer than the binary.
 # Usage: reference/build_ss2w.sh [--force]
-# Exit status: 0 built or up to date, 1 compile error, 3 the .deb could not be fetched
-# (no network: callers may skip).
+# Exit status: 0 built or up to date, 1 compile error or a .deb that is not the pinned
+# one, 3 the .deb could not be fetched (reference/ci_checks.sh, and so CI, fails then).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 src="$here/cgal/ss2w.cpp"
@@ -16,6 +16,7 @@ bin="$out_dir/ss2w"
 cgal_dir="$out_dir/cgal6"
 deb_url="http://deb.debian.org/debian/pool/main/c/cgal/libcgal-dev_6.0.1-1_amd64.deb"
 deb="$cgal_dir/libcgal-dev_6.0.1-1_amd64.deb"
+deb_sha256=462110b9e0779ff7a214bb4c1048c0dee475c1522a0ba293d9fd6c7600ace777
 include="$cgal_dir/root/usr/include"
 CXX="${CXX:-g++}"
 # CGAL's filtered predicates need the FPU rounding mode respected: -frounding-math.
@@ -31,10 +32,15 @@ if [[ ! -f "$include/CGAL/create_weighted_straight_skeleton_2.h" ]]; then
   mkdir -p "$cgal_dir"
   if [[ ! -f "$deb" ]]; then
     echo "build_ss2w.sh: fetching $deb_url" >&2
-    if ! curl -fsSL --retry 2 --connect-timeout 20 -o "$deb.part" "$deb_url"; then
+    if ! curl -fsSL --retry 5 --retry-delay 5 --connect-timeout 20 -o "$deb.part" "$deb_url"; then
       rm -f "$deb.part"
       echo "build_ss2w.sh: cannot fetch $deb_url" >&2
       exit 3
+    fi
+    if ! echo "$deb_sha256  $deb.part" | sha256sum --check --quiet; then
+      rm -f "$deb.part"
+      echo "build_ss2w.sh: $deb_url is not the pinned libcgal-dev 6.0.1-1" >&2
+      exit 1
     fi
     mv -f "$deb.part" "$deb"
   fi

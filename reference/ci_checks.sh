@@ -9,12 +9,14 @@ seed=${POWERPACK_LIVE_SEED:-$(date +%s)}
 echo "live check seed $seed"
 reference/live_check_rt2.sh target/release/powerpack "$seed"
 reference/live_check_restricted.sh target/release/powerpack "$seed"
-# The weighted skeleton needs CGAL 6, fetched from Debian on first use: without network
-# the check is skipped, not failed.
+# The weighted skeleton needs CGAL 6, fetched from Debian's archive on first use
+# (reference/build_ss2w.sh). A check that cannot run fails CI: there is no skip.
+# SS2W_CASES (default 2000) random cases with a fresh seed (about 30 s).
 rc=0
-reference/live_check_ss2w.sh target/release/powerpack "$seed" || rc=$?
+reference/live_check_ss2w.sh target/release/powerpack "$seed" "${SS2W_CASES:-2000}" || rc=$?
 if [[ $rc -eq 3 ]]; then
-  echo "live_check_ss2w: SKIPPED (CGAL 6 could not be fetched; see reference/build_ss2w.sh)"
+  echo "live_check_ss2w: FAILED: CGAL 6 could not be fetched (reference/build_ss2w.sh), so the weighted skeleton was not checked" >&2
+  exit 1
 elif [[ $rc -ne 0 ]]; then
   exit "$rc"
 fi

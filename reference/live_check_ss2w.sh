@@ -9,23 +9,25 @@
 # defaults to the current time). On each it runs
 #   reference/build/ss2w CASE.wpoly                      (CGAL 6, times in our convention)
 #   POWERPACK_BIN skeleton --polygon CASE.json --weights CASE.w --nodes ours.nodes
-# and compares the sets of distinct event nodes (clustered within 1e-7 times the
-# polygon's extent in position and time, as tests/skeleton_weighted_cgal.rs does).
+# and then compares the sets of distinct event nodes with the ignored Rust test
+# batch_against_cgal_outputs (tests/skeleton_weighted_cgal.rs, run in release mode on
+# the cases/ folder): clustered within 1e-7 times the polygon's extent in position and
+# time, ours must build, validate, be checked exactly and make no float decision, and
+# every difference must have that test's catch_up_signature (the known difference: the
+# first differing node comes exactly when the offset lines of two parallel edges of one
+# direction and different weights coincide, at a node both have, where ours starts an arc
+# on a wall: a fast front catching up with a slower one; we keep both with a step, CGAL
+# ends one of the two faces; see reference/README.md). That one definition is the only
+# matcher: this script only runs the programs.
 # CGAL 6.0.1 builds no skeleton when two consecutive edges are collinear with different
 # weights (an assertion in its builder, see build_ss2w.sh), and on a few other cases; it
 # can also run away (each run is limited to 60 s and 2 GiB, as that was seen): such
-# cases are counted (in two groups) and not compared, but ours must still build
-# and validate. A case whose first differing node comes exactly when the offset lines of
-# two parallel edges of one direction and different weights coincide, at a node both
-# have, is the known difference (a fast front catching up with a slower one: we keep
-# both with a step, CGAL ends one of the two faces; see reference/README.md) and is
-# counted apart. Prints one line per case that is not an agreement or known difference
-# and a summary. Exit 0 if every other compared case agrees, 1 on a disagreement or a
-# powerpack failure, 2 on a
-# setup error, 3 if CGAL 6 cannot be fetched (no network: callers may skip).
+# cases are not compared (the CLI run of ours must still succeed, and the Rust test
+# builds and validates ours on them too). Exit 0 if every compared case agrees or
+# differs in the known way, 1 on another disagreement or a powerpack failure, 2 on a
+# setup error, 3 if CGAL 6 cannot be fetched (callers decide; .ci/run fails then).
 # The temporary directory is kept (and printed) when something fails, or always with
-# SS2W_KEEP=1: its cases/ folder (NAME.wpoly, NAME.cgal) is what the ignored test
-# batch_against_cgal_outputs in tests/skeleton_weighted_cgal.rs reads.
+# SS2W_KEEP=1: its cases/ folder holds NAME.wpoly and NAME.cgal.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 
@@ -108,63 +110,7 @@ def has_step(rings, weights):
     return False
 
 
-def catch_up_times(rings, weights):
-    """Times t > 0 at which the offset lines of two parallel edges of one direction and
-    different weights coincide (a faster front catching up with a slower one)."""
-    lines, start = [], 0
-    for r in rings:
-        n = len(r)
-        for i in range(n):
-            (px, py), (qx, qy) = r[i], r[(i + 1) % n]
-            dx, dy = qx - px, qy - py
-            length = math.hypot(dx, dy)
-            nx, ny = -dy / length, dx / length  # interior normal (interior on the left)
-            lines.append((dx, dy, nx, ny, nx * px + ny * py, weights[start + i]))
-        start += n
-    out = []
-    for i in range(len(lines)):
-        for j in range(i + 1, len(lines)):
-            a, b = lines[i], lines[j]
-            if a[0] * b[1] - a[1] * b[0] == 0 and a[0] * b[0] + a[1] * b[1] > 0 and a[5] != b[5]:
-                t = (b[4] - a[4]) / (a[5] - b[5])
-                if t > 0:
-                    out.append(t)
-    return out
-
-
-def read_nodes(text):
-    lines = text.splitlines()
-    n = int(lines[0].split()[1])
-    nodes = [tuple(map(float, l.split())) for l in lines[1:]]
-    assert len(nodes) == n
-    return nodes
-
-
-def close(a, b, tol):
-    return math.hypot(a[0] - b[0], a[1] - b[1]) <= tol and abs(a[2] - b[2]) <= tol
-
-
-def clusters(nodes, tol):
-    out = []
-    for n in nodes:
-        if not any(close(m, n, tol) for m in out):
-            out.append(n)
-    return out
-
-
-def unmatched(a, b, tol):
-    used = [False] * len(b)
-    out = []
-    for n in a:
-        k = next((k for k in range(len(b)) if not used[k] and close(b[k], n, tol)), None)
-        if k is None:
-            out.append(n)
-        else:
-            used[k] = True
-    return out
-
-
-agree = known = cgal_step = cgal_other = bad = 0
+ran = cgal_step = cgal_other = bad = 0
 for path in sorted(glob.glob(os.path.join(tmp, "cases", "*.wpoly"))):
     name = os.path.basename(path)[:-6]
     rings, weights = read_wpoly(path)
@@ -201,31 +147,22 @@ for path in sorted(glob.glob(os.path.join(tmp, "cases", "*.wpoly"))):
             print(f"CGAL-FAILED  {name} ({holes} holes, step: {step}): CGAL {what}")
             cgal_other += 1
         continue
-    tol = 1e-7 * max(max(abs(x), abs(y)) for x, y in rings[0])
-    a = clusters(read_nodes(out), tol)
-    b = clusters(read_nodes(open(ours_path).read()), tol)
-    missing, extra = unmatched(a, b, tol), unmatched(b, a, tol)
-    if missing or extra:
-        # The known difference (reference/README.md, tests/skeleton_weighted_cgal.rs): the
-        # first differing node comes exactly when a fast front catches up with a parallel
-        # slower one, at a node both have.
-        first = min(n[2] for n in missing + extra)
-        shared = [n for n in b if abs(n[2] - first) <= tol and n not in extra]
-        if shared and any(abs(t - first) <= tol for t in catch_up_times(rings, weights)):
-            known += 1
-            continue
-        print(f"FAIL  {name} ({holes} holes): {len(a)} CGAL / {len(b)} our distinct nodes; "
-              f"CGAL's not in ours {missing}; ours not in CGAL's {extra}")
-        bad += 1
-    else:
-        agree += 1
-total = agree + known + cgal_step + cgal_other + bad
-print(f"live_check_ss2w: seed {seed}: {agree}/{total} cases agree, {known} differ in the known way "
-      f"(a front catching up with a parallel one); CGAL built no skeleton for {cgal_step} with "
-      f"collinear edges of different weights and {cgal_other} others; {bad} failed")
+    ran += 1
+print(f"live_check_ss2w: seed {seed}: {ran + cgal_step + cgal_other + bad} cases; CGAL built a "
+      f"skeleton for {ran}, none for {cgal_step} with collinear edges of different weights and "
+      f"{cgal_other} others; {bad} failed to run")
 sys.exit(1 if bad else 0)
 PY
 status=$?
+if [[ $status -eq 0 ]]; then
+  # The comparison: one definition of agreement and of the known difference.
+  (cd "$here/.." && SS2W_BATCH="$tmp/cases" cargo test --release --quiet --test skeleton_weighted_cgal \
+    batch_against_cgal_outputs -- --ignored --exact --nocapture 2>&1) |
+    grep -E '^(DIFFER|OURS FAILED|NOT EXACT|CGAL NONE|[0-9]+ cases:|thread|  left|  right|assertion)' |
+    sed 's/^/live_check_ss2w: /'
+  status=${PIPESTATUS[0]}
+  [[ $status -eq 0 ]] || echo "live_check_ss2w: batch_against_cgal_outputs failed" >&2
+fi
 if [[ $status -ne 0 || -n "${SS2W_KEEP:-}" ]]; then
   echo "live_check_ss2w: inputs and outputs kept in $tmp" >&2
   [[ $status -ne 0 ]] && exit 1

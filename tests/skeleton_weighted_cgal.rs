@@ -200,7 +200,7 @@ fn weighted_skeleton_matches_cgal_6_reference_cases() {
                 "{stem}: agrees now"
             );
             assert!(
-                catch_up_signature(&sk, c.weights.len(), &a, &b, tol).is_some(),
+                catch_up_signature(&c, &sk, &a, &b, tol).is_some(),
                 "{stem}: not the catch-up difference: CGAL {a:?}\nours {b:?}"
             );
             known_diff += 1;
@@ -239,23 +239,62 @@ fn has_face_around_hole(sk: &StraightSkeleton) -> bool {
     })
 }
 
+/// Times t > 0 at which the offset lines of two parallel input edges of one direction and
+/// different weights coincide: a faster front catching up with a slower one. Edge `i`
+/// of a ring runs from its vertex `i` to `i + 1` and moves at `weights[start + i]`.
+fn catch_up_times(c: &WeightedCase) -> Vec<f64> {
+    // (direction, interior normal, offset of the line along it, weight) per edge.
+    let mut lines = Vec::new();
+    let mut start = 0;
+    for ring in std::iter::once(&c.outer).chain(&c.holes) {
+        let n = ring.len();
+        for i in 0..n {
+            let (p, q) = (ring[i], ring[(i + 1) % n]);
+            let (dx, dy) = (q.x - p.x, q.y - p.y);
+            let len = dx.hypot(dy);
+            let (nx, ny) = (-dy / len, dx / len);
+            lines.push((dx, dy, nx * p.x + ny * p.y, c.weights[start + i]));
+        }
+        start += n;
+    }
+    let mut out = Vec::new();
+    for (i, a) in lines.iter().enumerate() {
+        for b in &lines[i + 1..] {
+            if a.0 * b.1 - a.1 * b.0 == 0.0 && a.0 * b.0 + a.1 * b.1 > 0.0 && a.3 != b.3 {
+                let t = (b.2 - a.2) / (a.3 - b.3);
+                if t > 0.0 {
+                    out.push(t);
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The signature of the known difference (parallel edges of one direction and
-/// different weights that become neighbours, see `parallel_catch_up_is_a_known_difference`):
-/// the first node that differs (CGAL's `a` against ours `b`, distinct nodes) comes at
-/// the time of a node both have, and that node of ours starts an arc on a wall (our
+/// different weights that become neighbours, see `parallel_catch_up_is_a_known_difference`),
+/// the one definition that both this file and `reference/live_check_ss2w.sh` (through
+/// `batch_against_cgal_outputs`) use: the first node that differs (CGAL's `a` against
+/// ours `b`, distinct nodes) comes at a time when the offset lines of two parallel
+/// input edges of one direction and different weights coincide ([`catch_up_times`]),
+/// at that time both have a node, and that node of ours starts an arc on a wall (our
 /// step between the two fronts). Returns that time.
 fn catch_up_signature(
+    c: &WeightedCase,
     sk: &StraightSkeleton,
-    edges: usize,
     a: &[Node],
     b: &[Node],
     tol: f64,
 ) -> Option<f64> {
+    let edges = c.weights.len();
     let first = unmatched(a, b, tol)
         .into_iter()
         .chain(unmatched(b, a, tol))
         .map(|n| n.2)
         .fold(f64::INFINITY, f64::min);
+    if !catch_up_times(c).iter().any(|&t| (t - first).abs() <= tol) {
+        return None;
+    }
     let starts_wall = |k: usize| {
         sk.arcs
             .iter()
@@ -358,7 +397,10 @@ fn parallel_catch_up_is_a_known_difference() {
 /// `reference/live_check_ss2w.sh` keeps when something fails:
 /// `SS2W_BATCH=DIR cargo test --release --test skeleton_weighted_cgal batch -- --ignored --nocapture`.
 /// Counts agreements and disagreements, split by whether our wavefront had a step (an
-/// arc on a wall), and lists the disagreements.
+/// arc on a wall), and lists the disagreements. Fails unless ours builds and validates
+/// on every case, with every event node checked exactly and no float decision, and every
+/// disagreement is the known one ([`catch_up_signature`]). `reference/live_check_ss2w.sh`
+/// runs it on every live batch: its verdict is this test's.
 #[test]
 #[ignore]
 fn batch_against_cgal_outputs() {
@@ -417,7 +459,7 @@ fn batch_against_cgal_outputs() {
         let differ = !(missing.is_empty() && extra.is_empty());
         tally[usize::from(differ)][usize::from(wall)] += 1;
         if differ {
-            let signature = catch_up_signature(&sk, c.weights.len(), &a, &b, tol);
+            let signature = catch_up_signature(&c, &sk, &a, &b, tol);
             signatures += usize::from(signature.is_some());
             eprintln!(
                 "DIFFER {stem} (wall arc: {wall}, catch-up at {signature:?}, holes {}): CGAL's \
@@ -435,5 +477,14 @@ fn batch_against_cgal_outputs() {
         tally[0][1],
         tally[1][0] + tally[1][1],
         tally[1][1]
+    );
+    assert!(!names.is_empty(), "no NAME.wpoly in {dir:?}");
+    assert_eq!(ours_failed, 0, "cases ours did not build or validate");
+    assert_eq!(not_exact, 0, "cases with event nodes not checked exactly");
+    assert_eq!(float, 0, "cases with float decisions");
+    assert_eq!(
+        tally[1][0] + tally[1][1],
+        signatures,
+        "differences without the catch-up signature"
     );
 }
