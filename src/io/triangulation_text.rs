@@ -125,7 +125,10 @@ impl TriangulationText {
                     })
                 }
             };
-            let mut out = Vec::with_capacity(count);
+            // `count` comes from the file: reserve no more than the text could hold (a
+            // row takes at least two bytes), so a huge count is an early end, not an
+            // allocation failure.
+            let mut out = Vec::with_capacity(count.min(text.len() / 2));
             for _ in 0..count {
                 let (k, l) = lines.next().ok_or(TextError {
                     line: 0,
@@ -207,6 +210,27 @@ mod tests {
             let mut got = Vec::new();
             write_canonical(t, &mut got).unwrap();
             assert_eq!(String::from_utf8(got).unwrap(), want);
+        }
+    }
+
+    #[test]
+    fn a_huge_count_in_the_text_is_an_error_not_an_abort() {
+        let pts: Vec<WeightedPoint> = (0..4)
+            .map(|i| WeightedPoint::new((i % 2) as f64, (i / 2) as f64 + 0.1 * i as f64, 0.0))
+            .collect();
+        let text = TriangulationText::of(&RegularTriangulation::new(&pts).unwrap()).to_string();
+        assert!(TriangulationText::parse(&text).is_ok());
+        for name in ["vertices", "hidden", "faces"] {
+            let huge: String = text
+                .lines()
+                .map(|l| match l.split_whitespace().next() {
+                    Some(n) if n == name => format!("{name} {}\n", 1u64 << 40),
+                    _ => format!("{l}\n"),
+                })
+                .collect();
+            assert_ne!(huge, text, "{name}");
+            // The next list's header is a malformed row, or the text ends early.
+            assert!(TriangulationText::parse(&huge).is_err(), "{name}");
         }
     }
 }
