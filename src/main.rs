@@ -69,9 +69,15 @@ enum Command {
         /// the baselines, which have their own stopping rules).
         #[arg(long)]
         iterations: Option<usize>,
-        /// Number of sites (default: sized from the distribution for ours, 100 for paper).
+        /// Number of sites (default: sized from the distribution for ours; for paper the
+        /// authors' 250).
         #[arg(long)]
         initial: Option<usize>,
+        /// Paper only: keep iterating after the run froze (every iteration appending
+        /// sites and removing exactly those), as the authors' code does. By default the
+        /// run stops 20 iterations into the freeze and reports where it began.
+        #[arg(long)]
+        run_frozen: bool,
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -567,6 +573,7 @@ struct SampleArgs<'a> {
     start: &'a str,
     iterations: Option<usize>,
     initial: Option<usize>,
+    run_frozen: bool,
     seed: u64,
     attempts: Option<usize>,
     thorough: bool,
@@ -637,6 +644,12 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
     if let Some(k) = a.attempts {
         options.attempts = k;
     }
+    if a.run_frozen {
+        if method != Method::Paper {
+            eprintln!("powerpack sample: note: --run-frozen applies to --method paper only");
+        }
+        options = options.with_stop_when_frozen(false);
+    }
     if a.thorough {
         options.stall_window = 100;
         options.local_below = 0;
@@ -693,6 +706,7 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
         "relocated_sites": result.relocated,
         "dropped_particles": result.dropped,
         "shrunk_particles": result.shrunk,
+        "paper": result.paper,
         "seconds": seconds,
         "seconds_per_iteration": seconds / result.iterations.max(1) as f64,
     });
@@ -738,6 +752,22 @@ fn sample(a: &SampleArgs) -> Result<(), CliError> {
             "  iterations       {} in {seconds:.2} s",
             result.iterations
         ));
+    }
+    if let Some(p) = &result.paper {
+        lines.push(format!(
+            "  sites            {} appended, {} removed, {} moved off an outside centroid",
+            p.appended, p.removed, p.rescued
+        ));
+        if let Some(it) = p.frozen_at {
+            let stopped = if options.stop_when_frozen && result.iterations < options.iterations {
+                "; stopped there, later iterations would change nothing"
+            } else {
+                ""
+            };
+            lines.push(format!(
+                "  frozen           from iteration {it}: every append removed at once{stopped}"
+            ));
+        }
     }
     lines.push(format!("  output           {}", dir.display()));
     // A closed standard output (e.g. piped into `head`) is not an error of the run.
@@ -1451,6 +1481,7 @@ fn main() -> ExitCode {
             start,
             iterations,
             initial,
+            run_frozen,
             seed,
             attempts,
             thorough,
@@ -1466,6 +1497,7 @@ fn main() -> ExitCode {
             start,
             iterations: *iterations,
             initial: *initial,
+            run_frozen: *run_frozen,
             seed: *seed,
             attempts: *attempts,
             thorough: *thorough,

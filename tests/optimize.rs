@@ -885,11 +885,15 @@ fn svgs_are_balanced_and_draw_one_circle_per_particle() {
                 1.0 / (1.0 + i as f64)
             },
             particles: 100 + 10 * (i / 50),
+            appended: if i > 0 && i % 50 == 0 { 10 } else { 0 },
         })
         .collect();
     let h = history_svg(&rows);
     let names = check_xml(&h);
     assert_eq!(names.iter().filter(|n| *n == "polyline").count(), 3);
+    // Five appends, marked in each of the three panels.
+    assert_eq!(h.matches("class=\"append\"").count(), 15);
+    assert!(h.contains("iteration 100: 10 sites appended"));
     for label in ["porosity", "loss (log scale)", "particles", "iteration"] {
         assert!(h.contains(&format!(">{label}</text>")), "{label}");
     }
@@ -900,7 +904,7 @@ fn svgs_are_balanced_and_draw_one_circle_per_particle() {
     assert_eq!(
         csv,
         format!(
-            "iteration,porosity,loss,particles\n0,0.65,1.0,100\n1,{:?},0.5,100\n",
+            "iteration,porosity,loss,particles,appended\n0,0.65,1.0,100,0\n1,{:?},0.5,100,0\n",
             rows[1].porosity
         )
     );

@@ -43,23 +43,55 @@ fn packings_are_valid_and_deterministic() {
     }
 }
 
+/// `paper` as the authors' code runs: 250 sites, the first append doubles them, and the
+/// run freezes (every append removed at once). Stopping 20 iterations into the freeze
+/// gives the packing that running on gives.
 #[test]
-fn paper_method_gives_a_valid_packing() {
-    let domain = Domain::embedded("cow").unwrap();
+fn paper_method_appends_freezes_and_stops() {
+    let domain = Domain::embedded("teapot").unwrap();
     let psd = Psd::parse("paper").unwrap();
     let opts = SampleOptions::default()
         .with_method(Method::Paper)
-        .with_iterations(300);
+        .with_iterations(3000);
     let r = sample(&domain, &psd, &opts, |_| {}).unwrap();
     r.packing.validate(&domain).unwrap();
-    assert_eq!(r.history.len(), 300);
-    // It starts from the paper's 100 sites and keeps most of them as particles.
+    let report = r.paper.expect("a paper report");
+    let frozen = report.frozen_at.expect("the teapot run freezes");
+    assert_eq!(
+        r.iterations,
+        frozen + 19,
+        "stopped 20 iterations into the freeze"
+    );
+    assert!(r.iterations < 3000);
+    let appends: Vec<_> = r.history.iter().filter(|h| h.appended > 0).collect();
+    assert_eq!(
+        appends[0].appended, 250,
+        "the first append doubles the 250 sites"
+    );
+    // Every iteration of the freeze appends, and the porosity stays put.
+    let tail = &r.history[frozen - 1..];
+    assert!(tail.iter().all(|h| h.appended > 0));
+    assert!(tail.iter().all(|h| h.porosity == tail[0].porosity));
     assert!(
-        r.packing.particles.len() >= 50,
+        r.packing.particles.len() > 300,
         "{}",
         r.packing.particles.len()
     );
-    assert!(r.metrics.porosity < 0.6, "{}", r.metrics.porosity);
+    assert!(r.metrics.porosity < 0.25, "{}", r.metrics.porosity);
+
+    let on = sample(
+        &domain,
+        &psd,
+        &opts
+            .clone()
+            .with_iterations(r.iterations + 100)
+            .with_stop_when_frozen(false),
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(on.iterations, r.iterations + 100);
+    assert_eq!(on.paper.unwrap().frozen_at, Some(frozen));
+    assert_eq!(on.packing, r.packing);
 }
 
 #[test]

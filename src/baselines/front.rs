@@ -198,6 +198,7 @@ impl Builder<'_> {
                 porosity: 1.0 - self.covered / self.area,
                 loss: self.open_count as f64 / self.discs.len() as f64,
                 particles: self.discs.len(),
+                appended: 0,
             });
         }
         idx

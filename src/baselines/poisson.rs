@@ -81,6 +81,7 @@ impl Rsa<'_> {
                 porosity: 1.0 - self.covered / self.area,
                 loss: self.window_accepted as f64 / self.history_every as f64,
                 particles: self.discs.len(),
+                appended: 0,
             });
             self.window_accepted = 0;
         }

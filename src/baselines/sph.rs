@@ -264,6 +264,7 @@ pub(crate) fn run(
             porosity: raw_porosity,
             loss: density_error / n as f64,
             particles: n,
+            appended: 0,
         });
     }
     let unfixed: Vec<Particle> = (0..n).map(|i| as_particle(i, &pos)).collect();

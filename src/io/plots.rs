@@ -4,7 +4,8 @@
 //! - [`packing_svg`]: the domain and its discs, coloured by radius on a viridis-like
 //!   ramp, with a colour legend (the paper's Fig. 7);
 //! - [`history_svg`]: porosity, loss and particle count against iteration, one panel
-//!   each (Fig. 5); [`history_csv`]: the same rows as CSV;
+//!   each, the iterations that appended sites marked (Fig. 5); [`history_csv`]: the
+//!   same rows as CSV;
 //! - [`psd_svg`]: the target CDF against the achieved empirical CDF of radii (Fig. 8).
 //!
 //! World y points up: every picture flips it. Only particles are drawn as `<circle>`
@@ -448,21 +449,44 @@ pub fn history_svg(rows: &[HistoryRow]) -> String {
             .iter()
             .map(|&(i, v)| (sx.at(i), sy.at(if log { v.log10() } else { v })))
             .collect();
+        // The iterations that appended sites (the paper's Fig. 5), as grey dashed lines.
+        for r in rows.iter().filter(|r| r.appended > 0) {
+            let x = px(sx.at(r.iteration as f64));
+            let _ = writeln!(
+                out,
+                "<line class=\"append\" x1=\"{x}\" y1=\"{}\" x2=\"{x}\" y2=\"{}\" \
+                 stroke=\"#999\" stroke-dasharray=\"3 3\"><title>iteration {}: {} sites \
+                 appended</title></line>",
+                px(ptop),
+                px(ptop + panel),
+                r.iteration,
+                r.appended
+            );
+        }
         polyline(&mut out, &pts, colour, 1.5, false);
+    }
+    if rows.iter().any(|r| r.appended > 0) {
+        text(
+            &mut out,
+            left + width,
+            18.0,
+            "end",
+            "dashed: sites appended",
+        );
     }
     out.push_str("</svg>\n");
     out
 }
 
-/// The history as CSV: header `iteration,porosity,loss,particles`, shortest
+/// The history as CSV: header `iteration,porosity,loss,particles,appended`, shortest
 /// round-trip decimals.
 pub fn history_csv(rows: &[HistoryRow]) -> String {
-    let mut s = String::from("iteration,porosity,loss,particles\n");
+    let mut s = String::from("iteration,porosity,loss,particles,appended\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{:?},{:?},{}",
-            r.iteration, r.porosity, r.loss, r.particles
+            "{},{:?},{:?},{},{}",
+            r.iteration, r.porosity, r.loss, r.particles, r.appended
         );
     }
     s

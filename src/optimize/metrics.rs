@@ -245,4 +245,7 @@ pub struct HistoryRow {
     pub porosity: f64,
     pub loss: f64,
     pub particles: usize,
+    /// Sites appended in this iteration (the paper's dynamic appending; 0 elsewhere).
+    #[serde(default)]
+    pub appended: usize,
 }

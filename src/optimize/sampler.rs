@@ -169,6 +169,10 @@ pub struct SampleOptions {
     /// neighbours leave (the cells' gaps), never into another disc or out of the domain.
     /// Default: true. Either way a final pass keeps every disc a float margin clear.
     pub grow: bool,
+    /// `paper` only: stop once the run is frozen (`paper.rs`: 20 iterations in a row
+    /// whose appended sites were all removed at once, so nothing changed). The packing is
+    /// the one a full run would end with, unless a later append got lucky. Default: true.
+    pub stop_when_frozen: bool,
 }
 
 impl Default for SampleOptions {
@@ -197,6 +201,7 @@ impl Default for SampleOptions {
             fill_max: 0.90,
             fill_gaps: true,
             grow: true,
+            stop_when_frozen: true,
         }
     }
 }
@@ -224,6 +229,10 @@ impl SampleOptions {
     }
     pub fn with_fill(mut self, f: f64) -> Self {
         self.fill = f;
+        self
+    }
+    pub fn with_stop_when_frozen(mut self, stop: bool) -> Self {
+        self.stop_when_frozen = stop;
         self
     }
 }
@@ -255,6 +264,23 @@ pub struct SampleResult {
     pub dropped: usize,
     /// Particles whose radius the final exact check shrank by a few ulps.
     pub shrunk: usize,
+    /// `paper` only: what its appending and removal did.
+    pub paper: Option<PaperReport>,
+}
+
+/// What a `paper` run's appending, removal and freeze detection did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct PaperReport {
+    /// Sites appended over the run.
+    pub appended: usize,
+    /// Sites removed (empty cell, or centroid outside the domain).
+    pub removed: usize,
+    /// Lloyd steps that moved a site to a random point of its cell because its centroid
+    /// was outside the domain.
+    pub rescued: usize,
+    /// The iteration from which every iteration appended sites and removed exactly those
+    /// (the freeze), if the run ended frozen.
+    pub frozen_at: Option<usize>,
 }
 
 /// A random point strictly inside the domain (rejection sampling, exact containment).
@@ -350,29 +376,39 @@ pub fn sample_reporting(
         return Err(SampleError::NothingFits);
     }
     if options.method == Method::Paper {
-        let cap = (4.0 * area / psd.mean_disc_area()).ceil() as usize;
-        let initial = options.initial.unwrap_or(100);
-        let (mut particles, history, appended, removed) = super::paper::run(
-            domain,
-            psd,
-            (initial, options.iterations.max(1), cap.max(initial)),
-            &mut rng,
-            |row: &HistoryRow| progress(Progress::Iteration(row)),
-        )?;
-        let iterations = history.len();
+        let settings = super::paper::PaperSettings {
+            initial: options
+                .initial
+                .unwrap_or(super::paper::AUTHORS_INITIAL_SITES),
+            iterations: options.iterations.max(1),
+            stop_when_frozen: options.stop_when_frozen,
+        };
+        let run = super::paper::run(domain, psd, settings, &mut rng, |row: &HistoryRow| {
+            progress(Progress::Iteration(row))
+        })?;
+        let mut particles = run.particles;
+        let iterations = run.history.len();
+        // A float margin only (the MICs of two cells can touch): no other post-processing.
         settle(&mut particles, domain, false);
         let before = particles.len();
         particles.retain(|p| p.r > 0.0);
         let dropped = before - particles.len();
-        return finish(
+        let mut result = finish(
             particles,
             domain,
             psd,
-            history,
+            run.history,
             iterations,
-            appended + removed,
+            run.appended + run.removed,
             dropped,
-        );
+        )?;
+        result.paper = Some(PaperReport {
+            appended: run.appended,
+            removed: run.removed,
+            rescued: run.rescued,
+            frozen_at: run.frozen_at,
+        });
+        return Ok(result);
     }
     let k = match options.attempts {
         0 => (AUTO_ATTEMPT_SITES / n as f64).floor().clamp(1.0, 8.0) as usize,
@@ -622,6 +658,7 @@ fn diagram_stage(
             porosity: 1.0 - covered / area,
             loss: loss / n as f64,
             particles: discs.iter().flatten().count(),
+            appended: 0,
         };
         progress(Progress::Iteration(&row));
         history.push(row);
@@ -762,6 +799,7 @@ fn finish(
         relocated,
         dropped,
         shrunk: report.particles_shrunk,
+        paper: None,
     })
 }
 
