@@ -909,27 +909,6 @@ fn hundred_thousand_edge_polygons_validate_fast() {
 }
 
 #[test]
-fn validation_time_of_the_largest_embedded_shape() {
-    let largest = embedded_names()
-        .iter()
-        .map(|n| Domain::embedded(n).unwrap())
-        .max_by_key(Domain::vertex_count)
-        .unwrap();
-    let rings = (largest.outer().to_vec(), largest.holes().to_vec());
-    let reps = 1000;
-    let start = std::time::Instant::now();
-    for _ in 0..reps {
-        Domain::new(rings.0.clone(), rings.1.clone()).unwrap();
-    }
-    let each = start.elapsed() / reps;
-    eprintln!(
-        "{}: {} vertices validated in {each:?}",
-        largest.name().unwrap(),
-        largest.vertex_count()
-    );
-}
-
-#[test]
 fn scaled_domains_keep_their_name_and_scale_their_area() {
     let bunny = Domain::embedded("bunny").unwrap();
     let big = bunny.scaled(2.5).unwrap();

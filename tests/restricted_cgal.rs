@@ -3,7 +3,7 @@
 //! needed to run this test). CGAL's areas come from `Regular_triangulation_2` power cells
 //! built with exact constructions and intersected with the domain by
 //! `Boolean_set_operations_2` on the exact kernel (`reference/cgal/restricted.cpp`).
-//! Every site's area must agree within `1e-9 * domain area`; hidden sites, duplicates and
+//! Every site's area must agree within `2.0e-14 * domain area`; hidden sites, duplicates and
 //! cells missing the domain count as area 0 on both sides.
 
 use powerpack::io::points;
@@ -76,7 +76,13 @@ fn restricted_areas_match_cgal() {
     names.sort();
     assert!(names.len() >= 20, "only {} reference cases", names.len());
 
-    let tol = 1e-9;
+    // What the README claims. Ours sums float cross products of float vertices (each a
+    // construction within a few ulps of the domain's extent), CGAL's area is exact and
+    // rounded once: a cell's error is some tens of ulps of the domain area (ulp 2.2e-16
+    // relative). The worst measured is 6.8e-15 (bunny__far_sites_n100); 2.0e-14 leaves a
+    // factor of 3 for a rounding change in the constructions, and a real bug (a vertex
+    // moved by 1e-9 of the extent, a cell piece lost) is orders of magnitude above it.
+    let tol = 2.0e-14;
     // (relative difference, case, site, ours, cgal)
     let mut worst: (f64, String, usize, f64, f64) = (0.0, String::new(), 0, 0.0, 0.0);
     let mut failures = Vec::new();

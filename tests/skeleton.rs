@@ -1601,6 +1601,7 @@ fn skeleton_simultaneous_events_on_integer_grids() {
 #[test]
 fn skeleton_random_integer_star_polygons() {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(31);
+    let (mut built, mut rejected, mut few) = (0, 0, 0);
     for trial in 0..300 {
         // Integer radii and a coarse set of angles snapped to a grid: collinear edges
         // and equal event times are frequent.
@@ -1622,14 +1623,29 @@ fn skeleton_random_integer_star_polygons() {
             ring2.pop();
         }
         if ring2.len() < 3 {
+            few += 1;
             continue;
         }
-        let Ok(sk) = StraightSkeleton::new(&ring2, &[]) else {
-            continue;
-        };
-        sk.validate()
-            .unwrap_or_else(|e| panic!("trial {trial}: {e}: {ring2:?}"));
+        // Rounding can make the star touch or cross itself, or flatten it: such input is
+        // rejected by the exact input check before the build, and only that is accepted.
+        // A build error (NoProgress, EnclosedByWalls) fails.
+        match StraightSkeleton::new(&ring2, &[]) {
+            Ok(sk) => {
+                sk.validate()
+                    .unwrap_or_else(|e| panic!("trial {trial}: {e}: {ring2:?}"));
+                built += 1;
+            }
+            Err(e @ (SkeletonError::NotSimple(_) | SkeletonError::ZeroArea { .. })) => {
+                eprintln!("trial {trial}: rejected: {e}");
+                rejected += 1;
+            }
+            Err(e) => panic!("trial {trial}: {e}: {ring2:?}"),
+        }
     }
+    eprintln!("built {built}, rejected {rejected}, fewer than 3 vertices {few}");
+    assert_eq!(built + rejected + few, 300);
+    // All 300 build with this seed; a few rejected inputs would be acceptable.
+    assert!(built >= 290, "only {built} of 300 trials built");
 }
 
 proptest! {

@@ -264,14 +264,17 @@ mod found {
             Point2::new(0.0, ym),
             Point2::new(-1.2e-149, y1),
         ];
-        let c = powerpack::skeleton::polygon_mic(&ring, &[]);
-        if let Ok(c) = c {
-            assert!(powerpack::skeleton::disc_inside_polygon(
+        // What it guards against is the out-of-memory abort. Accepted: a disc certified
+        // inside, or the typed error for a polygon too thin for f64 (what it gives now:
+        // the sliver is a few ulps tall); any other error fails.
+        match powerpack::skeleton::polygon_mic(&ring, &[]) {
+            Ok(c) => assert!(powerpack::skeleton::disc_inside_polygon(
                 &ring,
                 &[],
                 &c.center_approx,
                 c.radius
-            ));
+            )),
+            Err(e) => assert!(matches!(e, powerpack::skeleton::MicError::TooThin), "{e:?}"),
         }
     }
 
