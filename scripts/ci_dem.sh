@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # DEM stability check in CI (issue #8): settles packings in LIGGGHTS and asserts that
-# ours is STABLE and that the SPH baseline's packing before its overlap fix is not.
+# ours is STABLE, that ours inflated by 15 % EXPLODES, that the SPH baseline's packing
+# before its overlap fix is not STABLE and that the Poisson baseline's (which never
+# overlaps) is.
 # Installs Debian's liggghts when missing. POWERPACK may name a prebuilt binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,23 +32,27 @@ echo "== dem: ours with radii inflated by 15% (overlapping on purpose)"
 v=$(verdict "$work/ours/dem_inflated.json")
 [ "$v" = EXPLODES ] || { echo "FAIL: the inflated packing is $v, expected EXPLODES"; exit 1; }
 
-# Baselines write their packing before the overlap fix to particles_unfixed.csv.
+# Baselines write their packing before the overlap fix to particles_unfixed.csv. Both
+# must run and write it: a baseline that fails, or writes no such file, fails the check.
+# SPH before its fix must not be STABLE (README: it EXPLODES); the fair Poisson baseline
+# never overlaps, so before its "fix" it must be STABLE.
 for method in sph poisson; do
   if ! "$POWERPACK" sample bunny --method "$method" --out "$work/$method" --quiet \
       >/dev/null 2>"$work/$method.err"; then
-    echo "== dem: $method baseline not available ($(head -c 200 "$work/$method.err")), skipped"
-    continue
+    echo "FAIL: sample bunny --method $method failed: $(head -c 400 "$work/$method.err")"
+    exit 1
   fi
   if [ ! -f "$work/$method/particles_unfixed.csv" ]; then
-    echo "== dem: $method wrote no particles_unfixed.csv, skipped"
-    continue
+    echo "FAIL: sample bunny --method $method wrote no particles_unfixed.csv"
+    exit 1
   fi
   echo "== dem: $method before its overlap fix"
   "$POWERPACK" dem-check "$work/$method" --unfixed
   v=$(verdict "$work/$method/dem_unfixed.json")
-  if [ "$method" = sph ] && [ "$v" = STABLE ]; then
-    echo "FAIL: the unfixed SPH packing is STABLE, expected STORED_ENERGY or EXPLODES"
-    exit 1
-  fi
+  case "$method:$v" in
+    sph:STORED_ENERGY | sph:EXPLODES | poisson:STABLE) ;;
+    sph:*) echo "FAIL: the unfixed SPH packing is ${v:-without a verdict}, expected STORED_ENERGY or EXPLODES"; exit 1 ;;
+    poisson:*) echo "FAIL: the unfixed Poisson packing is ${v:-without a verdict}, expected STABLE (it never overlaps)"; exit 1 ;;
+  esac
 done
 echo "DEM OK"
