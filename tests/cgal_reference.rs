@@ -19,6 +19,8 @@ use std::path::Path;
 /// (subnormal coordinates); CGAL triangulates them.
 const OUT_OF_DOMAIN: &[&str] = &["grid_subnormal_5x5_w0"];
 
+type Edge = (usize, usize);
+
 /// The edges of the coarsest regular subdivision under a triangulation's faces
 /// (counterclockwise, input indices): hull edges, and interior edges whose two
 /// triangles' lifted points are not coplanar. Panics if an interior edge is not locally
@@ -28,7 +30,8 @@ fn subdivision_edges(
     faces: &[[usize; 3]],
     who: &str,
 ) -> BTreeSet<(usize, usize)> {
-    let mut opposite: BTreeMap<(usize, usize), Vec<(usize, [usize; 3])>> = BTreeMap::new();
+    // Each undirected edge: the vertex opposite it in each of its faces, and the face.
+    let mut opposite: BTreeMap<Edge, Vec<(usize, [usize; 3])>> = BTreeMap::new();
     for f in faces {
         for k in 0..3 {
             let (a, b, c) = (f[k], f[(k + 1) % 3], f[(k + 2) % 3]);

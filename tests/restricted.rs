@@ -104,7 +104,7 @@ fn teapot_vertex_sites(domain: &Domain) -> Vec<WeightedPoint> {
                 .collect::<Vec<_>>()
         })
         .collect();
-    sites.extend(random_sites(&domain, 30, 5, 0.0));
+    sites.extend(random_sites(domain, 30, 5, 0.0));
     sites
 }
 
