@@ -18,7 +18,8 @@
 # direction and different weights coincide, at a node both have, where ours starts an arc
 # on a wall: a fast front catching up with a slower one; we keep both with a step, CGAL
 # ends one of the two faces; see reference/README.md). That one definition is the only
-# matcher: this script only runs the programs.
+# matcher: this script only runs the programs, and prints that test's summary and the
+# disagreements without the signature (SS2W_KEEP=1 and the test on cases/ list them all).
 # CGAL 6.0.1 builds no skeleton when two consecutive edges are collinear with different
 # weights (an assertion in its builder, see build_ss2w.sh), and on a few other cases; it
 # can also run away (each run is limited to 60 s and 2 GiB, as that was seen): such
@@ -158,7 +159,7 @@ if [[ $status -eq 0 ]]; then
   # The comparison: one definition of agreement and of the known difference.
   (cd "$here/.." && SS2W_BATCH="$tmp/cases" cargo test --release --quiet --test skeleton_weighted_cgal \
     batch_against_cgal_outputs -- --ignored --exact --nocapture 2>&1) |
-    grep -E '^(DIFFER|OURS FAILED|NOT EXACT|CGAL NONE|[0-9]+ cases:|thread|  left|  right|assertion)' |
+    grep -E '^(DIFFER .*catch-up at None|OURS FAILED|NOT EXACT|[0-9]+ cases:|thread|  left|  right|assertion)' |
     sed 's/^/live_check_ss2w: /'
   status=${PIPESTATUS[0]}
   [[ $status -eq 0 ]] || echo "live_check_ss2w: batch_against_cgal_outputs failed" >&2
