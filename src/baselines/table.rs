@@ -77,6 +77,8 @@ fn published(method: TableMethod, shape: &str) -> Option<f64> {
 pub struct RunRecord {
     pub shape: String,
     pub method: TableMethod,
+    /// The seed the method ran with.
+    pub seed: u64,
     /// Iteration budget given (sampler methods), if any.
     pub budget: Option<usize>,
     /// Iterations run (sampler) or steps/candidates (baselines).
@@ -149,6 +151,7 @@ pub fn run_one(
             Ok(RunRecord {
                 shape,
                 method,
+                seed,
                 budget: Some(o.iterations),
                 iterations: r.iterations,
                 metrics: r.metrics,
@@ -169,6 +172,7 @@ pub fn run_one(
             Ok(RunRecord {
                 shape,
                 method,
+                seed,
                 budget: None,
                 iterations: r.work,
                 metrics: r.metrics,
@@ -278,6 +282,16 @@ fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"))
 }
 
+/// "seed S" (or "seeds S, T" when the records differ) for a markdown header.
+fn seeds_of(records: &[RunRecord]) -> String {
+    let seeds: std::collections::BTreeSet<u64> = records.iter().map(|r| r.seed).collect();
+    let list: Vec<String> = seeds.iter().map(u64::to_string).collect();
+    match list.len() {
+        1 => format!("seed {}", list[0]),
+        _ => format!("seeds {}", list.join(", ")),
+    }
+}
+
 /// `table.md`: one row per shape and method, then the per-method means.
 /// `context` is one more sentence for the header (say, the machine's load), or empty.
 pub fn table_markdown(
@@ -290,13 +304,14 @@ pub fn table_markdown(
     let _ = writeln!(s, "# powerpack table\n");
     let _ = writeln!(
         s,
-        "PSD `{psd}`; seed 1; wall time {wall_seconds:.1} s on {} threads. \
+        "PSD `{psd}`; {}; wall time {wall_seconds:.1} s on {} threads. \
          \"paper T1\" is the porosity the paper's Table 1 publishes for that method \
          (Poisson, SPH, and its own method beside `paper`). Overlaps are counted \
          before the fix (SPH only overlaps); every packing below passed the exact \
          check with 0 overlaps. \"band / bulk porosity\" splits the porosity at one \
          smallest diameter ({depth}) from the boundary, estimated on {DEPTH_SAMPLES} grid \
          points. {context}\n",
+        seeds_of(records),
         worker_count(),
         depth = 2.0 * psd.min_radius(),
     );
@@ -496,11 +511,12 @@ pub fn pareto_markdown(
     let _ = writeln!(s, "# powerpack pareto\n");
     let _ = writeln!(
         s,
-        "PSD `{psd}`; seed 1; means over {} shapes ({}); wall time {wall_seconds:.1} s on \
+        "PSD `{psd}`; {}; means over {} shapes ({}); wall time {wall_seconds:.1} s on \
          {} threads (jobs run in parallel, so times are per job, not per batch). A budget \
          counts power-diagram iterations, so `ours` runs here with its diagram start \
          (`sample --start diagram`); its default front start has no iterations and is a \
          row of `powerpack table`. {context}\n",
+        seeds_of(records),
         shapes.len(),
         shapes.into_iter().collect::<Vec<_>>().join(", "),
         worker_count()
