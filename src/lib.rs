@@ -23,6 +23,18 @@
 //! assert_eq!(power_test(&a, &b, &c, &WeightedPoint::new(1.0, 1.0, 0.5)), Sign::Positive);
 //! ```
 
+//! The front door: a polygon in, discs out.
+//!
+//! ```
+//! use powerpack::{Domain, Psd, SampleOptions};
+//! let domain = Domain::from_wkt("POLYGON ((0 0, 600 0, 600 400, 0 400, 0 0))")?;
+//! let psd = Psd::parse("paper")?; // by count: 50 % in (20, 30], 40 % in (30, 80], ...
+//! let run = powerpack::sample(&domain, &psd, &SampleOptions::default().with_seed(7))?;
+//! run.packing.validate(&domain)?; // exact: no overlap, every disc inside
+//! assert!(run.metrics.porosity < 0.3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
 #![forbid(unsafe_code)]
 
 pub mod baselines;
@@ -35,3 +47,22 @@ pub mod power;
 pub mod predicates;
 pub mod skeleton;
 pub mod stress;
+
+pub use optimize::sampler::{Method, Observer, Progress, SampleError, SampleOptions, SampleResult};
+pub use optimize::{Packing, Psd};
+pub use polygon::Domain;
+pub use power::RegularTriangulation;
+
+/// Samples discs in `domain` following `psd`: the packing, its metrics and its history.
+/// Progress goes to [`SampleOptions::observer`], if any, which may also stop the run.
+///
+/// # Errors
+/// [`SampleError`]: an invalid option, a domain too small for the distribution, a stop
+/// by the observer.
+pub fn sample(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+) -> Result<SampleResult, SampleError> {
+    optimize::sampler::sample_reporting(domain, psd, options, |_| {})
+}

@@ -83,6 +83,8 @@ pub(super) struct PaperRun {
     /// The first iteration of the null streak that stopped the run (or that lasted to the
     /// end of it).
     pub frozen_at: Option<usize>,
+    /// `progress` stopped the run.
+    pub cancelled: bool,
 }
 
 /// Least-squares slope of `ys` against 0, 1, 2, ..., as their `lineFitLeastSquares`
@@ -534,7 +536,7 @@ pub(super) fn run(
     psd: &Psd,
     settings: PaperSettings,
     rng: &mut impl Rng,
-    mut progress: impl FnMut(&HistoryRow),
+    mut progress: impl FnMut(&HistoryRow) -> std::ops::ControlFlow<()>,
 ) -> Result<PaperRun, InputError> {
     let index = BoundaryIndex::new(domain);
     let pos: Vec<Point2> = (0..settings.initial)
@@ -550,6 +552,7 @@ pub(super) fn run(
         removed: 0,
         rescued: 0,
         frozen_at: None,
+        cancelled: false,
     };
     let mut mics = Vec::new();
     let mut null_streak = 0;
@@ -574,8 +577,12 @@ pub(super) fn run(
             particles: mics.iter().flatten().filter(|c| c.radius > 0.0).count(),
             appended: step.appended,
         };
-        progress(&row);
+        let flow = progress(&row);
         out.history.push(row);
+        if flow.is_break() {
+            out.cancelled = true;
+            break;
+        }
         if settings.stop_when_frozen && null_streak >= FREEZE_WINDOW {
             break;
         }

@@ -56,6 +56,7 @@ use crate::power::{RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};
 use crate::skeleton::{convex_mic, polygon_mic_with, Circle, MicOptions};
 use rand::{Rng, SeedableRng};
+use std::ops::ControlFlow;
 
 /// Which optimizer runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -173,6 +174,28 @@ pub struct SampleOptions {
     /// whose appended sites were all removed at once, so nothing changed). The packing is
     /// the one a full run would end with, unless a later append got lucky. Default: true.
     pub stop_when_frozen: bool,
+    /// Called with every progress event of the run (of its first attempt); returning
+    /// `ControlFlow::Break(())` stops the run, which then fails with
+    /// [`SampleError::Cancelled`]. Checked after each iteration and at each stage
+    /// boundary. Default: none.
+    #[serde(skip)]
+    pub observer: Option<Observer>,
+}
+
+/// A progress observer for [`SampleOptions::observer`].
+#[derive(Clone)]
+pub struct Observer(std::sync::Arc<dyn Fn(Progress) -> ControlFlow<()> + Send + Sync>);
+
+impl Observer {
+    pub fn new(f: impl Fn(Progress) -> ControlFlow<()> + Send + Sync + 'static) -> Self {
+        Observer(std::sync::Arc::new(f))
+    }
+}
+
+impl std::fmt::Debug for Observer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Observer(..)")
+    }
 }
 
 impl Default for SampleOptions {
@@ -202,6 +225,7 @@ impl Default for SampleOptions {
             fill_gaps: true,
             grow: true,
             stop_when_frozen: true,
+            observer: None,
         }
     }
 }
@@ -235,6 +259,14 @@ impl SampleOptions {
         self.stop_when_frozen = stop;
         self
     }
+    /// Reports progress to `f`, which may stop the run (see [`SampleOptions::observer`]).
+    pub fn with_observer(
+        mut self,
+        f: impl Fn(Progress) -> ControlFlow<()> + Send + Sync + 'static,
+    ) -> Self {
+        self.observer = Some(Observer::new(f));
+        self
+    }
 }
 
 /// Why sampling failed.
@@ -248,6 +280,8 @@ pub enum SampleError {
     Input(#[from] InputError),
     #[error("the final packing failed its exact check (this is a bug): {0}")]
     Invalid(String),
+    #[error("the run was stopped by its observer")]
+    Cancelled,
 }
 
 /// The outcome of a run.
@@ -340,7 +374,9 @@ pub enum Progress<'a> {
     Stage(&'static str),
 }
 
-/// Samples discs in `domain` following `psd`. `progress` is called after each iteration.
+/// Samples discs in `domain` following `psd`. `progress` is called after each iteration
+/// (as is [`SampleOptions::observer`], with every event). [`crate::sample`] is the same
+/// without the callback.
 pub fn sample(
     domain: &Domain,
     psd: &Psd,
@@ -360,6 +396,23 @@ pub fn sample_reporting(
     psd: &Psd,
     options: &SampleOptions,
     mut progress: impl FnMut(Progress),
+) -> Result<SampleResult, SampleError> {
+    let observer = options.observer.clone();
+    sample_observed(domain, psd, options, &mut |p: Progress| {
+        progress(p);
+        match &observer {
+            Some(o) => (o.0)(p),
+            None => ControlFlow::Continue(()),
+        }
+    })
+}
+
+/// The run; `progress` may stop it at each event.
+fn sample_observed(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<SampleResult, SampleError> {
     if !(options.fill > 0.0 && options.fill < 1.0) {
         return Err(SampleError::Option(format!(
@@ -386,6 +439,9 @@ pub fn sample_reporting(
         let run = super::paper::run(domain, psd, settings, &mut rng, |row: &HistoryRow| {
             progress(Progress::Iteration(row))
         })?;
+        if run.cancelled {
+            return Err(SampleError::Cancelled);
+        }
         let mut particles = run.particles;
         let iterations = run.history.len();
         // A float margin only (the MICs of two cells can touch): no other post-processing.
@@ -415,7 +471,7 @@ pub fn sample_reporting(
         k => k,
     };
     if k == 1 {
-        return attempt(domain, psd, options, n, options.seed, &mut progress);
+        return attempt(domain, psd, options, n, options.seed, progress);
     }
     if !(options.fill_max >= options.fill && options.fill_max < 1.0) {
         return Err(SampleError::Option(format!(
@@ -442,9 +498,11 @@ pub fn sample_reporting(
     // and a pool thread that calls `sample` runs the spawned attempts itself while it
     // waits, so calling from inside rayon's pool cannot deadlock.
     let mut rest: Vec<Option<Result<SampleResult, SampleError>>> = (1..k).map(|_| None).collect();
+    // A stop of the first attempt stops the others at their next event.
+    let stop = std::sync::atomic::AtomicBool::new(false);
     let first = rayon::in_place_scope(|scope| {
         for (slot, i) in rest.iter_mut().zip(1..k) {
-            let setup = &setup;
+            let (setup, stop) = (&setup, &stop);
             scope.spawn(move |_| {
                 let (n, seed) = setup(i);
                 *slot = Some(attempt(
@@ -453,12 +511,27 @@ pub fn sample_reporting(
                     options,
                     n,
                     seed,
-                    &mut |_: Progress| {},
+                    &mut |_: Progress| {
+                        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                            ControlFlow::Break(())
+                        } else {
+                            ControlFlow::Continue(())
+                        }
+                    },
                 ));
             });
         }
-        let first = attempt(domain, psd, options, n, options.seed, &mut progress);
-        progress(Progress::Stage("waiting for the other attempts"));
+        let mut first_progress = |p: Progress| {
+            let flow = progress(p);
+            if flow.is_break() {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+            flow
+        };
+        let first = attempt(domain, psd, options, n, options.seed, &mut first_progress);
+        if first_progress(Progress::Stage("waiting for the other attempts")).is_break() {
+            return Err(SampleError::Cancelled);
+        }
         first
     });
     let rest = rest
@@ -493,7 +566,7 @@ fn attempt(
     options: &SampleOptions,
     n: usize,
     seed: u64,
-    progress: &mut dyn FnMut(Progress),
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<SampleResult, SampleError> {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
     let Stage {
@@ -506,7 +579,7 @@ fn attempt(
         Start::Diagram => diagram_stage(domain, psd, options, n, &mut rng, progress)?,
         Start::Front => front_stage(domain, psd, options, seed, &mut rng, progress)?,
     };
-    jamming_stage(domain, psd, options, &mut particles, &mut rng, progress);
+    jamming_stage(domain, psd, options, &mut particles, &mut rng, progress)?;
     dropped += lift_or_drop_undersized(&mut particles, domain, psd);
     repair_bins(&mut particles, domain, psd);
     if options.reassign_every > 0 {
@@ -534,10 +607,10 @@ fn front_stage(
     options: &SampleOptions,
     seed: u64,
     rng: &mut impl Rng,
-    progress: &mut dyn FnMut(Progress),
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<Stage, SampleError> {
     use crate::baselines::BaselineError;
-    progress(Progress::Stage("advancing front"));
+    report(progress, Progress::Stage("advancing front"))?;
     // A larger pool than the baseline's: a denser front, whose size error the targets
     // and the compression then take out.
     let fo = crate::baselines::front::FrontOptions {
@@ -574,7 +647,7 @@ fn diagram_stage(
     options: &SampleOptions,
     n: usize,
     rng: &mut impl Rng,
-    progress: &mut dyn FnMut(Progress),
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<Stage, SampleError> {
     let area = domain.area();
     let mut targets = stratified_targets(psd, n, rng);
@@ -660,7 +733,7 @@ fn diagram_stage(
             particles: discs.iter().flatten().count(),
             appended: 0,
         };
-        progress(Progress::Iteration(&row));
+        report(progress, Progress::Iteration(&row))?;
         history.push(row);
         let k = options.patience;
         if history.len() > k {
@@ -703,8 +776,8 @@ fn jamming_stage(
     options: &SampleOptions,
     particles: &mut Vec<Particle>,
     rng: &mut impl Rng,
-    progress: &mut dyn FnMut(Progress),
-) {
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+) -> Result<(), SampleError> {
     if options.jam_steps > 0 {
         let jam = super::jamming::JamOptions {
             total_steps: options.jam_steps,
@@ -714,11 +787,11 @@ fn jamming_stage(
         };
         let start =
             particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / particles.len().max(1) as f64;
-        progress(Progress::Stage("compressing"));
+        report(progress, Progress::Stage("compressing"))?;
         super::jamming::compress_common(particles, domain, start, &jam);
         let c = caps(particles, psd, options.oversize);
         super::jamming::compress(particles, domain, &c, &jam);
-        progress(Progress::Stage("handing out targets by room"));
+        report(progress, Progress::Stage("handing out targets by room"))?;
         // Each round can undo some of the last one's gains: keep the best state, and stop
         // after half the rounds without a gain.
         let covered = |ps: &[Particle]| ps.iter().map(|p| p.r * p.r).sum::<f64>();
@@ -744,7 +817,7 @@ fn jamming_stage(
             }
         }
         *particles = best;
-        progress(Progress::Stage("inserting discs into gaps"));
+        report(progress, Progress::Stage("inserting discs into gaps"))?;
         for _ in 0..options.insert_rounds {
             let before = particles.len();
             let added = insert_in_gaps(particles, domain, psd, rng);
@@ -766,12 +839,24 @@ fn jamming_stage(
         }
     }
     settle(particles, domain, options.grow);
-    progress(Progress::Stage("filling gaps, exact check"));
+    report(progress, Progress::Stage("filling gaps, exact check"))?;
     if options.fill_gaps {
         // New discs open new gaps next to them: a second round finds those.
         for _ in 0..2 {
             fill_gaps(particles, domain, psd, rng);
         }
+    }
+    Ok(())
+}
+
+/// Reports `p`; an observer's stop is [`SampleError::Cancelled`].
+fn report(
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+    p: Progress,
+) -> Result<(), SampleError> {
+    match progress(p) {
+        ControlFlow::Continue(()) => Ok(()),
+        ControlFlow::Break(()) => Err(SampleError::Cancelled),
     }
 }
 

@@ -35,6 +35,8 @@ mod embedded;
 mod error;
 pub(crate) mod exact;
 mod format;
+#[cfg(feature = "geo-types")]
+mod geo;
 mod geojson;
 mod scan;
 mod shape_json;

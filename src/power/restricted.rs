@@ -63,6 +63,49 @@ pub struct RestrictedCell {
     pub boundary_edges: Vec<BoundaryEdge>,
 }
 
+impl RestrictedCell {
+    /// The cell as polygons with holes, one per piece: each outer ring of
+    /// [`RestrictedCell::rings_approx`] with the hole rings inside it. A construction
+    /// for output (shapely, geo-types): a hole goes to the smallest outer ring that holds
+    /// its first vertex by a float crossing test (the rings are disjoint).
+    pub fn polygons_approx(&self) -> Vec<(Vec<Point2>, Vec<Vec<Point2>>)> {
+        let signed = |r: &[Point2]| {
+            (0..r.len())
+                .map(|k| {
+                    let (a, b) = (r[k], r[(k + 1) % r.len()]);
+                    a.x * b.y - a.y * b.x
+                })
+                .sum::<f64>()
+        };
+        let inside = |q: Point2, ring: &[Point2]| {
+            let mut odd = false;
+            for k in 0..ring.len() {
+                let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)
+                {
+                    odd = !odd;
+                }
+            }
+            odd
+        };
+        let mut out: Vec<(Vec<Point2>, Vec<Vec<Point2>>)> = Vec::new();
+        let mut areas = Vec::new();
+        for ring in self.rings_approx.iter().filter(|r| signed(r) > 0.0) {
+            out.push((ring.clone(), Vec::new()));
+            areas.push(signed(ring));
+        }
+        for hole in self.rings_approx.iter().filter(|r| signed(r) < 0.0) {
+            let holder = (0..out.len())
+                .filter(|&k| hole.first().is_some_and(|&q| inside(q, &out[k].0)))
+                .min_by(|&a, &b| areas[a].total_cmp(&areas[b]));
+            if let Some(k) = holder {
+                out[k].1.push(hole.clone());
+            }
+        }
+        out
+    }
+}
+
 /// An edge of a restricted cell's ring that lies on the domain boundary: edge `edge` of
 /// `rings_approx[ring]` (from vertex `edge` to the next) lies on edge `domain_edge` of
 /// the domain's ring `domain_ring` (0 the outer ring, then the holes, as
