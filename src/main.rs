@@ -1327,17 +1327,6 @@ fn parse_weights(arg: &str) -> Result<Vec<f64>, CliError> {
         .collect()
 }
 
-/// Weights given in the input's edge order (edge `i` from the file's vertex `i` to the
-/// next, outer ring first, then each hole's) in the domain's order, whose rings may have
-/// been reversed to orient them. A wrong count is passed on for `with_weights` to report.
-fn weights_in_ring_order(domain: &powerpack::polygon::Domain, w: Vec<f64>) -> Vec<f64> {
-    let (_, edge) = domain.input_numbers();
-    if w.len() != edge.len() {
-        return w;
-    }
-    edge.iter().map(|&e| w[e]).collect()
-}
-
 /// The files `powerpack skeleton` may write.
 struct SkeletonOutputs<'a> {
     svg: Option<&'a Path>,
@@ -1351,21 +1340,9 @@ fn skeleton(
     weights: Option<&str>,
     out: SkeletonOutputs<'_>,
 ) -> Result<(), CliError> {
-    use powerpack::skeleton::StraightSkeleton;
     let domain = load_domain(name, polygon)?;
-    let edges = domain.rings().map(<[_]>::len).sum::<usize>();
-    let (s, file_weights) = match weights {
-        Some(arg) => {
-            let as_read = parse_weights(arg)?;
-            let w = weights_in_ring_order(&domain, as_read.clone());
-            let s = StraightSkeleton::with_weights(domain.outer(), domain.holes(), &w)?;
-            (s, as_read)
-        }
-        None => (
-            StraightSkeleton::new(domain.outer(), domain.holes())?,
-            vec![1.0; edges],
-        ),
-    };
+    let weights = weights.map(parse_weights).transpose()?;
+    let (s, file_weights) = powerpack::skeleton::of_domain(&domain, weights.as_deref())?;
     s.validate()?;
     // Every output is made before any is written, so a failure writes none.
     let json = out

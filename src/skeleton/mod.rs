@@ -25,3 +25,36 @@ pub use straight::{
     FloatFallbacks, SkeletonArc, SkeletonError, SkeletonFace, SkeletonNode, StraightSkeleton,
     WEIGHT_RANGE,
 };
+
+/// The straight skeleton of `domain`, with one speed per edge when `weights` is given,
+/// numbered as the input numbered its edges (outer ring first, then each hole, each in
+/// input order, undoing the reorientation of [`crate::polygon::Domain::new`]); unit
+/// speeds otherwise. Returns the skeleton and the weights in the input's order (what
+/// `io::skeleton_json::to_json` takes). A weight list of the wrong length goes to
+/// [`StraightSkeleton::with_weights`] as it is, which names the mismatch.
+///
+/// # Errors
+/// [`SkeletonError`]: bad weights, an input that is not a polygon with holes, a build
+/// that cannot finish.
+pub fn of_domain(
+    domain: &crate::polygon::Domain,
+    weights: Option<&[f64]>,
+) -> Result<(StraightSkeleton, Vec<f64>), SkeletonError> {
+    match weights {
+        Some(w) => {
+            let (_, edge) = domain.input_numbers();
+            let stored: Vec<f64> = if w.len() == edge.len() {
+                edge.iter().map(|&e| w[e]).collect()
+            } else {
+                w.to_vec()
+            };
+            let s = StraightSkeleton::with_weights(domain.outer(), domain.holes(), &stored)?;
+            Ok((s, w.to_vec()))
+        }
+        None => {
+            let edges = domain.rings().map(<[_]>::len).sum::<usize>();
+            let s = StraightSkeleton::new(domain.outer(), domain.holes())?;
+            Ok((s, vec![1.0; edges]))
+        }
+    }
+}
