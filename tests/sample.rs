@@ -256,3 +256,37 @@ fn sampling_from_inside_the_thread_pool_finishes() {
         .collect();
     assert_eq!(porosities.len() as u64, threads);
 }
+
+/// The front door: `powerpack::sample` with an observer that sees every event and may
+/// stop the run; one that lets it go gives the packing of a run without it.
+#[test]
+fn an_observer_sees_the_run_and_can_stop_it() {
+    use std::ops::ControlFlow;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Arc;
+    let domain = powerpack::Domain::embedded("teapot").unwrap();
+    let psd = powerpack::Psd::parse("paper").unwrap();
+    for method in [Method::Ours, Method::Paper] {
+        let base = powerpack::SampleOptions::default()
+            .with_method(method)
+            .with_iterations(60);
+        let plain = powerpack::sample(&domain, &psd, &base).unwrap();
+        let seen = Arc::new(AtomicUsize::new(0));
+        let counter = seen.clone();
+        let watched = base.clone().with_observer(move |_| {
+            counter.fetch_add(1, Ordering::Relaxed);
+            ControlFlow::Continue(())
+        });
+        let r = powerpack::sample(&domain, &psd, &watched).unwrap();
+        assert_eq!(r.packing, plain.packing, "{method:?}");
+        assert!(seen.load(Ordering::Relaxed) >= 3, "{method:?}");
+        let stopped = base.clone().with_observer(|_| ControlFlow::Break(()));
+        assert!(
+            matches!(
+                powerpack::sample(&domain, &psd, &stopped),
+                Err(SampleError::Cancelled)
+            ),
+            "{method:?}"
+        );
+    }
+}

@@ -1,0 +1,242 @@
+//! The commands of the `powerpack` tool, one module each, over the library's functions
+//! (the Python module calls the same ones); this module holds their shared error type
+//! and file helpers.
+
+pub(crate) mod cells;
+pub(crate) mod dem_check;
+pub(crate) mod export;
+pub(crate) mod mic;
+pub(crate) mod sample;
+pub(crate) mod skeleton;
+pub(crate) mod stress;
+pub(crate) mod table;
+pub(crate) mod triangulate;
+
+pub(crate) use self::{
+    cells::cells,
+    dem_check::{dem_check, DemArgs},
+    export::export,
+    mic::mic,
+    sample::{sample, SampleArgs},
+    skeleton::{skeleton, SkeletonOutputs},
+    stress::{stress, StressArgs},
+    table::{pareto, table},
+    triangulate::triangulate,
+};
+pub(crate) use powerpack::io::points;
+pub(crate) use powerpack::power::RegularTriangulation;
+pub(crate) use std::io::Write;
+pub(crate) use std::path::{Path, PathBuf};
+pub(crate) use std::time::Instant;
+
+/// A failure the user can act on: printed as one message, exit status 2.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum CliError {
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: {source}")]
+    Points {
+        path: String,
+        source: points::PointsError,
+    },
+    #[error("{0}")]
+    Input(#[from] powerpack::predicates::InputError),
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Bug(#[from] powerpack::power::ValidationError),
+    #[error("{0}")]
+    Domain(#[from] powerpack::polygon::DomainError),
+    #[error("give a shape name or --polygon FILE (not both)")]
+    ShapeChoice,
+    #[error("{0}")]
+    Mic(#[from] powerpack::skeleton::MicError),
+    #[error("{0}")]
+    Psd(#[from] powerpack::optimize::psd::PsdError),
+    #[error("{0}")]
+    Sample(#[from] powerpack::optimize::sampler::SampleError),
+    #[error("unknown method `{0}`: use ours, paper, poisson, sph or front")]
+    Method(String),
+    #[error("unknown start `{0}`: use front or diagram")]
+    Start(String),
+    #[error("{0}")]
+    Baseline(#[from] powerpack::baselines::BaselineError),
+    #[error("{0}")]
+    Table(#[from] powerpack::baselines::table::TableError),
+    #[error("--budgets: `{0}` is not a list of positive whole numbers")]
+    Budgets(String),
+    #[error("--shapes: the list is empty")]
+    NoShapes,
+    #[error("{0}")]
+    Skeleton(#[from] powerpack::skeleton::SkeletonError),
+    #[error("--weights: `{0}` is not a number")]
+    Weights(String),
+    #[error("unknown generator `{0}`: use one of {1}")]
+    Generator(String, String),
+    #[error("{0} stress cases gave an invalid result or panicked (listed above)")]
+    StressFailed(u64),
+    #[error("{0}")]
+    Export(#[from] powerpack::io::export::ExportError),
+    #[error("{path}: {source}")]
+    Particles {
+        path: String,
+        source: powerpack::io::particles::ParticlesError,
+    },
+    #[error("give a run folder or --particles FILE (not both)")]
+    ParticlesChoice,
+    #[error("{0}")]
+    Dem(#[from] powerpack::dem::DemError),
+    #[error("{path}: not a dem-check result: {message}")]
+    DemJson { path: String, message: String },
+    #[error("--inflate must be a finite number > 0, found {0}")]
+    Inflate(f64),
+}
+
+pub(crate) fn read_input(path: &Path) -> Result<String, CliError> {
+    let name = path.display().to_string();
+    if name == "-" {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+            .map_err(|source| CliError::Read { path: name, source })?;
+        return Ok(s);
+    }
+    std::fs::read_to_string(path).map_err(|source| CliError::Read { path: name, source })
+}
+
+/// Writes `text` to `path` atomically (a temporary file renamed into place), so a failed
+/// run never leaves a partial file. Non-regular targets such as `/dev/null` are written
+/// directly.
+pub(crate) fn write_output(path: Option<&Path>, text: &str) -> Result<(), CliError> {
+    write_output_with(path, |w| w.write_all(text.as_bytes()))
+}
+
+/// [`write_output`] for text produced piecewise by `write`, through a buffer, so large
+/// outputs are never held in memory whole.
+pub(crate) fn write_output_with(
+    path: Option<&Path>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    let buffered = |inner: &mut dyn Write| {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, inner);
+        write(&mut w)?;
+        w.flush()
+    };
+    let Some(path) = path else {
+        let mut out = std::io::stdout().lock();
+        return buffered(&mut out).map_err(|source| {
+            // The reader has gone (`| head`): nothing is left to say.
+            if source.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            CliError::Write {
+                path: "standard output".into(),
+                source,
+            }
+        });
+    };
+    let err = |source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    };
+    if path.exists() && !path.is_file() {
+        let mut f = std::fs::File::create(path).map_err(err)?;
+        return buffered(&mut f).map_err(err);
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
+    buffered(tmp.as_file_mut()).map_err(err)?;
+    // Temporary files are private (0600); a result file should read like any other.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))
+            .map_err(err)?;
+    }
+    tmp.persist(path).map_err(|e| err(e.error))?;
+    Ok(())
+}
+
+/// Reads a points file (`-` is standard input) line by line.
+pub(crate) fn read_points(
+    path: &Path,
+) -> Result<Vec<powerpack::predicates::WeightedPoint>, CliError> {
+    let name = path.display().to_string();
+    let read_err = |source| CliError::Read {
+        path: name.clone(),
+        source,
+    };
+    let parsed = if name == "-" {
+        points::parse_reader(std::io::stdin().lock())
+    } else {
+        let f = std::fs::File::open(path).map_err(read_err)?;
+        points::parse_reader(std::io::BufReader::with_capacity(1 << 16, f))
+    };
+    parsed
+        .map_err(read_err)?
+        .map_err(|source| CliError::Points {
+            path: name.clone(),
+            source,
+        })
+}
+
+pub(crate) fn load_domain(
+    name: Option<&str>,
+    polygon: Option<&Path>,
+) -> Result<powerpack::polygon::Domain, CliError> {
+    use powerpack::polygon::Domain;
+    match (name, polygon) {
+        (Some(n), None) => Ok(Domain::embedded(n)?),
+        (None, Some(p)) => Ok(Domain::from_file(p)?),
+        _ => Err(CliError::ShapeChoice),
+    }
+}
+
+pub(crate) fn parse_psd(spec: &str) -> Result<powerpack::optimize::psd::Psd, CliError> {
+    use powerpack::optimize::psd::Psd;
+    Ok(if Path::new(spec).is_file() {
+        Psd::from_file(spec)?
+    } else {
+        Psd::parse(spec)?
+    })
+}
+
+pub(crate) fn create_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
+        source,
+    })
+}
+
+/// Prints lines to standard output; a closed standard output (e.g. piped into `head`)
+/// is not an error of the run.
+pub(crate) fn print_lines(lines: &[String]) {
+    let mut out = std::io::stdout().lock();
+    for l in lines {
+        if writeln!(out, "{l}").is_err() {
+            break;
+        }
+    }
+}
+
+pub(crate) fn shapes() {
+    outln!(
+        "{:<8} {:>8} {:>6} {:>14}",
+        "name",
+        "vertices",
+        "holes",
+        "area"
+    );
+    for (name, vertices, holes, area) in powerpack::polygon::embedded_summary() {
+        outln!("{name:<8} {vertices:>8} {holes:>6} {area:>14.1}");
+    }
+}

@@ -1,0 +1,336 @@
+//! `powerpack sample`: the sampler (`powerpack::sample`) or a baseline, and every output file of a run.
+
+use super::*;
+
+pub(crate) struct SampleArgs<'a> {
+    pub(crate) name: Option<&'a str>,
+    pub(crate) polygon: Option<&'a Path>,
+    pub(crate) psd: &'a str,
+    pub(crate) method: &'a str,
+    pub(crate) start: &'a str,
+    pub(crate) iterations: Option<usize>,
+    pub(crate) initial: Option<usize>,
+    pub(crate) run_frozen: bool,
+    pub(crate) seed: u64,
+    pub(crate) attempts: Option<usize>,
+    pub(crate) thorough: bool,
+    pub(crate) out: Option<&'a Path>,
+    pub(crate) quiet: bool,
+    pub(crate) export: &'a [String],
+    pub(crate) export_scale: f64,
+}
+
+pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
+    use powerpack::io::{particles, plots};
+    use powerpack::optimize::psd::Psd;
+    use powerpack::optimize::sampler::{self, Method, SampleOptions, Start};
+    use std::io::IsTerminal;
+
+    let name = if a.polygon.is_none() {
+        Some(a.name.unwrap_or("bunny"))
+    } else {
+        a.name
+    };
+    let domain = load_domain(name, a.polygon)?;
+    let psd = if Path::new(a.psd).is_file() {
+        Psd::from_file(a.psd)?
+    } else {
+        Psd::parse(a.psd)?
+    };
+    // Export formats are checked before the (long) run.
+    let formats = parse_formats(a.export)?;
+    let known =
+        a.method == "paper" || powerpack::baselines::Baseline::from_name(a.method).is_some();
+    if a.thorough && known {
+        eprintln!(
+            "powerpack sample: note: --thorough applies to --method ours; {} ignores it",
+            a.method
+        );
+    }
+    let method = match a.method {
+        "ours" => Method::Ours,
+        "paper" => Method::Paper,
+        other => match powerpack::baselines::Baseline::from_name(other) {
+            Some(b) => return sample_baseline(a, &domain, &psd, b),
+            None => return Err(CliError::Method(other.to_string())),
+        },
+    };
+    let start = match a.start {
+        "front" => Start::Front,
+        "diagram" => Start::Diagram,
+        other => return Err(CliError::Start(other.to_string())),
+    };
+    if method == Method::Ours && start == Start::Front {
+        for (given, flag) in [
+            (a.iterations.is_some(), "--iterations"),
+            (a.initial.is_some(), "--initial"),
+        ] {
+            if given {
+                eprintln!(
+                    "powerpack sample: note: {flag} applies to --start diagram (and --method \
+                     paper); the default front start ignores it"
+                );
+            }
+        }
+    }
+    let mut options = SampleOptions::default()
+        .with_method(method)
+        .with_start(start)
+        .with_initial(a.initial)
+        .with_seed(a.seed);
+    if let Some(k) = a.attempts {
+        options.attempts = k;
+    }
+    if a.run_frozen {
+        if method != Method::Paper {
+            eprintln!("powerpack sample: note: --run-frozen applies to --method paper only");
+        }
+        options = options.with_stop_when_frozen(false);
+    }
+    if a.thorough {
+        options.stall_window = 100;
+        options.local_below = 0;
+    }
+    if let Some(n) = a.iterations {
+        options = options.with_iterations(n);
+    } else if method == Method::Paper {
+        // The paper's setting.
+        options = options.with_iterations(3000);
+    }
+    let label = domain.name().unwrap_or("polygon").to_string();
+    let dir = a
+        .out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| Path::new("powerpack-out").join(&label));
+    let bar = if a.quiet || !std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(options.iterations as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {bar:30} {pos}/{len} iterations  {msg}",
+            )
+            .expect("a valid template"),
+        );
+        b
+    };
+    let t0 = Instant::now();
+    let result = sampler::sample_reporting(&domain, &psd, &options, |p| match p {
+        sampler::Progress::Iteration(row) => {
+            bar.set_position(row.iteration as u64);
+            bar.set_message(format!(
+                "porosity {:.4}  particles {}",
+                row.porosity, row.particles
+            ));
+        }
+        sampler::Progress::Stage(stage) => {
+            // The later stages have no count: keep the bar moving while they run.
+            bar.enable_steady_tick(std::time::Duration::from_millis(120));
+            bar.set_message(stage.to_string());
+        }
+    })?;
+    bar.finish_and_clear();
+    let seconds = t0.elapsed().as_secs_f64();
+    let m = &result.metrics;
+    let summary = serde_json::json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "shape": label,
+        "domain_area": domain.area(),
+        "psd": psd.to_string(),
+        "options": &options,
+        "metrics": m,
+        "iterations": result.iterations,
+        "relocated_sites": result.relocated,
+        "dropped_particles": result.dropped,
+        "shrunk_particles": result.shrunk,
+        "paper": result.paper,
+        "seconds": seconds,
+        "seconds_per_iteration": seconds / result.iterations.max(1) as f64,
+    });
+    // Everything is computed before anything is written; each file is written whole.
+    std::fs::create_dir_all(&dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let files = [
+        ("particles.csv", particles::write_csv(&result.packing)),
+        (
+            "summary.json",
+            serde_json::to_string_pretty(&summary).expect("json") + "\n",
+        ),
+        ("packing.svg", plots::packing_svg(&domain, &result.packing)),
+        ("history.csv", plots::history_csv(&result.history)),
+        ("porosity.svg", plots::history_svg(&result.history)),
+        ("psd.svg", plots::psd_svg(&psd, &result.packing)),
+    ];
+    for (file, text) in &files {
+        write_output(Some(&dir.join(file)), text)?;
+    }
+    for f in formats {
+        export_files(&result.packing, f, a.export_scale, &dir.join("export"))?;
+    }
+    let mut lines: Vec<String> = Vec::new();
+    lines.push(format!(
+        "powerpack sample: {label}, PSD {psd}, method {}",
+        a.method
+    ));
+    lines.push(format!("  particles        {}", m.count));
+    lines.push(format!("  porosity         {:.4}", m.porosity));
+    lines.push(format!("  size RMSPE       {:.4} (per particle)", m.rmspe));
+    lines.push(format!("  bin RMSPE        {:.4}", m.bin_rmspe));
+    lines.push(format!("  KS distance      {:.4}", m.ks));
+    lines.push(format!("  overlaps         {} (exact check)", m.overlaps));
+    if method == Method::Ours && start == Start::Front {
+        lines.push(format!(
+            "  start            advancing front, then jamming; {seconds:.2} s"
+        ));
+    } else {
+        lines.push(format!(
+            "  iterations       {} in {seconds:.2} s",
+            result.iterations
+        ));
+    }
+    if let Some(p) = &result.paper {
+        lines.push(format!(
+            "  sites            {} appended, {} removed, {} moved off an outside centroid",
+            p.appended, p.removed, p.rescued
+        ));
+        if let Some(it) = p.frozen_at {
+            let stopped = if options.stop_when_frozen && result.iterations < options.iterations {
+                "; stopped there, later iterations would change nothing"
+            } else {
+                ""
+            };
+            lines.push(format!(
+                "  frozen           from iteration {it}: every append removed at once{stopped}"
+            ));
+        }
+    }
+    lines.push(format!("  output           {}", dir.display()));
+    // A closed standard output (e.g. piped into `head`) is not an error of the run.
+    let mut out = std::io::stdout().lock();
+    for l in lines {
+        if writeln!(out, "{l}").is_err() {
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// `sample --method poisson|sph|front`: the same run folder as `ours`, plus
+/// particles_unfixed.csv for poisson and sph.
+pub(crate) fn sample_baseline(
+    a: &SampleArgs,
+    domain: &powerpack::polygon::Domain,
+    psd: &powerpack::optimize::psd::Psd,
+    baseline: powerpack::baselines::Baseline,
+) -> Result<(), CliError> {
+    use powerpack::baselines::{self, Baseline, BaselineOptions};
+    use powerpack::io::{particles, plots};
+    let options = BaselineOptions::default().with_seed(a.seed);
+    let label = domain.name().unwrap_or("polygon").to_string();
+    let dir = a
+        .out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| Path::new("powerpack-out").join(&label));
+    let t0 = Instant::now();
+    let result = baselines::run(baseline, domain, psd, &options)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let m = &result.metrics;
+    let summary = serde_json::json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "shape": label,
+        "domain_area": domain.area(),
+        "psd": psd.to_string(),
+        "method": baseline.name(),
+        "options": &options,
+        "metrics": m,
+        "overlaps_before_fix": result.overlaps_before_fix,
+        "max_relative_overlap_before_fix": result.max_relative_overlap_before_fix,
+        "outside_before_fix": result.outside_before_fix,
+        "fix_rounds": result.fix_rounds,
+        "dropped_particles": result.dropped,
+        "shrunk_particles": result.shrunk,
+        "work": result.work,
+        "seconds": seconds,
+    });
+    let mut files = vec![
+        ("particles.csv", particles::write_csv(&result.packing)),
+        (
+            "summary.json",
+            serde_json::to_string_pretty(&summary).expect("json") + "\n",
+        ),
+        ("packing.svg", plots::packing_svg(domain, &result.packing)),
+        ("history.csv", plots::history_csv(&result.history)),
+        ("psd.svg", plots::psd_svg(psd, &result.packing)),
+    ];
+    if result.history.len() >= 2 {
+        files.push(("porosity.svg", plots::history_svg(&result.history)));
+    }
+    if matches!(baseline, Baseline::Poisson | Baseline::Sph) {
+        files.push((
+            "particles_unfixed.csv",
+            particles::write_csv(&result.unfixed),
+        ));
+    }
+    create_dir(&dir)?;
+    for (file, text) in &files {
+        write_output(Some(&dir.join(file)), text)?;
+    }
+    for f in parse_formats(a.export)? {
+        export_files(&result.packing, f, a.export_scale, &dir.join("export"))?;
+    }
+    print_lines(&[
+        format!(
+            "powerpack sample: {label}, PSD {psd}, method {}",
+            baseline.name()
+        ),
+        format!("  particles        {}", m.count),
+        format!("  porosity         {:.4}", m.porosity),
+        format!("  size RMSPE       {:.4} (per particle)", m.rmspe),
+        format!("  bin RMSPE        {:.4}", m.bin_rmspe),
+        format!("  KS distance      {:.4}", m.ks),
+        format!(
+            "  before the fix   {} overlapping pairs, max relative overlap {:.4}",
+            result.overlaps_before_fix, result.max_relative_overlap_before_fix
+        ),
+        format!("  overlaps         {} (exact check)", m.overlaps),
+        format!("  time             {seconds:.2} s"),
+        format!("  output           {}", dir.display()),
+    ]);
+    Ok(())
+}
+
+pub(crate) fn parse_formats(
+    specs: &[String],
+) -> Result<Vec<powerpack::io::export::Format>, CliError> {
+    let mut formats = Vec::new();
+    for part in specs.iter().flat_map(|s| s.split(',')) {
+        let f = part.parse()?;
+        if !formats.contains(&f) {
+            formats.push(f);
+        }
+    }
+    Ok(formats)
+}
+
+/// Writes one export into `dir`; every file is computed before any is written.
+pub(crate) fn export_files(
+    packing: &powerpack::optimize::Packing,
+    format: powerpack::io::export::Format,
+    scale: f64,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    let files = powerpack::io::export::export(packing, format, scale)?;
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = dir.join(name);
+        write_output(Some(&path), &text)?;
+        written.push(path);
+    }
+    Ok(written)
+}
