@@ -350,18 +350,11 @@ fn sample(
         .with_start(start)
         .with_seed(seed)
         .with_initial(initial)
-        .with_stop_when_frozen(!run_frozen);
-    match iterations {
-        Some(n) => options = options.with_iterations(n),
-        None if method == Method::Paper => options = options.with_iterations(3000),
-        None => {}
-    }
+        .with_stop_when_frozen(!run_frozen)
+        .with_thorough(thorough)
+        .with_iterations_or_method_default(iterations);
     if let Some(k) = attempts {
         options.attempts = k;
-    }
-    if thorough {
-        options.stall_window = 100;
-        options.local_below = 0;
     }
     // Ctrl-C: the observer asks Python for pending signals at every event and stops the
     // run on one; the signal's exception is raised after.

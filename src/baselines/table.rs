@@ -140,7 +140,7 @@ pub fn run_one(
                 // of `ours` has.
                 o = o.with_iterations(n).with_start(Start::Diagram);
             } else if m == Method::Paper {
-                o = o.with_iterations(3000);
+                o = o.with_iterations(crate::optimize::sampler::PAPER_ITERATIONS);
             }
             let r =
                 sampler::sample(domain, psd, &o, |_| {}).map_err(|source| TableError::Sample {

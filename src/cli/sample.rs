@@ -87,16 +87,9 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         }
         options = options.with_stop_when_frozen(false);
     }
-    if a.thorough {
-        options.stall_window = 100;
-        options.local_below = 0;
-    }
-    if let Some(n) = a.iterations {
-        options = options.with_iterations(n);
-    } else if method == Method::Paper {
-        // The paper's setting.
-        options = options.with_iterations(3000);
-    }
+    options = options
+        .with_thorough(a.thorough)
+        .with_iterations_or_method_default(a.iterations);
     let label = domain.name().unwrap_or("polygon").to_string();
     let dir = a
         .out

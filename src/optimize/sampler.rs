@@ -259,6 +259,25 @@ impl SampleOptions {
         self.stop_when_frozen = stop;
         self
     }
+    /// `sample --thorough`: slower and denser on large packings (every compression level
+    /// relaxes every disc, and a relaxation gets 100 steps, not 25, to cut its worst
+    /// overlap by 1 %).
+    pub fn with_thorough(mut self, on: bool) -> Self {
+        if on {
+            self.stall_window = 100;
+            self.local_below = 0;
+        }
+        self
+    }
+    /// `iterations` if given, else the method's own count: the paper's
+    /// [`PAPER_ITERATIONS`] for [`Method::Paper`], the default otherwise.
+    pub fn with_iterations_or_method_default(self, iterations: Option<usize>) -> Self {
+        match (iterations, self.method) {
+            (Some(n), _) => self.with_iterations(n),
+            (None, Method::Paper) => self.with_iterations(PAPER_ITERATIONS),
+            (None, Method::Ours) => self,
+        }
+    }
     /// Reports progress to `f`, which may stop the run (see [`SampleOptions::observer`]).
     pub fn with_observer(
         mut self,
@@ -268,6 +287,9 @@ impl SampleOptions {
         self
     }
 }
+
+/// The iterations the paper runs (its Section 5) and `paper` runs by default.
+pub const PAPER_ITERATIONS: usize = 3000;
 
 /// Why sampling failed.
 #[derive(Debug, thiserror::Error)]
