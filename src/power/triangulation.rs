@@ -141,6 +141,9 @@ impl Stars<'_> {
 #[error("invalid regular triangulation (this is a bug): {0}")]
 pub struct ValidationError(pub String);
 
+/// Faces per rayon task of [`RegularTriangulation::validate`].
+const VALIDATE_CHUNK: usize = 1 << 14;
+
 /// The regular triangulation (weighted Delaunay triangulation) of weighted points.
 ///
 /// Every decision uses exact, symbolically perturbed predicates (weights perturbed by
@@ -979,6 +982,45 @@ impl RegularTriangulation {
     /// formula, counterclockwise triangles, every interior edge locally regular, a convex
     /// hull, every vertex's status, and every hidden site redundant (its lift on or above
     /// the triangulation's lifted surface).
+    /// The checks of one live face for [`Self::validate`]: at most one infinite vertex,
+    /// a finite face counterclockwise and every edge with a finite neighbour locally
+    /// regular (exact predicates). `None` if it passes.
+    fn check_face(&self, f: FaceId) -> Option<String> {
+        let v = self.hull.face(f);
+        if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
+            return Some(format!("face {f} has the infinite vertex twice"));
+        }
+        if v.contains(&INFINITE) {
+            return None;
+        }
+        let [a, b, c] = v.map(|x| self.pos(x));
+        if orient2d(&a, &b, &c) != Sign::Positive {
+            return Some(format!(
+                "triangle {:?} is not counterclockwise",
+                v.map(|x| self.idx(x))
+            ));
+        }
+        for i in 0..3 {
+            let g = self.hull.neighbours(f)[i];
+            let w = self.hull.face(g);
+            if w.contains(&INFINITE) {
+                continue;
+            }
+            let k = (0..3)
+                .find(|&k| !v.contains(&w[k]))
+                .expect("neighbour has an apex");
+            let [pa, pb, pc] = v.map(|x| self.site(self.idx(x)));
+            if power_test(pa, pb, pc, self.site(self.idx(w[k]))) == Sign::Positive {
+                return Some(format!(
+                    "edge {}-{} is not locally regular",
+                    self.idx(v[(i + 1) % 3]),
+                    self.idx(v[(i + 2) % 3])
+                ));
+            }
+        }
+        None
+    }
+
     pub fn validate(&self) -> Result<(), ValidationError> {
         let err = |s: String| Err(ValidationError(s));
         let n = self.vertex_of.len();
@@ -1009,44 +1051,25 @@ impl RegularTriangulation {
             _ => {}
         }
         self.hull.check_topology().map_err(ValidationError)?;
+        // Each face's orientation and the local regularity of its edges are independent
+        // checks: spread over the cores, reporting the first failing face in face order
+        // (the same message as a sequential check).
+        let faces = self.hull.face_slots();
+        let first_failure = (0..faces)
+            .into_par_iter()
+            .with_min_len(VALIDATE_CHUNK)
+            .filter(|&f| self.hull.is_alive(f as FaceId))
+            .map(|f| self.check_face(f as FaceId))
+            .find_first(Option::is_some)
+            .flatten();
+        if let Some(message) = first_failure {
+            return err(message);
+        }
         let mut vertex_seen = vec![false; n];
         for f in self.hull.live_faces() {
-            let v = self.hull.face(f);
-            for &x in &v {
+            for &x in &self.hull.face(f) {
                 if x != INFINITE {
                     vertex_seen[self.idx(x)] = true;
-                }
-            }
-            if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
-                return err(format!("face {f} has the infinite vertex twice"));
-            }
-            if v.contains(&INFINITE) {
-                continue;
-            }
-            let [a, b, c] = v.map(|x| self.pos(x));
-            if orient2d(&a, &b, &c) != Sign::Positive {
-                return err(format!(
-                    "triangle {:?} is not counterclockwise",
-                    v.map(|x| self.idx(x))
-                ));
-            }
-            // Local regularity across each edge with a finite neighbour.
-            for i in 0..3 {
-                let g = self.hull.neighbours(f)[i];
-                let w = self.hull.face(g);
-                if w.contains(&INFINITE) {
-                    continue;
-                }
-                let k = (0..3)
-                    .find(|&k| !v.contains(&w[k]))
-                    .expect("neighbour has an apex");
-                let [pa, pb, pc] = v.map(|x| self.site(self.idx(x)));
-                if power_test(pa, pb, pc, self.site(self.idx(w[k]))) == Sign::Positive {
-                    return err(format!(
-                        "edge {}-{} is not locally regular",
-                        self.idx(v[(i + 1) % 3]),
-                        self.idx(v[(i + 2) % 3])
-                    ));
                 }
             }
         }
@@ -1174,4 +1197,34 @@ enum Walk {
     Face(FaceId),
     /// A finite face with a vertex at the point's position.
     Vertex(FaceId, VertexId),
+}
+
+#[cfg(test)]
+mod validate_tests {
+    use super::*;
+
+    /// A site made much lighter after the build should be hidden: the mesh that still
+    /// holds it has edges that are not locally regular, and the parallel check finds
+    /// them, with the message of the first failing face.
+    #[test]
+    fn validate_finds_a_corrupted_weight() {
+        let pts: Vec<WeightedPoint> = (0..400)
+            .map(|k| {
+                let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                WeightedPoint::new(i + 0.013 * j * j, j + 0.011 * i * i, 0.0)
+            })
+            .collect();
+        let mut t = RegularTriangulation::new(&pts).unwrap();
+        t.validate().unwrap();
+        let v = t.vertex_of[210] as usize;
+        t.by_vertex[v].w = -100.0;
+        let e = t.validate().unwrap_err();
+        assert!(e.0.contains("not locally regular"), "{e}");
+        // The first failure in face order, whatever the thread count.
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        assert_eq!(one.install(|| t.validate().unwrap_err()), e);
+    }
 }
