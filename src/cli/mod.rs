@@ -170,23 +170,11 @@ pub(crate) fn write_output_with(
 pub(crate) fn read_points(
     path: &Path,
 ) -> Result<Vec<powerpack::predicates::WeightedPoint>, CliError> {
-    let name = path.display().to_string();
-    let read_err = |source| CliError::Read {
-        path: name.clone(),
+    // The whole text, parsed on every core; it is freed before the build.
+    points::parse_parallel(read_input(path)?).map_err(|source| CliError::Points {
+        path: path.display().to_string(),
         source,
-    };
-    let parsed = if name == "-" {
-        points::parse_reader(std::io::stdin().lock())
-    } else {
-        let f = std::fs::File::open(path).map_err(read_err)?;
-        points::parse_reader(std::io::BufReader::with_capacity(1 << 16, f))
-    };
-    parsed
-        .map_err(read_err)?
-        .map_err(|source| CliError::Points {
-            path: name.clone(),
-            source,
-        })
+    })
 }
 
 pub(crate) fn load_domain(

@@ -23,6 +23,47 @@ pub fn parse(text: &str) -> Result<Vec<WeightedPoint>, PointsError> {
     Ok(out)
 }
 
+/// [`parse`] on every core: the text is cut at line ends into pieces of about a
+/// megabyte, parsed at once and joined in order. Any bad line sends the whole text back
+/// through [`parse`], so the error (first bad line, its number) is the sequential one.
+///
+/// Takes the text and frees it before joining the pieces, so the peak is the text and
+/// the points, or the points twice, whichever is larger.
+pub fn parse_parallel(text: String) -> Result<Vec<WeightedPoint>, PointsError> {
+    use rayon::prelude::*;
+    const PIECE: usize = 1 << 20;
+    if text.len() < 2 * PIECE {
+        return parse(&text);
+    }
+    let bytes = text.as_bytes();
+    let mut bounds = vec![0];
+    let mut at = PIECE;
+    while at < bytes.len() {
+        match bytes[at..].iter().position(|&b| b == b'\n') {
+            Some(k) => {
+                at += k + 1;
+                bounds.push(at);
+                at += PIECE;
+            }
+            None => break,
+        }
+    }
+    if *bounds.last().expect("starts with 0") < bytes.len() {
+        bounds.push(bytes.len());
+    }
+    let pieces: Result<Vec<Vec<WeightedPoint>>, PointsError> = bounds
+        .par_windows(2)
+        .map(|w| parse(&text[w[0]..w[1]]))
+        .collect();
+    match pieces {
+        Ok(pieces) => {
+            drop(text);
+            Ok(pieces.concat())
+        }
+        Err(_) => parse(&text),
+    }
+}
+
 /// [`parse`] reading line by line, so a large file is never held in memory whole. The
 /// outer error is a read failure (including invalid UTF-8), the inner one a bad line.
 pub fn parse_reader<R: std::io::BufRead>(
@@ -130,5 +171,31 @@ mod tests {
             WeightedPoint::new(1.0 / 3.0, 2.0, 0.0),
         ];
         assert_eq!(parse(&write(&pts)).unwrap(), pts);
+    }
+}
+
+#[cfg(test)]
+mod parallel_tests {
+    use super::*;
+
+    /// Large enough to be cut into pieces: the same points as the sequential parse, and
+    /// a bad line far into the text gets its own line number.
+    #[test]
+    fn the_parallel_parse_is_the_sequential_one() {
+        let mut text = String::new();
+        for k in 0..200_000u32 {
+            text.push_str(&format!("{} {}.5 {}\n", k, k % 977, k % 13));
+            if k % 1000 == 0 {
+                text.push_str("# a comment\n\n");
+            }
+        }
+        assert!(text.len() > 2 << 20, "{}", text.len());
+        assert_eq!(parse_parallel(text.clone()).unwrap(), parse(&text).unwrap());
+        let bad = text.replacen("150000 ", "150000 x ", 1);
+        let line = bad.lines().position(|l| l.starts_with("150000 ")).unwrap() + 1;
+        match parse_parallel(bad.clone()) {
+            Err(PointsError::FieldCount { line: l, found: 4 }) => assert_eq!(l, line),
+            other => panic!("{other:?}"),
+        }
     }
 }
