@@ -49,9 +49,15 @@ enum Command {
         #[arg(long)]
         polygon: Option<PathBuf>,
         /// Size distribution: a spec `p:a-b,...`, a preset (paper, small-rich, mono40,
-        /// uniform, trimodal) or a CSV file of the cumulative distribution `radius,F`.
+        /// uniform, trimodal) or a CSV file of the cumulative distribution `radius,F`
+        /// or `diameter,passing` (a sieve curve).
         #[arg(long, default_value = "paper")]
         psd: String,
+        /// What the PSD's fractions count: `count` (default) or `mass` (a sieve curve's
+        /// % passing by mass; in 2D a disc's mass is r^2 per unit thickness). A PSD
+        /// file may say it with a line `basis = mass`; presets stay by count.
+        #[arg(long, value_name = "count|mass")]
+        psd_basis: Option<String>,
         /// Method: ours (default), paper, or a baseline: poisson, sph, front. The
         /// baselines poisson and sph also write particles_unfixed.csv (the packing before
         /// the overlap fix).
@@ -314,6 +320,7 @@ fn main() -> ExitCode {
             name,
             polygon,
             psd,
+            psd_basis,
             method,
             start,
             iterations,
@@ -330,6 +337,7 @@ fn main() -> ExitCode {
             name: name.as_deref(),
             polygon: polygon.as_deref(),
             psd,
+            psd_basis: psd_basis.as_deref(),
             method,
             start,
             iterations: *iterations,

@@ -1,11 +1,13 @@
 //! `powerpack sample`: the sampler (`powerpack::sample`) or a baseline, and every output file of a run.
 
 use super::*;
+use powerpack::optimize::Basis;
 
 pub(crate) struct SampleArgs<'a> {
     pub(crate) name: Option<&'a str>,
     pub(crate) polygon: Option<&'a Path>,
     pub(crate) psd: &'a str,
+    pub(crate) psd_basis: Option<&'a str>,
     pub(crate) method: &'a str,
     pub(crate) start: &'a str,
     pub(crate) iterations: Option<usize>,
@@ -32,11 +34,11 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         a.name
     };
     let domain = load_domain(name, a.polygon)?;
-    let psd = if Path::new(a.psd).is_file() {
-        Psd::from_file(a.psd)?
-    } else {
-        Psd::parse(a.psd)?
-    };
+    let basis = a
+        .psd_basis
+        .map(str::parse::<powerpack::optimize::Basis>)
+        .transpose()?;
+    let psd = Psd::from_arg(a.psd, basis)?;
     // Export formats are checked before the (long) run.
     let formats = parse_formats(a.export)?;
     let known =
@@ -130,6 +132,7 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         "shape": label,
         "domain_area": domain.area(),
         "psd": psd.to_string(),
+        "psd_basis": psd.basis(),
         "options": &options,
         "metrics": m,
         "iterations": result.iterations,
@@ -164,13 +167,24 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
     }
     let mut lines: Vec<String> = Vec::new();
     lines.push(format!(
-        "powerpack sample: {label}, PSD {psd}, method {}",
+        "powerpack sample: {label}, PSD {psd} (by {}), method {}",
+        psd.basis(),
         a.method
     ));
     lines.push(format!("  particles        {}", m.count));
     lines.push(format!("  porosity         {:.4}", m.porosity));
     lines.push(format!("  size RMSPE       {:.4} (per particle)", m.rmspe));
-    lines.push(format!("  bin RMSPE        {:.4}", m.bin_rmspe));
+    lines.push(format!(
+        "  bin RMSPE        {:.4} (by {}, largest bin error {:.4})",
+        m.bin_rmspe, m.psd_basis, m.bin_max_error
+    ));
+    lines.push(bin_line("by count", &m.bin_fractions, &psd, Basis::Count));
+    lines.push(bin_line(
+        "by mass",
+        &m.bin_mass_fractions,
+        &psd,
+        Basis::Mass,
+    ));
     lines.push(format!("  KS distance      {:.4}", m.ks));
     lines.push(format!("  overlaps         {} (exact check)", m.overlaps));
     if method == Method::Ours && start == Start::Front {
@@ -235,6 +249,7 @@ pub(crate) fn sample_baseline(
         "shape": label,
         "domain_area": domain.area(),
         "psd": psd.to_string(),
+        "psd_basis": psd.basis(),
         "method": baseline.name(),
         "options": &options,
         "metrics": m,
@@ -275,13 +290,19 @@ pub(crate) fn sample_baseline(
     }
     print_lines(&[
         format!(
-            "powerpack sample: {label}, PSD {psd}, method {}",
+            "powerpack sample: {label}, PSD {psd} (by {}), method {}",
+            psd.basis(),
             baseline.name()
         ),
         format!("  particles        {}", m.count),
         format!("  porosity         {:.4}", m.porosity),
         format!("  size RMSPE       {:.4} (per particle)", m.rmspe),
-        format!("  bin RMSPE        {:.4}", m.bin_rmspe),
+        format!(
+            "  bin RMSPE        {:.4} (by {}, largest bin error {:.4})",
+            m.bin_rmspe, m.psd_basis, m.bin_max_error
+        ),
+        bin_line("by count", &m.bin_fractions, psd, Basis::Count),
+        bin_line("by mass", &m.bin_mass_fractions, psd, Basis::Mass),
         format!("  KS distance      {:.4}", m.ks),
         format!(
             "  before the fix   {} overlapping pairs, max relative overlap {:.4}",
@@ -292,6 +313,23 @@ pub(crate) fn sample_baseline(
         format!("  output           {}", dir.display()),
     ]);
     Ok(())
+}
+
+/// `  by mass          0.301 (0.300) 0.702 (0.700)`: each bin's fraction, the PSD's in
+/// brackets.
+fn bin_line(
+    label: &str,
+    fractions: &[f64],
+    psd: &powerpack::optimize::psd::Psd,
+    on: powerpack::optimize::Basis,
+) -> String {
+    let want = psd.bin_probabilities_in(on);
+    let cells: Vec<String> = fractions
+        .iter()
+        .zip(&want)
+        .map(|(f, p)| format!("{f:.3} ({p:.3})"))
+        .collect();
+    format!("  {label:<16} {}", cells.join(" "))
 }
 
 pub(crate) fn parse_formats(

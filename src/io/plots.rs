@@ -493,8 +493,12 @@ pub fn history_csv(rows: &[HistoryRow]) -> String {
 }
 
 /// The PSD's target CDF (solid) against the empirical CDF of the packing's radii
-/// (dashed step function), with axes, a legend and the Kolmogorov-Smirnov distance.
+/// (dashed step function), with axes, a legend and the Kolmogorov-Smirnov distance, on
+/// the PSD's own basis ([`Psd::basis`]): by mass the fraction of the mass (`r^2` per
+/// unit thickness) below each radius, a sieve curve's "% passing".
 pub fn psd_svg(psd: &Psd, packing: &Packing) -> String {
+    use crate::optimize::Basis;
+    let basis = psd.basis();
     let (left, top, width, height) = (80.0, 40.0, 600.0, 360.0);
     let mut out = String::new();
     svg_open(&mut out, left + width + 30.0, top + height + 60.0);
@@ -541,41 +545,60 @@ pub fn psd_svg(psd: &Psd, packing: &Packing) -> String {
         left + 0.5 * width,
         20.0,
         "middle",
-        &format!("PSD {title}"),
+        &format!("PSD {title} (by {basis})"),
     );
+    let y_label = match basis {
+        Basis::Count => "cumulative fraction by count",
+        Basis::Mass => "cumulative fraction by mass (r^2)",
+    };
     axes(
         &mut out,
         (sx, &xa.ticks),
         (sy, &ya.ticks),
-        ("radius", "cumulative fraction"),
+        ("radius", y_label),
     );
     let pt = |r: f64, f: f64| (sx.at(r), sy.at(f));
     let mut target = vec![pt(x0, 0.0)];
+    // The CDF on its own basis is linear in each bin; on the other it is not, but the
+    // plot is on its own basis: three points a bin.
     for (a, b, _) in psd.bins() {
-        target.push(pt(a, psd.cdf_left(a)));
-        target.push(pt(a, psd.cdf(a)));
-        target.push(pt(b, psd.cdf(b)));
+        target.push(pt(a, psd.cdf_left_in(a, basis)));
+        target.push(pt(a, psd.cdf_in(a, basis)));
+        target.push(pt(b, psd.cdf_in(b, basis)));
     }
     target.push(pt(x1, 1.0));
     polyline(&mut out, &target, "#1f77b4", 2.0, false);
-    if !radii.is_empty() {
-        let n = radii.len() as f64;
+    // The empirical CDF on the basis (each disc weighing 1 or r^2) and its largest
+    // distance from the target, at each step's two sides.
+    let weight = |r: f64| match basis {
+        Basis::Count => 1.0,
+        Basis::Mass => r * r,
+    };
+    let total: f64 = radii.iter().map(|&r| weight(r)).sum();
+    let mut ks: f64 = if radii.is_empty() { 1.0 } else { 0.0 };
+    if !radii.is_empty() && total > 0.0 {
         let mut emp = vec![pt(x0, 0.0)];
         let mut i = 0;
+        let mut acc = 0.0;
         while i < radii.len() {
             let v = radii[i];
             let mut j = i;
+            let before = acc / total;
             while j < radii.len() && radii[j] == v {
+                acc += weight(radii[j]);
                 j += 1;
             }
-            emp.push(pt(v, i as f64 / n));
-            emp.push(pt(v, j as f64 / n));
+            let after = if j == radii.len() { 1.0 } else { acc / total };
+            ks = ks
+                .max((before - psd.cdf_left_in(v, basis)).abs())
+                .max((after - psd.cdf_in(v, basis)).abs());
+            emp.push(pt(v, before));
+            emp.push(pt(v, after));
             i = j;
         }
         emp.push(pt(x1, 1.0));
         polyline(&mut out, &emp, "#d62728", 1.5, true);
     }
-    let ks = crate::optimize::ks_distance(&radii, psd);
     let (lx, ly) = (left + width - 250.0, top + height - 60.0);
     let _ = writeln!(
         out,

@@ -5,7 +5,7 @@
 //! [`Packing::violations`]; everything else is a float construction.
 
 use super::packing::{Packing, PackingError};
-use super::psd::Psd;
+use super::psd::{Basis, Psd};
 use crate::polygon::Domain;
 
 /// The metrics of one packing against its domain and PSD.
@@ -18,11 +18,19 @@ pub struct Metrics {
     /// Per-particle size error `sqrt(mean(((r - t) / t)^2))`, `t` the target radius;
     /// 0 for no particles.
     pub rmspe: f64,
+    /// The basis of the PSD's fractions, the one [`Metrics::bin_rmspe`] is on.
+    pub psd_basis: Basis,
     /// The fraction of particles (by count) in each bin of [`Psd::bins`], in order.
     pub bin_fractions: Vec<f64>,
-    /// RMSPE of [`Metrics::bin_fractions`] against the bins' probabilities:
+    /// The fraction of the mass (`r^2` per unit thickness) in each bin, in order.
+    pub bin_mass_fractions: Vec<f64>,
+    /// RMSPE of the bin fractions on the PSD's own basis ([`Metrics::bin_fractions`]
+    /// by count, [`Metrics::bin_mass_fractions`] by mass) against the PSD's fractions:
     /// `sqrt(mean_k(((f_k - p_k) / p_k)^2))`; 1 for no particles.
     pub bin_rmspe: f64,
+    /// The largest `|f_k - p_k|` over the bins, on the PSD's own basis (absolute, in
+    /// fraction points); 1 for no particles.
+    pub bin_max_error: f64,
     /// Kolmogorov-Smirnov distance `sup |F_n(r) - F(r)|` between the radii's empirical
     /// CDF and the PSD's; 1 for no particles.
     pub ks: f64,
@@ -91,7 +99,21 @@ pub fn measure(packing: &Packing, domain: &Domain, psd: &Psd) -> Metrics {
         (s / n as f64).sqrt()
     };
     let bin_fractions = psd.bin_fractions(&radii);
-    let bin_rmspe = bin_rmspe(&bin_fractions, &psd.bin_probabilities());
+    let bin_mass_fractions = psd.bin_fractions_in(&radii, Basis::Mass);
+    let (own, probs) = match psd.basis() {
+        Basis::Count => (&bin_fractions, psd.bin_probabilities()),
+        Basis::Mass => (&bin_mass_fractions, psd.bin_probabilities_in(Basis::Mass)),
+    };
+    let (bin_rmspe, bin_max_error) = if n == 0 {
+        (1.0, 1.0)
+    } else {
+        let max = own
+            .iter()
+            .zip(&probs)
+            .map(|(f, p)| (f - p).abs())
+            .fold(0.0, f64::max);
+        (bin_rmspe(own, &probs), max)
+    };
     let min_r = psd.min_radius();
     let smallest_over_min = if n == 0 {
         0.0
@@ -107,8 +129,11 @@ pub fn measure(packing: &Packing, domain: &Domain, psd: &Psd) -> Metrics {
         count: n,
         porosity,
         rmspe,
+        psd_basis: psd.basis(),
         bin_rmspe,
+        bin_max_error,
         bin_fractions,
+        bin_mass_fractions,
         ks: ks_distance(&radii, psd),
         overlaps,
         max_relative_overlap,

@@ -23,4 +23,4 @@ pub use metrics::{
 pub use packing::{
     BoundaryIndex, DiscViolation, Packing, PackingError, Particle, ShrinkReport, MAX_SHRINK_ULPS,
 };
-pub use psd::{preset_names, Psd, PsdError, PRESETS};
+pub use psd::{preset_names, Basis, Psd, PsdError, PRESETS};

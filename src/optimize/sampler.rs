@@ -50,7 +50,7 @@
 
 use super::metrics::{bin_rmspe, measure, HistoryRow, Metrics};
 use super::packing::{Packing, Particle};
-use super::psd::Psd;
+use super::psd::{Basis, Psd};
 use crate::polygon::{Containment, Domain};
 use crate::power::{RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};
@@ -1192,13 +1192,16 @@ impl BinBalance {
             return None;
         }
         let (lo, hi, _) = self.bins[bin];
-        // The distribution is linear within a bin: the part of it up to `at_most`.
-        let part = if hi > lo {
+        let below: f64 = self.probs[..bin].iter().sum();
+        // The part of the bin's count up to `at_most`: linear in radius by count; by
+        // mass the count density within a bin goes as 1 / r^2, and the CDF says.
+        let part = if hi <= lo {
+            1.0
+        } else if psd.basis() == Basis::Count {
             ((at_most - lo) / (hi - lo)).clamp(0.0, 1.0)
         } else {
-            1.0
+            ((psd.cdf(at_most) - below) / self.probs[bin]).clamp(0.0, 1.0)
         };
-        let below: f64 = self.probs[..bin].iter().sum();
         let t = psd
             .quantile(below + rng.gen::<f64>() * part * self.probs[bin])
             .min(at_most);
