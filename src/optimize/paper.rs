@@ -44,7 +44,7 @@ use super::packing::Particle;
 use super::psd::Psd;
 use super::sampler::cell_mic;
 use crate::polygon::{Containment, Domain};
-use crate::power::{RegularTriangulation, RestrictedCell};
+use crate::power::{crosses_odd_approx, RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};
 use crate::skeleton::Circle;
 use rand::Rng;
@@ -163,18 +163,14 @@ fn point_in_cell(cell: &RestrictedCell, rng: &mut impl Rng) -> Option<Point2> {
     if !(lo.x < hi.x && lo.y < hi.y) {
         return None;
     }
+    // Even-odd over all rings: inside a piece and outside its holes.
     let inside = |q: Point2| {
-        let mut odd = false;
-        for ring in &cell.rings_approx {
-            for k in 0..ring.len() {
-                let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
-                if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)
-                {
-                    odd = !odd;
-                }
-            }
-        }
-        odd
+        cell.rings_approx
+            .iter()
+            .filter(|ring| crosses_odd_approx(q, ring))
+            .count()
+            % 2
+            == 1
     };
     (0..256)
         .map(|_| Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y)))

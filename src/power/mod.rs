@@ -13,7 +13,7 @@ mod stitch;
 mod triangulation;
 
 pub use cells::{power_center_approx, HalfPlane, PowerCell};
-pub use restricted::{BoundaryEdge, RestrictedCell, RestrictedDiagram};
+pub use restricted::{crosses_odd_approx, BoundaryEdge, RestrictedCell, RestrictedDiagram};
 #[doc(hidden)]
 pub use split::ring_in_domain_approx;
 pub use triangulation::{BuildStats, Location, RegularTriangulation, SiteStatus, ValidationError};

@@ -63,6 +63,20 @@ pub struct RestrictedCell {
     pub boundary_edges: Vec<BoundaryEdge>,
 }
 
+/// Whether a ray from `q` crosses `ring` an odd number of times, by float arithmetic: for
+/// choosing output constructions and random points only, never for a decision of the
+/// diagram (those are exact).
+pub fn crosses_odd_approx(q: Point2, ring: &[Point2]) -> bool {
+    let mut odd = false;
+    for k in 0..ring.len() {
+        let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+        if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+            odd = !odd;
+        }
+    }
+    odd
+}
+
 impl RestrictedCell {
     /// The cell as polygons with holes, one per piece: each outer ring of
     /// [`RestrictedCell::rings_approx`] with the hole rings inside it. A construction
@@ -77,17 +91,6 @@ impl RestrictedCell {
                 })
                 .sum::<f64>()
         };
-        let inside = |q: Point2, ring: &[Point2]| {
-            let mut odd = false;
-            for k in 0..ring.len() {
-                let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
-                if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)
-                {
-                    odd = !odd;
-                }
-            }
-            odd
-        };
         let mut out: Vec<(Vec<Point2>, Vec<Vec<Point2>>)> = Vec::new();
         let mut areas = Vec::new();
         for ring in self.rings_approx.iter().filter(|r| signed(r) > 0.0) {
@@ -96,7 +99,10 @@ impl RestrictedCell {
         }
         for hole in self.rings_approx.iter().filter(|r| signed(r) < 0.0) {
             let holder = (0..out.len())
-                .filter(|&k| hole.first().is_some_and(|&q| inside(q, &out[k].0)))
+                .filter(|&k| {
+                    hole.first()
+                        .is_some_and(|&q| crosses_odd_approx(q, &out[k].0))
+                })
                 .min_by(|&a, &b| areas[a].total_cmp(&areas[b]));
             if let Some(k) = holder {
                 out[k].1.push(hole.clone());
