@@ -238,3 +238,35 @@ fn the_cli_takes_psd_basis_and_plots_that_basis() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Radii near the ends of f64's range: the count and mass weights (r^2, 1 / (lo hi))
+/// overflow as plain products, but the fractions on either basis stay finite, positive
+/// where the bins have mass, and sum to 1; quantiles stay in range and monotone.
+#[test]
+fn extreme_radii_keep_both_bases_finite() {
+    for spec in [
+        "0.5:1e-300-1e-299,0.5:1e299-1e300",
+        "0.5:1e-30-2e-30,0.5:1e30-1e31",
+    ] {
+        for basis in [Basis::Count, Basis::Mass] {
+            let psd = Psd::parse(spec).unwrap().with_basis(basis);
+            for on in [Basis::Count, Basis::Mass] {
+                let p = psd.bin_probabilities_in(on);
+                assert!(
+                    p.iter().all(|x| x.is_finite() && *x >= 0.0),
+                    "{spec} {basis} on {on}: {p:?}"
+                );
+                assert!(close(p.iter().sum::<f64>(), 1.0, 1e-12), "{p:?}");
+            }
+            let mut last = 0.0;
+            for k in 0..=16 {
+                let r = psd.quantile(f64::from(k) / 16.0);
+                assert!(
+                    r >= psd.min_radius() && r <= psd.max_radius() && r >= last,
+                    "{spec} {basis}: quantile {r}"
+                );
+                last = r;
+            }
+        }
+    }
+}

@@ -161,9 +161,16 @@ def sample(
     thorough: bool = False,
     run_frozen: bool = False,
     progress: bool = False,
+    psd_basis: str | None = None,
 ) -> Packing:
     """Discs in ``domain`` following ``psd`` (a spec ``"p:a-b,..."``, a preset such
-    as ``"paper"``, or a CDF file), as ``powerpack sample`` makes them.
+    as ``"paper"``, or a CDF file ``radius,F`` or ``diameter,passing%``), as
+    ``powerpack sample`` makes them.
+
+    ``psd_basis``: what the PSD's fractions count, ``"count"`` or ``"mass"`` (a sieve
+    curve; in 2D a disc's mass is r^2 per unit thickness), as ``--psd-basis``. ``None``
+    (the default) is by count unless the PSD file has a line ``basis = mass``; presets
+    are by count and refuse ``"mass"``.
 
     ``method``: ``"ours"`` (default), ``"paper"`` (the authors' method), or a baseline:
     ``"poisson"``, ``"sph"``, ``"front"``. The other keywords mirror the CLI's options.
@@ -173,7 +180,7 @@ def sample(
     return Packing(
         _powerpack.sample(
             d, psd, method, start, seed, iterations, initial, attempts, thorough,
-            run_frozen, progress,
+            run_frozen, progress, psd_basis,
         )
     )
 

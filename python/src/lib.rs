@@ -181,12 +181,14 @@ fn shapes() -> Vec<&'static str> {
     powerpack::polygon::embedded_names().to_vec()
 }
 
-fn parse_psd(psd: &str) -> PyResult<Psd> {
-    if std::path::Path::new(psd).is_file() {
-        Psd::from_file(psd).map_err(input_error)
-    } else {
-        Psd::parse(psd).map_err(input_error)
-    }
+/// A PSD argument: a file, a spec or a preset, on `basis` when given (`"count"` or
+/// `"mass"`; `None`: count unless a file's `basis` field says mass).
+fn parse_psd(psd: &str, basis: Option<&str>) -> PyResult<Psd> {
+    let basis = basis
+        .map(str::parse::<powerpack::optimize::Basis>)
+        .transpose()
+        .map_err(input_error)?;
+    Psd::from_arg(psd, basis).map_err(input_error)
 }
 
 /// A packing: discs that never overlap and stay inside the domain (checked exactly).
@@ -296,7 +298,7 @@ impl PyPacking {
 
 /// Samples discs in `domain` (see `powerpack.sample`).
 #[pyfunction]
-#[pyo3(signature = (domain, psd, method, start, seed, iterations, initial, attempts, thorough, run_frozen, progress))]
+#[pyo3(signature = (domain, psd, method, start, seed, iterations, initial, attempts, thorough, run_frozen, progress, psd_basis=None))]
 #[allow(clippy::too_many_arguments)]
 fn sample(
     py: Python<'_>,
@@ -311,8 +313,9 @@ fn sample(
     thorough: bool,
     run_frozen: bool,
     progress: bool,
+    psd_basis: Option<&str>,
 ) -> PyResult<PyPacking> {
-    let psd = parse_psd(psd)?;
+    let psd = parse_psd(psd, psd_basis)?;
     let domain = domain.0.clone();
     if let Some(b) = powerpack::baselines::Baseline::from_name(method) {
         let options = powerpack::baselines::BaselineOptions::default().with_seed(seed);

@@ -171,6 +171,8 @@ def test_mic_and_skeleton():
         lambda: powerpack.mic(shapely.MultiPolygon([shapely.box(0, 0, 1, 1), shapely.box(2, 2, 3, 3)])),
         lambda: powerpack.straight_skeleton("teapot", weights=[1.0, 2.0]),
         lambda: powerpack.sample("bunny").export("pdf", "/tmp/x"),
+        lambda: powerpack.sample("woody", psd="paper", psd_basis="mass"),
+        lambda: powerpack.sample("woody", psd="0.5:20-30,0.5:30-40", psd_basis="volume"),
     ],
 )
 def test_bad_input_raises_input_error(call):
@@ -178,6 +180,19 @@ def test_bad_input_raises_input_error(call):
         call()
     assert isinstance(e.value, ValueError)
     assert str(e.value)
+
+
+def test_psd_basis_mass_follows_the_mass_fractions():
+    """A mass-basis PSD: the packing's mass fractions (r^2) follow it, as the CLI's."""
+    p = powerpack.sample("woody", psd="0.3:20-30,0.7:30-60", psd_basis="mass")
+    m = p.metrics
+    assert m["psd_basis"] == "mass"
+    r2 = p.radii**2
+    small = r2[p.radii < 30].sum() / r2.sum()
+    assert abs(small - 0.3) < 0.02 * 0.3, small
+    assert m["bin_mass_fractions"][0] == pytest.approx(small)
+    # By count the same PSD is mostly small discs.
+    assert m["bin_fractions"][0] > 0.5
 
 
 def test_readme_example_runs(tmp_path, monkeypatch):

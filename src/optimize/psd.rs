@@ -248,12 +248,18 @@ impl Piece {
     /// piece's mass is `E[r^2] = (lo^2 + lo hi + hi^2) / 3` per particle, and a
     /// mass-basis piece holds `1 / (lo hi)` particles per unit mass (`E[r^2] = lo hi`
     /// under the `1 / r^2` count density). Point masses agree with both.
-    fn weight(&self, from: Basis, to: Basis) -> f64 {
+    /// Its natural logarithm (finite for any positive finite radii, where the weight
+    /// itself may overflow).
+    fn ln_weight(&self, from: Basis, to: Basis) -> f64 {
         let (lo, hi) = (self.lo, self.hi);
         match (from, to) {
-            (Basis::Count, Basis::Mass) => (lo * lo + lo * hi + hi * hi) / 3.0,
-            (Basis::Mass, Basis::Count) => 1.0 / (lo * hi),
-            _ => 1.0,
+            // hi^2 (q^2 + q + 1) / 3 with q = lo / hi in (0, 1]
+            (Basis::Count, Basis::Mass) => {
+                let q = lo / hi;
+                2.0 * hi.ln() + ((q * q + q + 1.0) / 3.0).ln()
+            }
+            (Basis::Mass, Basis::Count) => -(lo.ln() + hi.ln()),
+            _ => 0.0,
         }
     }
 
@@ -659,11 +665,7 @@ impl Psd {
     #[must_use]
     pub fn with_basis(mut self, basis: Basis) -> Psd {
         self.basis = basis;
-        let weights: Vec<f64> = self
-            .pieces
-            .iter()
-            .map(|pc| pc.p * pc.weight(basis, Basis::Count))
-            .collect();
+        let weights = self.relative_weights(basis, Basis::Count);
         let sum: f64 = weights.iter().sum();
         let mut ccum = 0.0;
         for (pc, w) in self.pieces.iter_mut().zip(weights) {
@@ -711,6 +713,7 @@ impl Psd {
             // the inverse of (1/lo - 1/r) / (1/lo - 1/hi) = t
             Basis::Mass => {
                 let t = ((target - pc.ccum) / pc.c).clamp(0.0, 1.0);
+                let t = if t.is_nan() { 0.0 } else { t };
                 lo * hi / (hi - t * (hi - lo))
             }
         };
@@ -768,6 +771,14 @@ impl Psd {
     /// `E[pi r^2]` of one particle, exactly per piece: `pi (lo^2 + lo hi + hi^2) / 3`
     /// for a count-basis piece, `pi lo hi` for a mass-basis one.
     pub fn mean_disc_area(&self) -> f64 {
+        if self.basis == Basis::Count {
+            let m2: f64 = self
+                .pieces
+                .iter()
+                .map(|pc| pc.p * (pc.lo * pc.lo + pc.lo * pc.hi + pc.hi * pc.hi) / 3.0)
+                .sum();
+            return std::f64::consts::PI * m2 / self.total;
+        }
         let m2: f64 = self
             .pieces
             .iter()
@@ -778,6 +789,14 @@ impl Psd {
 
     /// `E[r]` of one particle (by count).
     pub fn mean_radius(&self) -> f64 {
+        if self.basis == Basis::Count {
+            let m: f64 = self
+                .pieces
+                .iter()
+                .map(|pc| pc.p * 0.5 * (pc.lo + pc.hi))
+                .sum();
+            return m / self.total;
+        }
         self.pieces
             .iter()
             .map(|pc| pc.c * pc.moments(self.basis).1)
@@ -867,13 +886,24 @@ impl Psd {
         if on == Basis::Count {
             return self.pieces.iter().map(|pc| pc.c).collect();
         }
-        let w: Vec<f64> = self
-            .pieces
-            .iter()
-            .map(|pc| pc.p * pc.weight(self.basis, on))
-            .collect();
+        let w = self.relative_weights(self.basis, on);
         let sum: f64 = w.iter().sum();
         w.into_iter().map(|x| x / sum).collect()
+    }
+
+    /// Each piece's fraction on `from` times its weight on `to`, up to a common factor
+    /// (the largest is 1: no overflow, and not all zero, for any finite radii).
+    fn relative_weights(&self, from: Basis, to: Basis) -> Vec<f64> {
+        if from == to {
+            return self.pieces.iter().map(|pc| pc.p).collect();
+        }
+        let ln: Vec<f64> = self
+            .pieces
+            .iter()
+            .map(|pc| pc.p.ln() + pc.ln_weight(from, to))
+            .collect();
+        let top = ln.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        ln.into_iter().map(|l| (l - top).exp()).collect()
     }
 }
 
