@@ -110,20 +110,26 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         b
     };
     let t0 = Instant::now();
-    let result = sampler::sample_reporting(&domain, &psd, &options, |p| match p {
-        sampler::Progress::Iteration(row) => {
-            bar.set_position(row.iteration as u64);
-            bar.set_message(format!(
-                "porosity {:.4}  particles {}",
-                row.porosity, row.particles
-            ));
+    // The library's front door, as the Python module calls it; progress goes to the bar.
+    let shown = bar.clone();
+    let observed = options.clone().with_observer(move |p| {
+        match p {
+            sampler::Progress::Iteration(row) => {
+                shown.set_position(row.iteration as u64);
+                shown.set_message(format!(
+                    "porosity {:.4}  particles {}",
+                    row.porosity, row.particles
+                ));
+            }
+            sampler::Progress::Stage(stage) => {
+                // The later stages have no count: keep the bar moving while they run.
+                shown.enable_steady_tick(std::time::Duration::from_millis(120));
+                shown.set_message(stage.to_string());
+            }
         }
-        sampler::Progress::Stage(stage) => {
-            // The later stages have no count: keep the bar moving while they run.
-            bar.enable_steady_tick(std::time::Duration::from_millis(120));
-            bar.set_message(stage.to_string());
-        }
-    })?;
+        std::ops::ControlFlow::Continue(())
+    });
+    let result = powerpack::sample(&domain, &psd, &observed)?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
     let m = &result.metrics;
