@@ -426,7 +426,9 @@ fn sample(
 /// The regular triangulation of weighted points.
 #[pyclass(name = "RegularTriangulation", module = "powerpack._powerpack", frozen)]
 struct PyTriangulation {
-    faces: Vec<[u32; 3]>,
+    /// Made once, after the build: no copy per access.
+    faces: Py<PyArray2<i64>>,
+    face_count: usize,
     vertices: Vec<i64>,
     hidden: Vec<i64>,
     dimension: i32,
@@ -434,11 +436,11 @@ struct PyTriangulation {
 
 #[pymethods]
 impl PyTriangulation {
-    /// Triangles (F, 3) as input indices, counterclockwise, smallest index first, sorted.
+    /// Triangles (F, 3) as input indices, counterclockwise (in the build's order; sort
+    /// them for the CLI's canonical order).
     #[getter]
     fn faces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
-        let flat = self.faces.iter().flat_map(|f| f.map(i64::from)).collect();
-        array2(py, self.faces.len(), 3, flat)
+        self.faces.bind(py).clone()
     }
 
     /// Input indices of the vertices (K,), ascending.
@@ -462,7 +464,7 @@ impl PyTriangulation {
     fn __repr__(&self) -> String {
         format!(
             "RegularTriangulation({} faces, {} vertices, {} hidden, dimension {})",
-            self.faces.len(),
+            self.face_count,
             self.vertices.len(),
             self.hidden.len(),
             self.dimension
@@ -479,19 +481,32 @@ fn regular_triangulation(
     weights: Option<PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<PyTriangulation> {
     let sites = weighted_points(&points, weights.as_ref())?;
-    py.detach(move || {
-        let t = powerpack::RegularTriangulation::from_points(sites).map_err(|e| e.to_string())?;
-        let as_i64 = |v: Vec<usize>| v.into_iter().map(|i| i as i64).collect::<Vec<_>>();
-        let (vertices, hidden, dimension) =
-            (as_i64(t.vertices()), as_i64(t.hidden()), t.dimension());
-        Ok(PyTriangulation {
-            faces: t.into_sorted_triangles(),
-            vertices,
-            hidden,
-            dimension,
+    let (flat, vertices, hidden, dimension) = py
+        .detach(move || {
+            let t =
+                powerpack::RegularTriangulation::from_points(sites).map_err(|e| e.to_string())?;
+            let as_i64 = |v: Vec<usize>| v.into_iter().map(|i| i as i64).collect::<Vec<_>>();
+            let flat: Vec<i64> = t
+                .triangles()
+                .into_iter()
+                .flat_map(|f| f.map(|i| i as i64))
+                .collect();
+            Ok((
+                flat,
+                as_i64(t.vertices()),
+                as_i64(t.hidden()),
+                t.dimension(),
+            ))
         })
+        .map_err(|e: String| InputError::new_err(e))?;
+    let face_count = flat.len() / 3;
+    Ok(PyTriangulation {
+        faces: array2(py, face_count, 3, flat).unbind(),
+        face_count,
+        vertices,
+        hidden,
+        dimension,
     })
-    .map_err(|e: String| InputError::new_err(e))
 }
 
 /// Neighbours in CSR form: offsets, sites, shared lengths.
