@@ -6,12 +6,14 @@
 2. `sample("bunny")` against the whole `powerpack sample bunny` process (which also
    writes its files). Goal: within 5 %.
 
-Best of `--reps` (default 5) each. Run from the repository root after
+Triangulation: `--reps` (default 7) paired runs, alternating, median of the ratios;
+sample: best of `--reps` each. Run from the repository root after
 `cargo build --release` and `pip install ./python`:
 `python python/benchmarks/bench.py [--n N] [--reps K]`.
 """
 
 import argparse
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -38,7 +40,7 @@ def best(f, reps):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
-    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--reps", type=int, default=7)
     a = ap.parse_args()
     rng = np.random.default_rng(1)
     pts = rng.random((a.n, 2))
@@ -47,18 +49,23 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "points.txt"
         np.savetxt(f, np.column_stack([pts, w]), fmt="%.17g")
-        builds = []
+        # Paired runs, alternating, so that load hits both alike: the median of the ratios.
+        ratios, pys, rusts = [], [], []
         for _ in range(a.reps):
             out = subprocess.run(
                 [str(CLI), "triangulate", "--input", str(f), "--output", "/dev/null", "--stats"],
                 capture_output=True, text=True, check=True,
             ).stderr
-            builds.append(float(next(l.split()[1] for l in out.splitlines() if l.startswith("build_seconds"))))
-        rust = min(builds)
-        py = best(lambda: powerpack.regular_triangulation(pts, w), a.reps)
+            rust = float(next(l.split()[1] for l in out.splitlines() if l.startswith("build_seconds")))
+            py = best(lambda: powerpack.regular_triangulation(pts, w), 1)
+            ratios.append(py / rust)
+            pys.append(py)
+            rusts.append(rust)
         t = powerpack.regular_triangulation(pts, w)
-        print(f"regular_triangulation, {a.n} points ({len(t.hidden)} hidden): Python {py:.3f} s, "
-              f"Rust build alone {rust:.3f} s, ratio {py / rust:.3f} (goal <= 1.1)")
+        print(f"regular_triangulation, {a.n} points ({len(t.hidden)} hidden), {a.reps} paired runs: "
+              f"Python median {statistics.median(pys):.3f} s, Rust build alone median "
+              f"{statistics.median(rusts):.3f} s, median ratio {statistics.median(ratios):.3f} "
+              f"(range {min(ratios):.3f}-{max(ratios):.3f}; goal <= 1.1)")
         cli = best(lambda: subprocess.run([str(CLI), "sample", "bunny", "--quiet", "--out", tmp + "/run"],
                                           check=True, capture_output=True), a.reps)
         mod = best(lambda: powerpack.sample("bunny"), a.reps)

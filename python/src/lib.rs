@@ -49,22 +49,36 @@ fn weighted_points(
     points: &PyReadonlyArray2<'_, f64>,
     weights: Option<&PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<Vec<WeightedPoint>> {
-    let pts = points_of("points", points)?;
-    let w: Vec<f64> = match weights {
-        Some(w) => w.as_array().to_vec(),
-        None => vec![0.0; pts.len()],
-    };
-    if w.len() != pts.len() {
+    let v = points.as_array();
+    if v.ncols() != 2 {
         return Err(InputError::new_err(format!(
-            "points and weights differ in length: {} points, {} weights",
-            pts.len(),
-            w.len()
+            "points must have shape (N, 2), got ({}, {})",
+            v.nrows(),
+            v.ncols()
         )));
     }
-    Ok(pts
-        .iter()
-        .zip(w)
-        .map(|(p, w)| WeightedPoint::new(p.x, p.y, w))
+    let n = v.nrows();
+    let w = weights.map(|w| w.as_array());
+    if let Some(w) = &w {
+        if w.len() != n {
+            return Err(InputError::new_err(format!(
+                "points and weights differ in length: {n} points, {} weights",
+                w.len()
+            )));
+        }
+    }
+    // One pass, one allocation: the build takes the vector as it is. Contiguous arrays
+    // (the usual case) are read as slices.
+    let ws = w.as_ref().and_then(|w| w.as_slice());
+    if let (Some(xy), true) = (v.as_slice(), w.is_none() || ws.is_some()) {
+        let mut out = Vec::with_capacity(n);
+        for (i, p) in xy.chunks_exact(2).enumerate() {
+            out.push(WeightedPoint::new(p[0], p[1], ws.map_or(0.0, |ws| ws[i])));
+        }
+        return Ok(out);
+    }
+    Ok((0..n)
+        .map(|i| WeightedPoint::new(v[[i, 0]], v[[i, 1]], w.as_ref().map_or(0.0, |w| w[i])))
         .collect())
 }
 
@@ -486,11 +500,10 @@ fn regular_triangulation(
             let t =
                 powerpack::RegularTriangulation::from_points(sites).map_err(|e| e.to_string())?;
             let as_i64 = |v: Vec<usize>| v.into_iter().map(|i| i as i64).collect::<Vec<_>>();
-            let flat: Vec<i64> = t
-                .triangles()
-                .into_iter()
-                .flat_map(|f| f.map(|i| i as i64))
-                .collect();
+            let mut flat: Vec<i64> = Vec::with_capacity(3 * t.num_triangles());
+            for [a, b, c] in t.triangle_iter() {
+                flat.extend_from_slice(&[a as i64, b as i64, c as i64]);
+            }
             Ok((
                 flat,
                 as_i64(t.vertices()),

@@ -669,15 +669,18 @@ impl RegularTriangulation {
 
     /// The finite triangles, counterclockwise (empty below dimension 2).
     pub fn triangles(&self) -> Vec<[usize; 3]> {
-        if self.dimension < 2 {
-            return Vec::new();
-        }
+        self.triangle_iter().collect()
+    }
+
+    /// [`Self::triangles`] without collecting them.
+    pub fn triangle_iter(&self) -> impl Iterator<Item = [usize; 3]> + '_ {
+        let finite = self.dimension >= 2;
         self.hull
             .live_faces()
+            .filter(move |_| finite)
             .map(|f| self.hull.face(f))
             .filter(|v| !v.contains(&INFINITE))
             .map(|v| v.map(|x| self.idx(x)))
-            .collect()
     }
 
     /// Number of finite triangles (0 below dimension 2).
