@@ -28,8 +28,11 @@ fn input_error(e: impl std::fmt::Display) -> PyErr {
     InputError::new_err(e.to_string())
 }
 
-/// An (N, 2) float array as points, or an [`InputError`] naming the shape.
-fn points_of(name: &str, a: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Point2>> {
+/// The array as an (N, 2) view, or an [`InputError`] naming its shape.
+fn pairs<'a>(
+    name: &str,
+    a: &'a PyReadonlyArray2<'_, f64>,
+) -> PyResult<numpy::ndarray::ArrayView2<'a, f64>> {
     let v = a.as_array();
     if v.ncols() != 2 {
         return Err(InputError::new_err(format!(
@@ -38,7 +41,13 @@ fn points_of(name: &str, a: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Point2>>
             v.ncols()
         )));
     }
-    Ok(v.rows()
+    Ok(v)
+}
+
+/// An (N, 2) float array as points, or an [`InputError`] naming the shape.
+fn points_of(name: &str, a: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Point2>> {
+    Ok(pairs(name, a)?
+        .rows()
         .into_iter()
         .map(|r| Point2::new(r[0], r[1]))
         .collect())
@@ -49,14 +58,7 @@ fn weighted_points(
     points: &PyReadonlyArray2<'_, f64>,
     weights: Option<&PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<Vec<WeightedPoint>> {
-    let v = points.as_array();
-    if v.ncols() != 2 {
-        return Err(InputError::new_err(format!(
-            "points must have shape (N, 2), got ({}, {})",
-            v.nrows(),
-            v.ncols()
-        )));
-    }
+    let v = pairs("points", points)?;
     let n = v.nrows();
     let w = weights.map(|w| w.as_array());
     if let Some(w) = &w {

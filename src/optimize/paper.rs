@@ -42,7 +42,7 @@ use super::metrics::HistoryRow;
 use super::packing::BoundaryIndex;
 use super::packing::Particle;
 use super::psd::Psd;
-use super::sampler::cell_mic;
+use super::sampler::{cell_mic, interior_point_by};
 use crate::polygon::{Containment, Domain};
 use crate::power::{crosses_odd_approx, RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};
@@ -122,16 +122,10 @@ pub fn authors_cap(domain_area: f64, psd: &Psd) -> usize {
     (2.5 * domain_area / (std::f64::consts::PI * m * m)) as usize
 }
 
-/// A random point strictly inside the domain: uniform in its bounding box, rejected
-/// until the exact containment test says inside (their `rndInnerPoint`).
+/// A random point strictly inside the domain (their `rndInnerPoint`), by the index's
+/// exact containment.
 fn interior_point(domain: &Domain, index: &BoundaryIndex, rng: &mut impl Rng) -> Point2 {
-    let (lo, hi) = domain.bbox();
-    loop {
-        let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
-        if index.contains(&q) == Containment::Inside {
-            return q;
-        }
-    }
+    interior_point_by(domain, |q| index.contains(q), rng)
 }
 
 /// Drops the entries of `v` whose flag in `gone` is set.

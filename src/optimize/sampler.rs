@@ -341,10 +341,20 @@ pub struct PaperReport {
 
 /// A random point strictly inside the domain (rejection sampling, exact containment).
 pub(super) fn interior_point(domain: &Domain, rng: &mut impl Rng) -> Point2 {
+    interior_point_by(domain, |q| domain.contains(q), rng)
+}
+
+/// [`interior_point`] with another exact containment test of the same domain (a
+/// [`super::BoundaryIndex`], say): the same draws, the same point.
+pub(super) fn interior_point_by(
+    domain: &Domain,
+    contains: impl Fn(&Point2) -> Containment,
+    rng: &mut impl Rng,
+) -> Point2 {
     let (lo, hi) = domain.bbox();
     loop {
         let q = Point2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
-        if domain.contains(&q) == Containment::Inside {
+        if contains(&q) == Containment::Inside {
             return q;
         }
     }
