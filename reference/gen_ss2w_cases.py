@@ -141,6 +141,33 @@ def hand(out):
     case("known_diff_catch_up_cgal_stops_slow",
          [[(0, 0), (0, 3), (-1, 3), (-1, 6), (-10, 6), (-10, 0)]], [[3, 1, 1, 1, 1, 1]],
          "the mirror image (x -> -x); CGAL ends the slow face at t = 1/2")
+    # The same catch-up, hidden by a collision: at t = 1 edge 8 (y = -5 + 3t) catches
+    # edge 10 (y = -4 + 2t) just as the hole's bottom edge 14 (y = -1 - t) reaches both,
+    # so the far ends of CGAL's ended face are nodes of ours too; the first node that
+    # differs is the end of our wall, later (random case 294 of seed 1797939350).
+    case("known_diff_catch_up_after_collision",
+         [[(6, 0), (4, 2), (5, 8), (0, 8), (-3, 5), (-7, 4), (-7, 0), (-4, -2), (-3, -5),
+           (0, -5), (3, -4), (7, -4)], [(-1, -1), (0, 1), (1, -1)]],
+         [[1, 3, 2, 1, 3, 3, 3, 3, 3, 2, 2, 3], [3, 1, 1]],
+         "catch-up at t = 1 where the hole's edge 14 meets edges 8 and 10 (seed 1797939350, case 294)")
+    # The catch-up where the slow edge vanishes as it is caught: at t = 1.789 edge 9
+    # (speed 3) reaches the line of edge 0 (speed 1, parallel) just as edges 10 and 0
+    # vanish at (2, 0); ours needs no wall, CGAL ends face 9 there (random case 151 of
+    # seed 5005).
+    case("known_diff_catch_up_slow_vanishes",
+         [[(4, 0), (6, 4), (4, 8), (-1, 7), (-3, 4), (-7, 2), (-5, -1), (-3, -3), (-1, -6),
+           (4, -8), (6, -4)]],
+         [[1, 3, 2, 2, 2, 1, 3, 1, 2, 3, 1]],
+         "edge 9 catches edge 0 at t = 1.789 as edges 10 and 0 vanish (seed 5005, case 151)")
+    # Collinear edges of one weight that become neighbours: edges 1 and 4 lie on one line
+    # at speed 3, and the notch of edges 2 and 3 between them vanishes at t = 0.942. One
+    # offset line, so one wavefront either way; only the border of faces 1 and 4 differs
+    # (random case 878 of seed 1797939350).
+    case("known_diff_collinear_merge",
+         [[(9, 0), (8, 4), (5, 5), (2, 5), (-1, 7), (-4, 8), (-6, 5), (-7, 1), (-5, -1),
+           (-6, -5), (-4, -6), (-1, -9), (2, -7), (5, -6), (8, -4)]],
+         [[3, 3, 3, 1, 3, 2, 2, 1, 3, 1, 3, 2, 1, 3, 1]],
+         "edges 1 and 4 on one line at one speed meet at t = 0.942 (seed 1797939350, case 878)")
     for name, (rings, weights, note) in cases.items():
         write(os.path.join(out, name + ".wpoly"), name, rings, weights, note)
     return len(cases)

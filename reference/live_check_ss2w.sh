@@ -159,7 +159,7 @@ if [[ $status -eq 0 ]]; then
   # The comparison: one definition of agreement and of the known difference.
   (cd "$here/.." && SS2W_BATCH="$tmp/cases" cargo test --release --quiet --test skeleton_weighted_cgal \
     batch_against_cgal_outputs -- --ignored --exact --nocapture 2>&1) |
-    grep -E '^(DIFFER .*catch-up at None|OURS FAILED|NOT EXACT|[0-9]+ cases:|thread|  left|  right|assertion)' |
+    grep -E '^(DIFFER .*known difference: None|OURS FAILED|NOT EXACT|[0-9]+ cases:|thread|  left|  right|assertion)' |
     sed 's/^/live_check_ss2w: /'
   status=${PIPESTATUS[0]}
   [[ $status -eq 0 ]] || echo "live_check_ss2w: batch_against_cgal_outputs failed" >&2

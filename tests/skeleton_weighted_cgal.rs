@@ -200,8 +200,8 @@ fn weighted_skeleton_matches_cgal_6_reference_cases() {
                 "{stem}: agrees now"
             );
             assert!(
-                catch_up_signature(&c, &sk, &a, &b, tol).is_some(),
-                "{stem}: not the catch-up difference: CGAL {a:?}\nours {b:?}"
+                known_difference(&c, &sk, &a, &b, tol).is_some(),
+                "{stem}: not a known difference: CGAL {a:?}\nours {b:?}"
             );
             known_diff += 1;
             continue;
@@ -217,7 +217,7 @@ fn weighted_skeleton_matches_cgal_6_reference_cases() {
         "{compared} weighted cases agree with CGAL 6, {known_diff} known differences; CGAL \
          built no skeleton for {cgal_failed} (steps and cgal_fails_*); {with_holes} with holes, {random} random"
     );
-    assert!(compared >= 20 && with_holes >= 2 && random >= 10 && known_diff >= 2);
+    assert!(compared >= 20 && with_holes >= 2 && random >= 10 && known_diff >= 5);
 }
 
 /// Whether ours has an arc on a wall (a line numbered after the input edges): the
@@ -239,31 +239,71 @@ fn has_face_around_hole(sk: &StraightSkeleton) -> bool {
     })
 }
 
-/// Times t > 0 at which the offset lines of two parallel input edges of one direction and
-/// different weights coincide: a faster front catching up with a slower one. Edge `i`
-/// of a ring runs from its vertex `i` to `i + 1` and moves at `weights[start + i]`.
-fn catch_up_times(c: &WeightedCase) -> Vec<f64> {
-    // (direction, interior normal, offset of the line along it, weight) per edge.
+/// An input edge's offset line: a point of it, its direction, its unit interior normal
+/// and its weight (speed). Edge `i` of a ring runs from its vertex `i` to `i + 1` and
+/// moves at `weights[start + i]`.
+struct OffsetLine {
+    p: Point2,
+    d: (f64, f64),
+    n: (f64, f64),
+    w: f64,
+}
+
+impl OffsetLine {
+    /// The time at which this line passes through `(x, y)` (a float construction).
+    fn time_at(&self, x: f64, y: f64) -> f64 {
+        (self.n.0 * (x - self.p.x) + self.n.1 * (y - self.p.y)) / self.w
+    }
+
+    /// Parallel to `o` and of the same direction (exact on the integer cases).
+    fn same_direction(&self, o: &OffsetLine) -> bool {
+        self.d.0 * o.d.1 - self.d.1 * o.d.0 == 0.0 && self.d.0 * o.d.0 + self.d.1 * o.d.1 > 0.0
+    }
+
+    /// The same line at the same speed as `o` at every time: collinear, of one
+    /// direction and one weight.
+    fn same_offset_line(&self, o: &OffsetLine) -> bool {
+        self.same_direction(o)
+            && self.w == o.w
+            && self.d.0 * (o.p.y - self.p.y) - self.d.1 * (o.p.x - self.p.x) == 0.0
+    }
+}
+
+fn offset_lines(c: &WeightedCase) -> Vec<OffsetLine> {
     let mut lines = Vec::new();
     let mut start = 0;
     for ring in std::iter::once(&c.outer).chain(&c.holes) {
         let n = ring.len();
         for i in 0..n {
             let (p, q) = (ring[i], ring[(i + 1) % n]);
-            let (dx, dy) = (q.x - p.x, q.y - p.y);
-            let len = dx.hypot(dy);
-            let (nx, ny) = (-dy / len, dx / len);
-            lines.push((dx, dy, nx * p.x + ny * p.y, c.weights[start + i]));
+            let d = (q.x - p.x, q.y - p.y);
+            let len = d.0.hypot(d.1);
+            let w = c.weights[start + i];
+            lines.push(OffsetLine {
+                p,
+                d,
+                n: (-d.1 / len, d.0 / len),
+                w,
+            });
         }
         start += n;
     }
+    lines
+}
+
+/// The times t > 0 at which the offset lines of two parallel input edges of one
+/// direction and different weights coincide, with the two edges: a faster front catching
+/// up with a slower one.
+fn catch_ups(c: &WeightedCase) -> Vec<(usize, usize, f64)> {
+    let lines = offset_lines(c);
     let mut out = Vec::new();
     for (i, a) in lines.iter().enumerate() {
-        for b in &lines[i + 1..] {
-            if a.0 * b.1 - a.1 * b.0 == 0.0 && a.0 * b.0 + a.1 * b.1 > 0.0 && a.3 != b.3 {
-                let t = (b.2 - a.2) / (a.3 - b.3);
+        for (j, b) in lines.iter().enumerate().skip(i + 1) {
+            if a.same_direction(b) && a.w != b.w {
+                // a.p is on a's line at t = 0; b's line reaches it at b.time_at(a.p).
+                let t = b.time_at(a.p.x, a.p.y) / (1.0 - a.w / b.w);
                 if t > 0.0 {
-                    out.push(t);
+                    out.push((i, j, t));
                 }
             }
         }
@@ -271,43 +311,174 @@ fn catch_up_times(c: &WeightedCase) -> Vec<f64> {
     out
 }
 
-/// The signature of the known difference (parallel edges of one direction and
-/// different weights that become neighbours, see `parallel_catch_up_is_a_known_difference`),
-/// the one definition that both this file and `reference/live_check_ss2w.sh` (through
-/// `batch_against_cgal_outputs`) use: the first node that differs (CGAL's `a` against
-/// ours `b`, distinct nodes) comes at a time when the offset lines of two parallel
-/// input edges of one direction and different weights coincide ([`catch_up_times`]),
-/// at that time both have a node, and that node of ours starts an arc on a wall (our
-/// step between the two fronts). Returns that time.
-fn catch_up_signature(
+fn catch_up_times(c: &WeightedCase) -> Vec<f64> {
+    catch_ups(c).into_iter().map(|(_, _, t)| t).collect()
+}
+
+/// The two known ways in which ours and CGAL's weighted skeletons differ, found by
+/// [`known_difference`]; each carries the time of the first node that differs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum KnownDifference {
+    /// A front catching up with a parallel one (`parallel_catch_up_is_a_known_difference`).
+    CatchUp(f64),
+    /// Collinear edges of one weight that become neighbours (`collinear_merge_is_a_known_difference`).
+    CollinearMerge(f64),
+}
+
+/// The earliest node of `a` with no partner in `b`.
+fn first_unmatched(a: &[Node], b: &[Node], tol: f64) -> Option<Node> {
+    unmatched(a, b, tol)
+        .into_iter()
+        .min_by(|m, n| m.2.total_cmp(&n.2))
+}
+
+/// The arcs of ours that end at (a node close to) `n`.
+fn arcs_ending_at<'a>(
+    sk: &'a StraightSkeleton,
+    n: &'a Node,
+    tol: f64,
+) -> impl Iterator<Item = &'a powerpack::skeleton::SkeletonArc> + 'a {
+    sk.arcs.iter().filter(move |arc| {
+        let p = &sk.nodes[arc.to];
+        close(&(p.position_approx.x, p.position_approx.y, p.time), n, tol)
+    })
+}
+
+/// Whether a vertex of our wavefront passes through `n` at its time strictly inside an
+/// arc (time is linear along an arc).
+fn passes_through(sk: &StraightSkeleton, n: &Node, tol: f64) -> bool {
+    sk.arcs.iter().any(|arc| {
+        let (u, v) = (node_of(sk, arc.from), node_of(sk, arc.to));
+        if !(u.2 + tol < n.2 && n.2 < v.2 - tol) {
+            return false;
+        }
+        let s = (n.2 - u.2) / (v.2 - u.2);
+        (u.0 + s * (v.0 - u.0) - n.0).hypot(u.1 + s * (v.1 - u.1) - n.1) <= tol
+    })
+}
+
+fn node_of(sk: &StraightSkeleton, k: usize) -> Node {
+    let p = &sk.nodes[k];
+    (p.position_approx.x, p.position_approx.y, p.time)
+}
+
+/// The signature of a known difference, the one definition that both this file and
+/// `reference/live_check_ss2w.sh` (through `batch_against_cgal_outputs`) use, on CGAL's
+/// distinct nodes `a` and ours `b`:
+/// - **catch-up**: the offset lines of two parallel input edges of one direction and
+///   different weights coincide at a time ([`catch_up_times`]) when both have a node at
+///   which ours starts an arc on a wall (our step between the two fronts), and the first
+///   node that differs comes at that time (CGAL's ended face) or is the far end of that
+///   wall arc (when CGAL's ended face ends at nodes both have, as when another front
+///   arrives at the same instant);
+/// - **collinear merge**: every node that differs lies, at its time, on the offset line
+///   of two or more input edges that share one line at one speed, and the first node
+///   of ours that differs ends an arc between two such edges that starts at a node both
+///   have: the wavefront is the same, only the border between the two faces differs.
+fn known_difference(
     c: &WeightedCase,
     sk: &StraightSkeleton,
     a: &[Node],
     b: &[Node],
     tol: f64,
-) -> Option<f64> {
+) -> Option<KnownDifference> {
     let edges = c.weights.len();
-    let first = unmatched(a, b, tol)
-        .into_iter()
-        .chain(unmatched(b, a, tol))
+    let missing = first_unmatched(a, b, tol);
+    let extra = first_unmatched(b, a, tol);
+    let first = missing
+        .iter()
+        .chain(&extra)
         .map(|n| n.2)
         .fold(f64::INFINITY, f64::min);
-    if !catch_up_times(c).iter().any(|&t| (t - first).abs() <= tol) {
-        return None;
-    }
-    let starts_wall = |k: usize| {
-        sk.arcs
-            .iter()
-            .any(|arc| arc.from == k && (arc.left_edge >= edges || arc.right_edge >= edges))
-    };
     let shared = |n: &Node| a.iter().any(|m| close(m, n, tol));
-    (0..sk.nodes.len())
-        .find(|&k| {
-            let p = &sk.nodes[k];
-            let n = (p.position_approx.x, p.position_approx.y, p.time);
-            p.input_vertex.is_none() && (n.2 - first).abs() <= tol && shared(&n) && starts_wall(k)
+    let is_wall =
+        |arc: &powerpack::skeleton::SkeletonArc| arc.left_edge >= edges || arc.right_edge >= edges;
+
+    // Catch-up: at a catch-up time both have a node on the two coinciding lines, and
+    // either ours starts a wall there (our step between the two fronts) or CGAL's first
+    // node that differs is on those lines then (the far end of the face it ends).
+    let lines = offset_lines(c);
+    let on_line = |k: usize, n: &Node| (lines[k].time_at(n.0, n.1) - n.2).abs() <= tol;
+    let at_catch_up = |n: &Node| {
+        catch_ups(c)
+            .into_iter()
+            .any(|(i, _, t)| (t - n.2).abs() <= tol && on_line(i, n))
+    };
+    let shared_catch_up_nodes: Vec<usize> = (0..sk.nodes.len())
+        .filter(|&k| {
+            let n = node_of(sk, k);
+            sk.nodes[k].input_vertex.is_none() && shared(&n) && at_catch_up(&n)
         })
-        .map(|_| first)
+        .collect();
+    let wall_starts: Vec<&powerpack::skeleton::SkeletonArc> = sk
+        .arcs
+        .iter()
+        .filter(|arc| is_wall(arc) && shared_catch_up_nodes.contains(&arc.from))
+        .collect();
+    let starts_wall_at_first = wall_starts
+        .iter()
+        .any(|arc| (node_of(sk, arc.from).2 - first).abs() <= tol);
+    // Whether edge `e`'s face of ours closes at node `k` (no arc of it goes on).
+    let face_ends_at = |e: usize, k: usize| {
+        let has =
+            |arc: &&powerpack::skeleton::SkeletonArc| arc.left_edge == e || arc.right_edge == e;
+        sk.arcs.iter().filter(has).any(|arc| arc.to == k)
+            && !sk.arcs.iter().filter(has).any(|arc| arc.from == k)
+    };
+    // CGAL's first node that differs is on the common line of a catch-up (i, j) at its
+    // time, a vertex of our wavefront passes through it then (on an arc, not at a node:
+    // ours goes on where CGAL ends a face), ours differs only later, and at a shared node on that line ours either
+    // starts a wall or closes the face of i or j (the caught edge vanished then).
+    let cgal_ends_face_at_first = missing.is_some_and(|m| {
+        (m.2 - first).abs() <= tol
+            && passes_through(sk, &m, tol)
+            && extra.map_or(true, |e| e.2 > first + tol)
+            && catch_ups(c).into_iter().any(|(i, j, t)| {
+                (t - first).abs() <= tol
+                    && on_line(i, &m)
+                    && shared_catch_up_nodes.iter().any(|&k| {
+                        let n = node_of(sk, k);
+                        (n.2 - t).abs() <= tol
+                            && on_line(i, &n)
+                            && (wall_starts.iter().any(|arc| arc.from == k)
+                                || face_ends_at(i, k)
+                                || face_ends_at(j, k))
+                    })
+            })
+    });
+    let wall_end_first = extra.is_some_and(|e| {
+        e.2 <= first + tol
+            && wall_starts
+                .iter()
+                .any(|arc| close(&node_of(sk, arc.to), &e, tol))
+    });
+    if starts_wall_at_first || cgal_ends_face_at_first || wall_end_first {
+        return Some(KnownDifference::CatchUp(first));
+    }
+
+    // Collinear merge.
+    let merged =
+        |e: usize| e < edges && (0..edges).any(|f| f != e && lines[e].same_offset_line(&lines[f]));
+    let on_merged_line =
+        |n: &Node| (0..edges).any(|e| merged(e) && (lines[e].time_at(n.0, n.1) - n.2).abs() <= tol);
+    let all_on_merged = unmatched(a, b, tol)
+        .iter()
+        .chain(&unmatched(b, a, tol))
+        .all(on_merged_line);
+    let merge_arc_ends_first = extra.is_some_and(|e| {
+        arcs_ending_at(sk, &e, tol).any(|arc| {
+            let (l, r) = (arc.left_edge, arc.right_edge);
+            merged(l)
+                && merged(r)
+                && lines[l].same_offset_line(&lines[r])
+                && shared(&node_of(sk, arc.from))
+                && node_of(sk, arc.from).2 <= first + tol
+        })
+    });
+    if all_on_merged && merge_arc_ends_first {
+        return Some(KnownDifference::CollinearMerge(first));
+    }
+    None
 }
 
 /// A fast edge catching up with a parallel slower one: x = 3t (edge 5, from (0,3) to
@@ -392,6 +563,192 @@ fn parallel_catch_up_is_a_known_difference() {
         .all(|(a, b)| close(a, b, tol)));
 }
 
+/// The catch-up of `parallel_catch_up_is_a_known_difference` where another front arrives
+/// at the same instant: at t = 1 edge 8 (y = -5 + 3t) catches edge 10 (y = -4 + 2t) as the
+/// hole's edge 14 (y = -1 - t) reaches both. Both skeletons have every node of t = 1, so
+/// the first difference comes later: the far end of our wall, which starts at the node
+/// where edge 9 between 8 and 10 vanishes.
+#[test]
+fn catch_up_behind_a_collision_is_a_known_difference() {
+    let stem = "known_diff_catch_up_after_collision";
+    let c = case(stem);
+    let sk = build(stem, &c);
+    let tol = 1e-7 * extent(&c);
+    let (a, b) = (
+        clusters(&cgal_nodes(stem).expect("CGAL built it"), tol),
+        clusters(&event_nodes(&sk), tol),
+    );
+    assert!(catch_up_times(&c).iter().any(|&t| (t - 1.0).abs() <= 1e-12));
+    let at_one = |v: &[Node]| v.iter().filter(|n| (n.2 - 1.0).abs() <= tol).count();
+    assert_eq!((at_one(&a), at_one(&b)), (3, 3), "CGAL {a:?}\nours {b:?}");
+    let Some(KnownDifference::CatchUp(first)) = known_difference(&c, &sk, &a, &b, tol) else {
+        panic!("not the catch-up: CGAL {a:?}\nours {b:?}");
+    };
+    assert!(
+        first > 1.1,
+        "the first difference is after the catch-up: {first}"
+    );
+    // It is the end of our wall x = x(t = 1) of the vertex where edge 9 vanished.
+    let e = first_unmatched(&b, &a, tol).unwrap();
+    assert!((e.2 - first).abs() <= tol);
+    let wall = arcs_ending_at(&sk, &e, tol)
+        .find(|arc| arc.left_edge >= c.weights.len() || arc.right_edge >= c.weights.len())
+        .expect("a wall arc ends at the first node that differs");
+    let start = node_of(&sk, wall.from);
+    assert!(
+        (start.2 - 1.0).abs() <= tol && (start.0 - e.0).abs() <= tol,
+        "{start:?} {e:?}"
+    );
+    let lines = offset_lines(&c);
+    for k in [8, 9, 10, 14] {
+        assert!(
+            (lines[k].time_at(start.0, start.1) - 1.0).abs() <= tol,
+            "edge {k}"
+        );
+    }
+}
+
+/// The catch-up where the slow edge vanishes as it is caught: at t = 1.789 edge 9
+/// (speed 3) reaches the line of the parallel edge 0 (speed 1) just as edges 10 and 0
+/// vanish at (2, 0), so ours needs no wall and edge 9 goes on. CGAL ends face 9 there
+/// instead, keeping the slow edge 0, so the far end of face 9, on the common line, is a
+/// node of CGAL's at that time.
+#[test]
+fn catch_up_as_the_slow_edge_vanishes_is_a_known_difference() {
+    let stem = "known_diff_catch_up_slow_vanishes";
+    let c = case(stem);
+    let sk = build(stem, &c);
+    let tol = 1e-7 * extent(&c);
+    let (a, b) = (
+        clusters(&cgal_nodes(stem).expect("CGAL built it"), tol),
+        clusters(&event_nodes(&sk), tol),
+    );
+    assert!(!has_wall_arc(&sk, c.weights.len()));
+    let (i, j, t) = catch_ups(&c)
+        .into_iter()
+        .find(|&(i, j, _)| (i, j) == (0, 9))
+        .expect("edges 0 and 9 are parallel");
+    let lines = offset_lines(&c);
+    let on = |n: &Node, k: usize| (lines[k].time_at(n.0, n.1) - n.2).abs() <= tol;
+    let m = first_unmatched(&a, &b, tol).expect("CGAL has a node ours lacks");
+    assert!(
+        (m.2 - t).abs() <= tol && on(&m, i) && on(&m, j) && on(&m, 8),
+        "{m:?}"
+    );
+    let shared = (2.0, 0.0, t);
+    assert!(
+        b.iter()
+            .chain(&a)
+            .filter(|n| close(n, &shared, tol))
+            .count()
+            == 2
+    );
+    assert!(matches!(
+        known_difference(&c, &sk, &a, &b, tol),
+        Some(KnownDifference::CatchUp(f)) if (f - t).abs() <= tol
+    ));
+}
+
+/// The signatures are narrow: on every committed case where CGAL and ours agree,
+/// moving any one of our nodes (by 1e-4 of the extent, far above the matching
+/// tolerance) or dropping it is a difference that no signature accepts.
+#[test]
+fn known_differences_reject_a_moved_or_missing_node() {
+    let mut tried = 0;
+    for name in std::fs::read_dir(root().join("cases")).unwrap() {
+        let name = name.unwrap().file_name().to_string_lossy().into_owned();
+        let stem = name.trim_end_matches(".wpoly");
+        if stem.starts_with("known_diff_") {
+            continue;
+        }
+        let c = case(stem);
+        let Some(cgal) = cgal_nodes(stem) else {
+            continue;
+        };
+        let sk = build(stem, &c);
+        let tol = 1e-7 * extent(&c);
+        let (a, b) = (clusters(&cgal, tol), clusters(&event_nodes(&sk), tol));
+        assert!(
+            unmatched(&a, &b, tol).is_empty() && unmatched(&b, &a, tol).is_empty(),
+            "{stem}"
+        );
+        for k in 0..b.len() {
+            let mut moved = b.clone();
+            moved[k].1 += 1e-4 * extent(&c);
+            let mut dropped = b.clone();
+            dropped.remove(k);
+            for (how, v) in [("moved", moved), ("dropped", dropped)] {
+                assert_eq!(
+                    known_difference(&c, &sk, &a, &v, tol),
+                    None,
+                    "{stem}: node {k} {how}"
+                );
+                tried += 1;
+            }
+        }
+    }
+    assert!(tried >= 100, "{tried}");
+}
+
+/// Collinear edges of one weight that become neighbours: edges 1 and 4 lie on one line
+/// and move at speed 3; the notch of edges 2 and 3 between them vanishes at t = 0.942,
+/// at a node both have. The two edges are one offset line from then on, so the
+/// wavefront is the same either way, and only the border of their faces can differ.
+/// Ours draws it along the line's normal, as an unweighted skeleton does for collinear
+/// edges, up to where it meets edge 0 (node E); CGAL goes on as if the vanished edge 2
+/// were still there, along the bisector of edges 1 and 2, and meets edge 0 earlier
+/// (node C, where edges 0, 1 and 2 are at one time). C and E are both on the path of the
+/// wavefront vertex between edge 0 and the merged line; every other node agrees.
+#[test]
+fn collinear_merge_is_a_known_difference() {
+    let stem = "known_diff_collinear_merge";
+    let c = case(stem);
+    let sk = build(stem, &c);
+    let lines = offset_lines(&c);
+    assert!(lines[1].same_offset_line(&lines[4]));
+    let tol = 1e-7 * extent(&c);
+    let (a, b) = (
+        clusters(&cgal_nodes(stem).expect("CGAL built it"), tol),
+        clusters(&event_nodes(&sk), tol),
+    );
+    let on = |n: &Node, edges: &[usize]| {
+        edges
+            .iter()
+            .all(|&k| (lines[k].time_at(n.0, n.1) - n.2).abs() <= tol)
+    };
+    let (missing, extra) = (unmatched(&a, &b, tol), unmatched(&b, &a, tol));
+    assert_eq!(
+        (missing.len(), extra.len()),
+        (1, 1),
+        "CGAL {a:?}\nours {b:?}"
+    );
+    let (cn, e) = (missing[0], extra[0]);
+    assert!(on(&cn, &[0, 1, 2]) && on(&e, &[0, 1]) && !on(&e, &[2]));
+    assert!(cn.2 < e.2, "{cn:?} {e:?}");
+    // Ours: E ends the arc between faces 1 and 4, which starts at the shared node where
+    // edges 1 to 4 meet and runs along the line's normal.
+    let arc = arcs_ending_at(&sk, &e, tol)
+        .find(|arc| {
+            [arc.left_edge, arc.right_edge] == [4, 1] || [arc.left_edge, arc.right_edge] == [1, 4]
+        })
+        .expect("an arc between faces 1 and 4 ends at E");
+    let m = node_of(&sk, arc.from);
+    assert!(
+        on(&m, &[1, 2, 3, 4]) && a.iter().any(|n| close(n, &m, tol)),
+        "{m:?}"
+    );
+    let (dx, dy) = (e.0 - m.0, e.1 - m.1);
+    let nrm = lines[1].n;
+    assert!(
+        (dx * nrm.1 - dy * nrm.0).abs() <= tol * dx.hypot(dy),
+        "not along the normal"
+    );
+    assert_eq!(
+        known_difference(&c, &sk, &a, &b, tol),
+        Some(KnownDifference::CollinearMerge(cn.2))
+    );
+}
+
 /// A batch of cases and CGAL outputs (`NAME.wpoly` and `NAME.cgal`, the harness's
 /// output or `cgal built no skeleton`), e.g. the `cases` folder that
 /// `reference/live_check_ss2w.sh` keeps when something fails:
@@ -399,7 +756,7 @@ fn parallel_catch_up_is_a_known_difference() {
 /// Counts agreements and disagreements, split by whether our wavefront had a step (an
 /// arc on a wall), and lists the disagreements. Fails unless ours builds and validates
 /// on every case, with every event node checked exactly and no float decision, and every
-/// disagreement is the known one ([`catch_up_signature`]). `reference/live_check_ss2w.sh`
+/// disagreement is a known one ([`known_difference`]). `reference/live_check_ss2w.sh`
 /// runs it on every live batch: its verdict is this test's.
 #[test]
 #[ignore]
@@ -416,7 +773,8 @@ fn batch_against_cgal_outputs() {
     names.sort();
     // [agree, disagree] x [no wall arc, wall arc]
     let mut tally = [[0usize; 2]; 2];
-    let (mut cgal_failed, mut ours_failed, mut signatures) = (0, 0, 0);
+    let (mut cgal_failed, mut ours_failed) = (0, 0);
+    let (mut catch_ups, mut merges) = (0, 0);
     let (mut not_exact, mut float) = (0, 0);
     for name in &names {
         let stem = name.trim_end_matches(".wpoly");
@@ -459,18 +817,22 @@ fn batch_against_cgal_outputs() {
         let differ = !(missing.is_empty() && extra.is_empty());
         tally[usize::from(differ)][usize::from(wall)] += 1;
         if differ {
-            let signature = catch_up_signature(&c, &sk, &a, &b, tol);
-            signatures += usize::from(signature.is_some());
+            let signature = known_difference(&c, &sk, &a, &b, tol);
+            catch_ups += usize::from(matches!(signature, Some(KnownDifference::CatchUp(_))));
+            merges += usize::from(matches!(
+                signature,
+                Some(KnownDifference::CollinearMerge(_))
+            ));
             eprintln!(
-                "DIFFER {stem} (wall arc: {wall}, catch-up at {signature:?}, holes {}): CGAL's \
+                "DIFFER {stem} (wall arc: {wall}, known difference: {signature:?}, holes {}): CGAL's \
                  not in ours {missing:?}; ours not in CGAL's {extra:?}",
                 c.holes.len()
             );
         }
     }
     eprintln!(
-        "{} cases: agree {} ({} with a wall arc), differ {} ({} with a wall arc, {signatures} \
-         with the catch-up signature); CGAL built none for {cgal_failed}; ours failed on \
+        "{} cases: agree {} ({} with a wall arc), differ {} ({} with a wall arc; known: {catch_ups} \
+         catch-ups, {merges} collinear merges); CGAL built none for {cgal_failed}; ours failed on \
          {ours_failed}, not checked exactly on {not_exact}, with float decisions on {float}",
         names.len(),
         tally[0][0] + tally[0][1],
@@ -484,7 +846,7 @@ fn batch_against_cgal_outputs() {
     assert_eq!(float, 0, "cases with float decisions");
     assert_eq!(
         tally[1][0] + tally[1][1],
-        signatures,
-        "differences without the catch-up signature"
+        catch_ups + merges,
+        "differences that are not a known one"
     );
 }
