@@ -26,7 +26,7 @@
 use super::{BaselineError, DiscGrid, RawRun};
 use crate::optimize::{BoundaryIndex, HistoryRow, Particle, Psd};
 use crate::polygon::Domain;
-use crate::predicates::Point2;
+use crate::predicates::{disc_separation, Point2, Sign};
 use rand::{Rng, SeedableRng};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -129,8 +129,13 @@ impl EdgeGrid {
 
 /// The two points at distance `ra` from `a` and `rb` from `b` (float construction).
 fn circle_circle(a: &Point2, ra: f64, b: &Point2, rb: f64, out: &mut Vec<Point2>) {
+    circle_circle_at(a, ra, b, rb, (b.x - a.x).hypot(b.y - a.y), out);
+}
+
+/// [`circle_circle`] given the distance `d = hypot(b - a)`, computed once per neighbour
+/// rather than once per radius tried.
+fn circle_circle_at(a: &Point2, ra: f64, b: &Point2, rb: f64, d: f64, out: &mut Vec<Point2>) {
     let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let d = dx.hypot(dy);
     if d == 0.0 || d > ra + rb || d < (ra - rb).abs() {
         return;
     }
@@ -222,6 +227,11 @@ impl Builder<'_> {
         let mut neighbours: Vec<usize> = Vec::new();
         let mut near_edges: Vec<usize> = Vec::new();
         let mut cands: Vec<Point2> = Vec::new();
+        let mut keyed: Vec<(f64, Point2)> = Vec::new();
+        let mut blockers: Vec<usize> = Vec::new();
+        let mut near_dist: Vec<f64> = Vec::new();
+        let mut by_gap: Vec<(f64, usize)> = Vec::new();
+        let mut last_blocker = first;
         let gap = self.gap;
         while let Some(Reverse((_, a_idx))) = open.pop() {
             let a = self.discs[a_idx];
@@ -236,6 +246,26 @@ impl Builder<'_> {
                     }
                 });
             neighbours.sort_unstable();
+            // Every disc that can overlap a candidate (tangent to `a`, radius at most
+            // `pool_max`) is among `neighbours` or is `a`: checked nearest first, they
+            // reject most candidates at their first disc. Only a rejection by the exact
+            // test counts, so the outcome is `fits` itself, which decides the rest.
+            near_dist.clear();
+            near_dist.extend(neighbours.iter().map(|&j| {
+                let b = &self.discs[j];
+                (b.x - ac.x).hypot(b.y - ac.y)
+            }));
+            by_gap.clear();
+            by_gap.extend(
+                neighbours
+                    .iter()
+                    .zip(&near_dist)
+                    .map(|(&j, &d)| (d - self.discs[j].r, j)),
+            );
+            by_gap.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
+            blockers.clear();
+            blockers.push(a_idx);
+            blockers.extend(by_gap.iter().map(|&(_, j)| j));
             self.edges
                 .near(&ac, a.r + 2.0 * pool_max + gap, &mut near_edges);
             let mut placed = None;
@@ -246,9 +276,9 @@ impl Builder<'_> {
                 }
                 cands.clear();
                 let ra = a.r + r + gap;
-                for &j in &neighbours {
+                for (&j, &d) in neighbours.iter().zip(&near_dist) {
                     let b = &self.discs[j];
-                    circle_circle(&ac, ra, &b.centre(), b.r + r + gap, &mut cands);
+                    circle_circle_at(&ac, ra, &b.centre(), b.r + r + gap, d, &mut cands);
                 }
                 for &e in &near_edges {
                     let (p0, p1) = self.edges.edges[e];
@@ -262,14 +292,30 @@ impl Builder<'_> {
                         cands.push(Point2::new(ac.x + ra * t.cos(), ac.y + ra * t.sin()));
                     }
                 }
-                cands.sort_by(|p, q| dist(p).total_cmp(&dist(q)));
-                for c in &cands {
+                // Candidates that overlap a disc fail `fits`: dropping them first leaves
+                // the order of the rest, nearest the origin first (a stable sort on the
+                // distance, computed once), and so the first of them that fits.
+                keyed.clear();
+                for &c in &cands {
                     self.candidates_tried += 1;
-                    if self.grid.fits(&self.discs, &self.boundary, c, r) {
-                        placed = Some((k, *c));
-                        break;
+                    let blocked = |j: usize| {
+                        let b = &self.discs[j];
+                        disc_separation(&c, r, &b.centre(), b.r) == Sign::Negative
+                    };
+                    if blocked(last_blocker) {
+                        continue;
                     }
+                    if let Some(&j) = blockers.iter().find(|&&j| blocked(j)) {
+                        last_blocker = j;
+                        continue;
+                    }
+                    keyed.push((dist(&c), c));
                 }
+                keyed.sort_by(|p, q| p.0.total_cmp(&q.0));
+                placed = keyed
+                    .iter()
+                    .find(|(_, c)| self.grid.fits(&self.discs, &self.boundary, c, r))
+                    .map(|&(_, c)| (k, c));
                 if placed.is_some() {
                     break;
                 }
