@@ -399,7 +399,7 @@ impl Neighbours {
         if mobile.list.len() >= PARALLEL_DISCS {
             use rayon::prelude::*;
             // Chunks scanned on all cores and joined in order: the same lists.
-            let parts: Vec<(Vec<(u32, u32)>, Vec<(u32, u32)>)> = mobile
+            let parts: Vec<(IndexPairs, IndexPairs)> = mobile
                 .list
                 .par_chunks(1024)
                 .map(|chunk| {
@@ -482,6 +482,9 @@ fn incidence(pairs: &[(u32, u32)], touched: &[u32], n: usize) -> (Vec<u32>, Vec<
     }
     (incident, starts)
 }
+
+/// Disc-disc or disc-edge index pairs.
+type IndexPairs = Vec<(u32, u32)>;
 
 /// Neighbour lists of at least this many mobile discs are built on all cores (the same
 /// lists either way).
