@@ -15,12 +15,11 @@
 //! constructions.
 
 pub mod front;
-mod grid;
 pub mod poisson;
 pub mod sph;
 pub mod table;
 
-pub(crate) use grid::DiscGrid;
+pub(crate) use crate::optimize::DiscGrid;
 
 use crate::optimize::{measure, BoundaryIndex, HistoryRow, Metrics, Packing, Particle, Psd};
 use crate::polygon::Domain;

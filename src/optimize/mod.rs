@@ -8,8 +8,12 @@
 //! - [`BoundaryIndex`]: exact disc-in-domain and point containment tests over a
 //!   bounding-volume hierarchy of the boundary;
 //! - [`measure`], [`Metrics`]: porosity, size errors (per particle, per bin, KS),
-//!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run.
+//!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run;
+//! - [`front`]: the advancing-front packing the sampler starts from (also the `front`
+//!   baseline), over the exact acceptance test of `DiscGrid`.
 
+mod disc_grid;
+pub mod front;
 pub mod jamming;
 pub mod metrics;
 pub mod packing;
@@ -17,6 +21,7 @@ mod paper;
 pub mod psd;
 pub mod sampler;
 
+pub(crate) use disc_grid::DiscGrid;
 pub use metrics::{
     ks_distance, measure, porosity_by_depth_estimate, DepthPorosity, HistoryRow, Metrics,
 };

@@ -3,7 +3,7 @@
 //! reading of the paper's ambiguities).
 //!
 //! The start of `ours` ([`Start`]):
-//! - `front` (the default): an advancing-front packing (`baselines::front`), whose discs
+//! - `front` (the default): an advancing-front packing (`optimize::front`), whose discs
 //!   get stratified targets by rank of their radii. Its bulk is the densest start we have
 //!   (`powerpack table` splits porosity into a boundary band and the bulk);
 //! - `diagram`: a power diagram of weighted sites, optimized so that the inscribed
@@ -72,7 +72,7 @@ pub enum Method {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Start {
-    /// An advancing-front packing (`baselines::front`, the same construction as
+    /// An advancing-front packing (`optimize::front`, the same construction as
     /// `--method front`), its radii matched by rank to stratified targets. Its bulk is
     /// denser than the diagram's (see `powerpack table`'s band/bulk column).
     Front,
@@ -641,19 +641,19 @@ fn front_stage(
     rng: &mut impl Rng,
     progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<Stage, SampleError> {
-    use crate::baselines::BaselineError;
+    use super::front::{self, FrontError, FrontOptions};
     report(progress, Progress::Stage("advancing front"))?;
     // A larger pool than the baseline's: a denser front, whose size error the targets
     // and the compression then take out.
-    let fo = crate::baselines::front::FrontOptions {
+    let fo = FrontOptions {
         pool: options.front_pool,
         ..Default::default()
     };
-    let raw = crate::baselines::front::run(domain, psd, &fo, seed).map_err(|e| match e {
-        BaselineError::NothingFits => SampleError::NothingFits,
+    let raw = front::run(domain, psd, &fo, seed).map_err(|e| match e {
+        FrontError::NothingFits => SampleError::NothingFits,
         e => SampleError::Option(e.to_string()),
     })?;
-    let mut particles = raw.fixed;
+    let mut particles = raw.discs;
     let targets = stratified_targets(psd, particles.len(), rng);
     for (p, t) in particles.iter_mut().zip(targets) {
         p.target_r = t;

@@ -1,10 +1,11 @@
-//! A uniform cell list of discs: the neighbour query every baseline needs, with the
+//! A uniform cell list of discs: the neighbour query of the advancing front and of every
+//! baseline, with the
 //! exact acceptance test of a candidate disc.
 //!
 //! Floats only *select* candidates; [`DiscGrid::fits`] decides with
 //! [`disc_separation`] and [`BoundaryIndex::disc_inside`], both exact.
 
-use crate::optimize::{BoundaryIndex, Particle};
+use super::{BoundaryIndex, Particle};
 use crate::predicates::{disc_separation, Point2, Sign};
 
 /// Disc indices bucketed by the cell of their centre.
