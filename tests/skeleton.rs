@@ -2648,3 +2648,52 @@ fn stress_counts_holes(mut generate: impl FnMut(&mut rand_pcg::Pcg64, usize) -> 
     }
     tally.finish();
 }
+
+/// A ring whose edges are bent by 1e-13 (kind 1 of `random_convex`): the LP once lost
+/// 8e-6 of the radius at the badly placed bisector of two nearly collinear edges, below
+/// what its gap claimed (proptest seed 16436494094231016921).
+#[test]
+fn convex_mic_is_optimal_with_nearly_collinear_edges() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(16436494094231016921);
+    let ring = random_convex(&mut rng, 1);
+    let c = convex_mic(&ring).unwrap();
+    assert!(disc_inside_convex(&ring, &c.center_approx, c.radius));
+    let expect = brute_lp(&ring);
+    assert!(
+        c.radius + c.gap >= expect * (1.0 - 1e-9),
+        "{} + {} < {expect}",
+        c.radius,
+        c.gap
+    );
+}
+
+/// 90 000 random convex rings (30 000 seeds, each kind of `random_convex`): every MIC
+/// inside, and its radius plus gap at least the brute-force LP optimum (relative 1e-9).
+/// About 25 s in release; CI runs it with the other `stress_counts` sets.
+#[test]
+#[ignore]
+fn stress_counts_convex_mic_against_brute_force() {
+    let (mut rings, mut short) = (0, 0);
+    let mut worst: f64 = f64::INFINITY;
+    for seed in 0..30_000u64 {
+        for kind in 0..3 {
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            let ring = random_convex(&mut rng, kind);
+            if ring.len() < 3 {
+                continue;
+            }
+            rings += 1;
+            let c = convex_mic(&ring).unwrap();
+            assert!(
+                disc_inside_convex(&ring, &c.center_approx, c.radius),
+                "seed {seed} kind {kind}"
+            );
+            let ratio = (c.radius + c.gap) / brute_lp(&ring);
+            worst = worst.min(ratio);
+            short += usize::from(ratio < 1.0 - 1e-9);
+        }
+    }
+    eprintln!("{rings} convex rings: worst (radius + gap) / optimum {worst}, {short} short");
+    assert!(rings >= 80_000, "{rings}");
+    assert_eq!(short, 0, "worst ratio {worst}");
+}

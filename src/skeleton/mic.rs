@@ -253,13 +253,20 @@ fn convex_mic_checked<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
 }
 
 fn convex_mic_core<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
-    let n = ring.len();
     let (lo, hi) = bbox(ring);
     // Work relative to the box centre: small magnitudes, better conditioned lines.
     let o = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
-    let mut lines = Vec::with_capacity(n);
-    for i in 0..n {
-        let (p, q) = (&ring[i], &ring[(i + 1) % n]);
+    // The LP's lines: a run of nearly collinear edges is one line, from the run's first
+    // vertex to its last. Two lines of almost one direction meet at a badly placed
+    // bisector (the difference of two nearly equal unit normals), which can cut the
+    // optimum off (seen: 8e-6 of the radius lost on a ring with edges bent by 1e-13).
+    // The chord moves the optimum by about the bend, far below that; the disc is then
+    // certified against every edge of the ring.
+    let corners = lp_corners(ring);
+    let m = corners.len();
+    let mut lines = Vec::with_capacity(m);
+    for k in 0..m {
+        let (p, q) = (&ring[corners[k]], &ring[corners[(k + 1) % m]]);
         let (dx, dy) = (q.x - p.x, q.y - p.y);
         let len = dx.hypot(dy);
         let u = [-dy / len, dx / len];
@@ -273,15 +280,35 @@ fn convex_mic_core<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
         hi: [hi[0] - o[0], hi[1] - o[1]],
         r_max: (hi[0] - lo[0]).max(hi[1] - lo[1]),
     };
-    let mut order = Vec::with_capacity(n);
-    lp::shuffled(n, &mut order);
-    let mut scratch = Vec::with_capacity(n + 1);
+    let mut order = Vec::with_capacity(m);
+    lp::shuffled(m, &mut order);
+    let mut scratch = Vec::with_capacity(m + 1);
     let (x, r_lp) = lp::chebyshev(&lines, &order, &bounds, &mut scratch);
     let center = Point2::new(x[0] + o[0], x[1] + o[1]);
     if K::EXACT {
         certify_convex(ring, center, r_lp)
     } else {
         float_convex(ring, center, r_lp)
+    }
+}
+
+/// The vertices of a convex ring where its direction turns by more than about 1e-9
+/// radians (a float construction: it only chooses the LP's lines); all of them when fewer
+/// than three would be left.
+fn lp_corners(ring: &[Point2]) -> Vec<usize> {
+    const BEND: f64 = 1e-9;
+    let n = ring.len();
+    let turns = |i: usize| {
+        let (a, b, c) = (&ring[(i + n - 1) % n], &ring[i], &ring[(i + 1) % n]);
+        let (ux, uy, vx, vy) = (b.x - a.x, b.y - a.y, c.x - b.x, c.y - b.y);
+        let cross = ux * vy - uy * vx;
+        !(cross.abs() <= BEND * ux.hypot(uy) * vx.hypot(vy) && ux * vx + uy * vy > 0.0)
+    };
+    let corners: Vec<usize> = (0..n).filter(|&i| turns(i)).collect();
+    if corners.len() >= 3 {
+        corners
+    } else {
+        (0..n).collect()
     }
 }
 
