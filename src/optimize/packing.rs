@@ -16,6 +16,7 @@
 //! with exact comparisons. Each candidate filter is argued, where it lives, never to
 //! drop a real violation.
 
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 use crate::polygon::exact::{crossing, Crossing};
@@ -190,24 +191,34 @@ impl Packing {
                 valid[i] = false;
             }
         }
-        for (i, p) in self.particles.iter().enumerate() {
-            if valid[i] {
-                if let Some(e) = boundary.disc_violation(&p.centre(), p.r) {
-                    out.push(match e {
-                        DiscViolation::Centre(c) => PackingError::CentreNotInside {
-                            index: i,
-                            x: p.x,
-                            y: p.y,
-                            containment: c,
-                        },
-                        DiscViolation::Edge { ring, edge } => PackingError::Protrudes {
-                            index: i,
-                            ring,
-                            edge,
-                        },
-                    });
+        // Each disc's test is independent: on every core, collected in particle order.
+        let against_domain: Vec<Option<DiscViolation>> = self
+            .particles
+            .par_iter()
+            .with_min_len(PARALLEL_CHUNK)
+            .enumerate()
+            .map(|(i, p)| {
+                if valid[i] {
+                    boundary.disc_violation(&p.centre(), p.r)
+                } else {
+                    None
                 }
-            }
+            })
+            .collect();
+        for (i, (p, violation)) in self.particles.iter().zip(against_domain).enumerate() {
+            out.extend(violation.map(|e| match e {
+                DiscViolation::Centre(c) => PackingError::CentreNotInside {
+                    index: i,
+                    x: p.x,
+                    y: p.y,
+                    containment: c,
+                },
+                DiscViolation::Edge { ring, edge } => PackingError::Protrudes {
+                    index: i,
+                    ring,
+                    edge,
+                },
+            }));
         }
         out.extend(
             overlapping_pairs(&self.particles, &valid)
@@ -344,6 +355,9 @@ fn check_values(index: usize, p: &Particle) -> Option<PackingError> {
 /// among the 3x3 neighbouring cells. Each candidate is then decided by the exact
 /// [`disc_separation`]. (Inputs are in the predicates' input domain, `|v| <= 2^500`, so
 /// nothing overflows.)
+/// Discs per task of the parallel checks: small packings stay on one thread.
+const PARALLEL_CHUNK: usize = 4096;
+
 fn overlapping_pairs(particles: &[Particle], valid: &[bool]) -> Vec<(usize, usize)> {
     let idx: Vec<usize> = (0..particles.len()).filter(|&i| valid[i]).collect();
     if idx.len() < 2 {
@@ -372,27 +386,28 @@ fn overlapping_pairs(particles: &[Particle], valid: &[bool]) -> Vec<(usize, usiz
     for &i in &idx {
         cells.entry(key(&particles[i])).or_default().push(i);
     }
-    let mut pairs = Vec::new();
-    for &i in &idx {
-        let p = &particles[i];
-        let (kx, ky) = key(p);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                let Some(cell) = cells.get(&(kx + dx, ky + dy)) else {
-                    continue;
-                };
-                for &j in cell {
-                    if j <= i {
-                        continue;
+    // Each disc's pairs with later discs, on every core; sorted at the end, so the
+    // order of the parts does not matter.
+    let mut pairs: Vec<(usize, usize)> = idx
+        .par_iter()
+        .with_min_len(PARALLEL_CHUNK)
+        .flat_map_iter(|&i| {
+            let p = &particles[i];
+            let (kx, ky) = key(p);
+            let cells = &cells;
+            (-1..=1)
+                .flat_map(move |dx| (-1..=1).map(move |dy| (kx + dx, ky + dy)))
+                .filter_map(move |k| cells.get(&k))
+                .flatten()
+                .filter(move |&&j| {
+                    j > i && {
+                        let q = &particles[j];
+                        disc_separation(&p.centre(), p.r, &q.centre(), q.r) == Sign::Negative
                     }
-                    let q = &particles[j];
-                    if disc_separation(&p.centre(), p.r, &q.centre(), q.r) == Sign::Negative {
-                        pairs.push((i, j));
-                    }
-                }
-            }
-        }
-    }
+                })
+                .map(move |&j| (i, j))
+        })
+        .collect();
     pairs.sort_unstable();
     pairs
 }
