@@ -45,7 +45,8 @@ enum Command {
     Sample {
         /// An embedded shape name (see `powerpack shapes`). Default: bunny.
         name: Option<String>,
-        /// A polygon file (shape JSON, GeoJSON, WKT or SVG) instead of a name.
+        /// A polygon file instead of a name: shape JSON (.json), GeoJSON (.geojson), WKT
+        /// (.wkt), an SVG drawing (.svg) or a DXF drawing (.dxf).
         #[arg(long)]
         polygon: Option<PathBuf>,
         /// Size distribution: a spec `p:a-b,...`, a preset (paper, small-rich, mono40,
@@ -227,7 +228,8 @@ enum Command {
     Mic {
         /// An embedded shape name.
         name: Option<String>,
-        /// A polygon file (shape JSON, GeoJSON, WKT or SVG).
+        /// A polygon file: shape JSON (.json), GeoJSON (.geojson), WKT (.wkt), an SVG
+        /// drawing (.svg) or a DXF drawing (.dxf).
         #[arg(long)]
         polygon: Option<PathBuf>,
         /// Print a JSON object instead (with the optimality gap and certification shrink).
@@ -238,7 +240,8 @@ enum Command {
     Skeleton {
         /// An embedded shape name.
         name: Option<String>,
-        /// A polygon file (shape JSON, GeoJSON, WKT or SVG).
+        /// A polygon file: shape JSON (.json), GeoJSON (.geojson), WKT (.wkt), an SVG
+        /// drawing (.svg) or a DXF drawing (.dxf).
         #[arg(long)]
         polygon: Option<PathBuf>,
         /// Draw the skeleton over the polygon into this SVG file.
@@ -268,7 +271,8 @@ enum Command {
     Cells {
         /// An embedded shape name (see `powerpack shapes`).
         name: Option<String>,
-        /// A polygon file (shape JSON, GeoJSON, WKT or SVG) instead of a name.
+        /// A polygon file instead of a name: shape JSON (.json), GeoJSON (.geojson), WKT
+        /// (.wkt), an SVG drawing (.svg) or a DXF drawing (.dxf).
         #[arg(long)]
         polygon: Option<PathBuf>,
         /// Weighted sites, `x y w` per line.

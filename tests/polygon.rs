@@ -664,14 +664,15 @@ fn parse_errors_name_format_and_position() {
     let e = Domain::from_wkt("POLYGON ((0 0, 1 0, 1 1)").unwrap_err();
     assert!(e.to_string().starts_with("WKT, line 1, column 25"), "{e}");
     let e = Domain::from_svg("<svg>\n  <path d=\"M 0 0 L 1 0 X 1 1\"/>\n</svg>").unwrap_err();
-    assert_eq!(
-        e.to_string(),
-        "SVG, line 2, column 24: unknown path command `X`"
+    assert!(
+        e.to_string()
+            .starts_with("SVG, line 2, column 24: <path> attribute `d`"),
+        "{e}"
     );
     let e = Domain::from_svg("<svg><rect/></svg>").unwrap_err();
-    assert!(e.to_string().contains("no <polygon"), "{e}");
+    assert!(e.to_string().contains("no closed shape"), "{e}");
     let e = Domain::from_svg("<svg><polygon points='0 0 1 0 1'/></svg>").unwrap_err();
-    assert!(e.to_string().contains("y coordinate"), "{e}");
+    assert!(e.to_string().contains("x, y pairs"), "{e}");
     let e = Domain::from_svg("<svg><path d='L 0 0 1 0 1 1'/></svg>").unwrap_err();
     assert!(e.to_string().contains("must start with M"), "{e}");
     let e = Domain::from_geojson(r#"{"type": "MultiPolygon", "coordinates": []}"#).unwrap_err();
@@ -725,8 +726,14 @@ fn svg_path(d: &str) -> Domain {
 fn svg_cubic_curves_flatten_to_the_right_area() {
     // Region under one cubic: (0,0) (0,h) (w,h) (w,0) encloses 0.6 w h.
     let d = svg_path("M 0 0 C 0 -100 100 -100 100 0 Z");
-    assert!((d.area() / 6000.0 - 1.0).abs() < 0.01, "{}", d.area());
-    assert_eq!(d.vertex_count(), 17);
+    // Flattened to CURVE_TOLERANCE of the drawing's size (box diagonal with the control points, 141.4):
+    // the chords lose at most that times the curve's length (< 300).
+    let tol = powerpack::polygon::CURVE_TOLERANCE * 141.5;
+    assert!(
+        d.area() < 6000.0 && d.area() > 6000.0 - 300.0 * tol,
+        "{}",
+        d.area()
+    );
     // A circle of radius 50 from four cubics (relative, with S), 0.55228 kappa.
     let k = 50.0 * 0.552_284_749_8;
     let circle = format!(
@@ -742,7 +749,12 @@ fn svg_cubic_curves_flatten_to_the_right_area() {
         "{} vs {disc}",
         d.area()
     );
-    assert_eq!(d.vertex_count(), 64);
+    // Fewer vertices than a fixed count per curve would need: 50 ... 400.
+    assert!(
+        (50..400).contains(&d.vertex_count()),
+        "{}",
+        d.vertex_count()
+    );
     let (lo, hi) = d.bbox();
     assert!((lo.x + 50.0).abs() < 1e-9 && (hi.x - 50.0).abs() < 1e-9 && (hi.y - 50.0).abs() < 1e-9);
 }

@@ -132,7 +132,7 @@ impl PyDomain {
         Domain::new(outer, holes).map(PyDomain).map_err(input_error)
     }
 
-    /// From text in any format the CLI reads (shape JSON, GeoJSON, WKT, SVG).
+    /// From text in any format the CLI reads (shape JSON, GeoJSON, WKT, SVG, ASCII DXF).
     #[staticmethod]
     fn parse(text: &str) -> PyResult<Self> {
         Domain::parse(text).map(PyDomain).map_err(input_error)

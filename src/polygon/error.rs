@@ -118,6 +118,29 @@ pub enum DomainError {
     /// A hole lies inside another hole (nested holes are not supported).
     #[error("hole {hole} lies inside hole {container}; holes must not be nested")]
     HoleInsideHole { hole: usize, container: usize },
+    /// A drawing has several closed shapes, none inside another: a domain has one
+    /// outer boundary.
+    #[error(
+        "{format}: the drawing has {count} separate outer rings ({}), but a domain has one \
+         outer boundary with holes inside it; join the shapes into one outline or read \
+         them from separate files",
+        list_names(rings)
+    )]
+    SeveralOuterRings {
+        format: ShapeFormat,
+        count: usize,
+        /// What the file calls each outer ring.
+        rings: Vec<String>,
+    },
+    /// A validation error on the rings of a drawing (SVG, DXF), with the file's names
+    /// of the rings it mentions: the outer ring is the largest, holes follow in file
+    /// order.
+    #[error("{source} ({})", rings.join("; "))]
+    InDrawing {
+        source: Box<DomainError>,
+        /// "hole 2 is SVG shape `slot`", one per ring the error names.
+        rings: Vec<String>,
+    },
     /// A file or string is not valid in its format.
     #[error("{format}{}: {message}", at_label(at))]
     Parse {
@@ -127,8 +150,8 @@ pub enum DomainError {
     },
     /// Neither the extension nor the content tells the format.
     #[error(
-        "cannot tell the format of {}: expected a .json, .geojson, .wkt or .svg file \
-         (shape JSON, GeoJSON, WKT POLYGON or SVG)",
+        "cannot tell the format of {}: expected a .json, .geojson, .wkt, .svg or .dxf file \
+         (shape JSON, GeoJSON, WKT POLYGON, SVG or DXF)",
         path.display()
     )]
     UnknownFormat { path: PathBuf },
@@ -149,7 +172,53 @@ pub enum DomainError {
     Bug(String),
 }
 
+/// At most 5 names, then how many more.
+fn list_names(names: &[String]) -> String {
+    let mut s = names.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+    if names.len() > 5 {
+        s.push_str(&format!(" and {} more", names.len() - 5));
+    }
+    s
+}
+
 impl DomainError {
+    /// `source` about rings numbered as in a drawing whose ring `k` is `names[k]`.
+    pub(crate) fn in_drawing(source: DomainError, names: &[String]) -> DomainError {
+        use DomainError::*;
+        let mut named: Vec<usize> = match &source {
+            InvalidPoint { ring, .. }
+            | TooFewVertices { ring, .. }
+            | RepeatedVertex { ring, .. }
+            | ZeroArea { ring }
+            | SelfIntersection { ring, .. } => vec![*ring],
+            RingsIntersect { ring_a, ring_b, .. } | SharedVertex { ring_a, ring_b, .. } => {
+                vec![*ring_a, *ring_b]
+            }
+            HoleOutside { hole } => vec![0, hole + 1],
+            HoleInsideHole { hole, container } => vec![container + 1, hole + 1],
+            _ => vec![],
+        };
+        named.dedup();
+        if named.is_empty() {
+            return source;
+        }
+        InDrawing {
+            rings: named
+                .into_iter()
+                .map(|r| super::drawing::describe(names, r))
+                .collect(),
+            source: Box::new(source),
+        }
+    }
+
+    /// The error under any [`DomainError::InDrawing`] context.
+    pub fn root(&self) -> &DomainError {
+        match self {
+            DomainError::InDrawing { source, .. } => source.root(),
+            other => other,
+        }
+    }
+
     pub(crate) fn parse(
         format: ShapeFormat,
         at: Option<TextPosition>,

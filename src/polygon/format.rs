@@ -15,8 +15,10 @@ pub enum ShapeFormat {
     GeoJson,
     /// WKT `POLYGON ((...), (...))` ([`Domain::from_wkt`]).
     Wkt,
-    /// The first `<polygon points>` or `<path d>` of an SVG file ([`Domain::from_svg`]).
+    /// The closed shapes of an SVG drawing ([`Domain::from_svg`]).
     Svg,
+    /// The closed polylines and circles of a DXF drawing ([`Domain::from_dxf`]).
+    Dxf,
 }
 
 impl fmt::Display for ShapeFormat {
@@ -26,17 +28,19 @@ impl fmt::Display for ShapeFormat {
             ShapeFormat::GeoJson => "GeoJSON",
             ShapeFormat::Wkt => "WKT",
             ShapeFormat::Svg => "SVG",
+            ShapeFormat::Dxf => "DXF",
         })
     }
 }
 
 impl ShapeFormat {
-    /// The format of a file name: `.svg`, `.wkt`, `.geojson`; `.json` is looked into
+    /// The format of a file name: `.svg`, `.dxf`, `.wkt`, `.geojson`; `.json` is looked into
     /// (shape JSON has an `outer` key, GeoJSON a `type`). `None` for other extensions.
     pub fn from_path(path: &Path, text: &str) -> Option<ShapeFormat> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "svg" => Some(ShapeFormat::Svg),
+            "dxf" => Some(ShapeFormat::Dxf),
             "wkt" => Some(ShapeFormat::Wkt),
             "geojson" => Some(ShapeFormat::GeoJson),
             "json" => Some(json_flavour(text)),
@@ -44,9 +48,16 @@ impl ShapeFormat {
         }
     }
 
-    /// The format a text looks like: `<` starts SVG (or XML), `{` JSON, a letter WKT.
+    /// The format a text looks like: `<` starts SVG (or XML), `{` JSON, a letter WKT,
+    /// the group code `0` and `SECTION` (or the binary sentinel) DXF.
     pub fn sniff(text: &str) -> Option<ShapeFormat> {
         let t = text.trim_start_matches('\u{feff}').trim_start();
+        let mut lines = t.lines().map(str::trim);
+        if t.starts_with("AutoCAD Binary DXF")
+            || (lines.next() == Some("0") && lines.next() == Some("SECTION"))
+        {
+            return Some(ShapeFormat::Dxf);
+        }
         match t.chars().next()? {
             '<' => Some(ShapeFormat::Svg),
             '{' => Some(json_flavour(t)),
@@ -79,6 +90,7 @@ impl Domain {
             ShapeFormat::GeoJson => Domain::from_geojson(text),
             ShapeFormat::Wkt => Domain::from_wkt(text),
             ShapeFormat::Svg => Domain::from_svg(text),
+            ShapeFormat::Dxf => Domain::from_dxf(text.as_bytes()),
         }
     }
 
@@ -91,7 +103,7 @@ impl Domain {
             DomainError::parse(
                 ShapeFormat::ShapeJson,
                 None,
-                "not shape JSON, GeoJSON, WKT or SVG",
+                "not shape JSON, GeoJSON, WKT, SVG or DXF",
             )
         })?;
         Domain::parse_as(text, format)
@@ -105,16 +117,26 @@ impl Domain {
     /// [`DomainError::Io`], [`DomainError::UnknownFormat`], or as [`Domain::parse_as`].
     pub fn from_file(path: impl AsRef<Path>) -> Result<Domain, DomainError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| DomainError::Io {
+        let io = |source| DomainError::Io {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        let bytes = std::fs::read(path).map_err(io)?;
+        // Binary DXF is not text; every other format is UTF-8.
+        let text = String::from_utf8_lossy(&bytes);
         let format = ShapeFormat::from_path(path, &text)
             .or_else(|| ShapeFormat::sniff(&text))
             .ok_or_else(|| DomainError::UnknownFormat {
                 path: path.to_path_buf(),
             })?;
-        let domain = Domain::parse_as(&text, format)?;
+        let domain = match format {
+            ShapeFormat::Dxf => Domain::from_dxf(&bytes)?,
+            _ => {
+                let text = String::from_utf8(bytes)
+                    .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
+                Domain::parse_as(&text, format)?
+            }
+        };
         let stem = path.file_stem().and_then(|s| s.to_str());
         Ok(match (domain.name(), stem) {
             (None, Some(stem)) => {
@@ -143,6 +165,11 @@ mod tests {
             Some(ShapeFormat::ShapeJson)
         );
         assert_eq!(ShapeFormat::sniff("12 3"), None);
+        assert_eq!(
+            ShapeFormat::sniff("  0\r\nSECTION\r\n  2\r\nHEADER"),
+            Some(ShapeFormat::Dxf)
+        );
+        assert_eq!(ShapeFormat::sniff("0\nEOF"), None);
         assert_eq!(ShapeFormat::sniff(""), None);
         let p = Path::new("a/b.GeoJSON");
         assert_eq!(ShapeFormat::from_path(p, ""), Some(ShapeFormat::GeoJson));

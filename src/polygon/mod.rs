@@ -9,8 +9,11 @@
 //! - [`DomainError`]: every way an input can fail, naming rings, edges and vertices;
 //! - [`ShapeFormat`]: the formats read, chosen by extension or content
 //!   ([`Domain::from_file`], [`Domain::parse`]);
-//! - [`Domain::from_shape_json`], [`Domain::from_wkt`], [`Domain::from_geojson`],
-//!   [`Domain::from_svg`]: one reader per format ([`CURVE_SEGMENTS`] per SVG curve);
+//! - [`Domain::from_shape_json`], [`Domain::from_wkt`], [`Domain::from_geojson`]: one
+//!   reader per format;
+//! - [`Domain::from_svg`] (with `usvg`) and [`Domain::from_dxf`] (with `dxf`): drawings,
+//!   whose closed shapes become the outer ring (the one enclosing the others) and holes,
+//!   curves flattened to [`CURVE_TOLERANCE`] of the drawing's size;
 //! - [`embedded_names`], [`Domain::embedded`], [`embedded_summary`]: the 7 shapes compiled
 //!   into the binary.
 //!
@@ -31,6 +34,8 @@
 //! ```
 
 mod domain;
+mod drawing;
+mod dxf;
 mod embedded;
 mod error;
 pub(crate) mod exact;
@@ -47,8 +52,8 @@ pub(crate) use validate::validate_rings;
 mod wkt;
 
 pub use domain::Domain;
+pub use drawing::CURVE_TOLERANCE;
 pub use embedded::{embedded_names, embedded_summary};
 pub use error::{DomainError, TextPosition};
 pub use exact::Containment;
 pub use format::ShapeFormat;
-pub use svg::CURVE_SEGMENTS;

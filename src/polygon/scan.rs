@@ -49,15 +49,6 @@ impl<'a> Cursor<'a> {
         }
     }
 
-    /// Skips whitespace and at most one comma (the SVG separator).
-    pub(crate) fn skip_separator(&mut self) {
-        self.skip_ws();
-        if self.peek() == Some(b',') {
-            self.i += 1;
-            self.skip_ws();
-        }
-    }
-
     /// The next few characters, for messages.
     pub(crate) fn found(&self) -> String {
         if self.at_end() {
@@ -144,7 +135,11 @@ mod tests {
         let mut c = Cursor::new(s, 0, s.len(), ShapeFormat::Svg);
         let mut out = Vec::new();
         loop {
-            c.skip_separator();
+            c.skip_ws();
+            if c.peek() == Some(b',') {
+                c.i += 1;
+                c.skip_ws();
+            }
             match c.number() {
                 Some(v) => out.push(v),
                 None => break,

@@ -1,466 +1,468 @@
-//! SVG: the first `<polygon points>` or `<path d>` element of the document.
+//! SVG drawings, read with `usvg`: every shape of the rendered document is a set of
+//! closed rings, and the rings make the domain as [`super::drawing`] says.
 //!
-//! Path data supports every command (M L H V C S Q T A Z, absolute and relative). Curves
-//! and arcs are flattened into [`CURVE_SEGMENTS`] segments each. Every subpath is a
-//! ring (closed even without Z); the one with the largest area is the outer ring and the
-//! others are holes, in document order. Consecutive equal points (zero-length segments) are merged and
-//! subpaths with fewer than 3 points are dropped, since they enclose nothing.
-//! Transforms, units and styles are ignored. SVG's y axis points down, so the domain is
-//! the shape with y negated: `(x, y)` in the file becomes `(x, -y)`, and the shape is
-//! not mirrored.
+//! - **Shapes**: `path`, `rect` (rounded too), `circle`, `ellipse`, `polygon`,
+//!   `polyline`, `line`, and `use` of them. Each subpath is a ring, closed even without
+//!   `Z` (as a fill closes it); subpaths with fewer than 3 distinct points enclose
+//!   nothing and are dropped. Fill and stroke do not matter: an outline drawn with
+//!   `fill="none"` counts. Hidden elements (`display="none"`, as Inkscape hides a
+//!   layer), `defs`, clip paths, masks, text and images are not part of the shape.
+//! - **Transforms** of nested groups and elements (`translate`, `scale`, `rotate`,
+//!   `skewX`, `matrix`, ...) are applied.
+//! - **Units**: the domain is in the user units of the root `<svg>`, the coordinates of
+//!   its `viewBox` (millimetres in an Inkscape document set in mm); lengths with units
+//!   (`mm`, `in`, `pt`, ...) convert to user units at 96 px per inch, as SVG defines.
+//! - **y axis**: SVG's points down, so `(x, y)` in user units becomes `(x, -y)`: the
+//!   shape is not mirrored.
+//! - **Curves** (Béziers; arcs, circles and ellipses, which `usvg` turns into cubic
+//!   Béziers within about 3·10⁻⁴ of their radius) are flattened to within
+//!   [`super::CURVE_TOLERANCE`] of the drawing's size.
+//! - **Precision**: `usvg` stores coordinates and transforms in `f32` (about 7
+//!   significant digits). Integers up to 2²⁴ and short binary fractions pass exactly,
+//!   `0.1` becomes `0.100000001…`; a `viewBox` scale (mm documents) rounds to `f32`
+//!   once more. The exact predicates then work on these values as given.
+//! - **Strictness**: `usvg`, like a browser, renders what it can of bad data (path data
+//!   up to the first error, an unparsable length as 0). So every `d`, `points`,
+//!   `transform`, `viewBox` and shape length is first parsed here, and the first bad
+//!   one is a [`DomainError::Parse`] with its line and column, as are XML errors.
+//!   Negative sizes are errors too.
 
-use super::domain::ring_area_approx;
-use super::error::DomainError;
+use std::borrow::Cow;
+use std::str::FromStr;
+
+use usvg::roxmltree;
+
+use super::drawing::{domain_from_rings, tolerance_for, DrawnRing, RingBuilder};
+use super::error::{DomainError, TextPosition};
 use super::format::ShapeFormat;
-use super::scan::Cursor;
 use super::Domain;
 use crate::predicates::Point2;
 
-/// Segments per flattened curve or arc.
-pub const CURVE_SEGMENTS: usize = 16;
+const SVG_NS: &str = "http://www.w3.org/2000/svg";
 
 impl Domain {
-    /// Reads the first `<polygon points>` or `<path d>` of an SVG document.
+    /// Reads an SVG drawing: its closed shapes, transformed to the root's user units,
+    /// with y negated (see the module docs of [`super`] and above).
     ///
     /// # Errors
-    /// [`DomainError::Parse`] with line and column (of the document), or a validation
-    /// error of [`Domain::new`] on the rings as listed above.
+    /// [`DomainError::Parse`] with line and column for bad XML or attribute values,
+    /// [`DomainError::SeveralOuterRings`] when no shape encloses the others, or a
+    /// validation error of [`Domain::new`] in a [`DomainError::InDrawing`] naming the
+    /// shapes.
     pub fn from_svg(text: &str) -> Result<Domain, DomainError> {
-        let element = find_element(text)?;
-        let mut c = Cursor::new(text, element.start, element.end, ShapeFormat::Svg);
-        let rings = match element.kind {
-            Kind::Polygon => vec![polygon_points(&mut c)?],
-            Kind::Path => path_data(&mut c)?,
+        let options = roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
         };
-        if rings.is_empty() {
-            return Err(c.error_at(
-                element.start,
-                "no subpath has 3 distinct points, so the shape encloses no area",
+        let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
+            let p = e.pos();
+            DomainError::parse(
+                ShapeFormat::Svg,
+                Some(TextPosition {
+                    line: p.row as usize,
+                    column: p.col as usize,
+                }),
+                xml_message(&e),
+            )
+        })?;
+        let root = doc.root_element();
+        if root.tag_name().name() != "svg" {
+            return Err(error_at(
+                text,
+                root.range().start,
+                format!(
+                    "the root element is <{}>, not <svg>",
+                    root.tag_name().name()
+                ),
             ));
         }
-        let areas: Vec<f64> = rings.iter().map(|r| ring_area_approx(r).abs()).collect();
-        let outer_index =
-            (0..rings.len()).fold(0, |best, i| if areas[i] > areas[best] { i } else { best });
-        let flip = |ring: Vec<Point2>| -> Vec<Point2> {
-            // `0.0 - y` rather than `-y`: no negative zeros.
-            ring.into_iter()
-                .map(|p| Point2::new(p.x, 0.0 - p.y))
-                .collect()
+        check_attributes(&doc, text)?;
+        let text = with_svg_namespace(text, &root);
+        // Only geometry matters: no image files are opened.
+        let opt = usvg::Options {
+            image_href_resolver: usvg::ImageHrefResolver {
+                resolve_data: Box::new(|_, _, _| None),
+                resolve_string: Box::new(|_, _| None),
+            },
+            ..Default::default()
         };
-        let mut outer = Vec::new();
-        let mut holes = Vec::new();
-        for (i, ring) in rings.into_iter().enumerate() {
-            if i == outer_index {
-                outer = flip(ring);
-            } else {
-                holes.push(flip(ring));
-            }
+        let tree = usvg::Tree::from_str(&text, &opt).map_err(|e| {
+            DomainError::parse(ShapeFormat::Svg, None, format!("usvg refused it: {e}"))
+        })?;
+        let to_domain = Affine::flip_y().after(&user_from_canvas(&root, tree.size()));
+        let mut shapes = Vec::new();
+        collect_paths(tree.root(), &mut shapes);
+        let outlines: Vec<(String, Vec<Segment>)> = shapes
+            .iter()
+            .map(|p| {
+                let t = to_domain.after(&Affine::from(p.abs_transform()));
+                (shape_name(p), segments(p.data(), &t))
+            })
+            .collect();
+        let tol = tolerance_for(outlines.iter().flat_map(|(_, s)| s.iter().flat_map(points)));
+        let mut rings = Vec::new();
+        for (name, segs) in &outlines {
+            flatten(name, segs, tol, &mut rings);
         }
-        Domain::new(outer, holes)
+        domain_from_rings(ShapeFormat::Svg, rings)
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Kind {
-    Polygon,
-    Path,
+fn xml_message(e: &roxmltree::Error) -> String {
+    // roxmltree's messages end with "at 3:5", which our position already says.
+    let s = e.to_string();
+    match s.rfind(" at ") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
 }
 
-/// The attribute value to parse: byte range in the document.
-struct Element {
-    kind: Kind,
-    start: usize,
-    end: usize,
+fn error_at(text: &str, offset: usize, message: impl Into<String>) -> DomainError {
+    DomainError::parse(
+        ShapeFormat::Svg,
+        Some(TextPosition::of_offset(text, offset)),
+        message,
+    )
 }
 
-/// Scans tags (skipping comments, declarations and processing instructions) until a
-/// `polygon` with `points` or a `path` with `d`.
-fn find_element(doc: &str) -> Result<Element, DomainError> {
-    let c = Cursor::new(doc, 0, doc.len(), ShapeFormat::Svg);
-    let b = doc.as_bytes();
-    let mut i = 0;
-    while let Some(lt) = doc[i..].find('<').map(|k| k + i) {
-        let rest = &doc[lt..];
-        let skip_to = |end: &str| {
-            rest.find(end).map(|k| lt + k + end.len()).ok_or_else(|| {
-                let opening: String = rest.chars().take(4).collect();
-                c.error_at(lt, format!("unterminated `{opening}`"))
-            })
-        };
-        if rest.starts_with("<!--") {
-            i = skip_to("-->")?;
-            continue;
+/// A root `<svg>` without the SVG namespace (common in hand-written files) is given it,
+/// since `usvg` reads only SVG-namespace elements.
+fn with_svg_namespace<'t>(text: &'t str, root: &roxmltree::Node<'_, '_>) -> Cow<'t, str> {
+    if root.tag_name().namespace().is_some() {
+        return Cow::Borrowed(text);
+    }
+    let at = root.range().start + "<svg".len();
+    let mut s = String::with_capacity(text.len() + 40);
+    s.push_str(&text[..at]);
+    s.push_str(&format!(" xmlns=\"{SVG_NS}\""));
+    s.push_str(&text[at..]);
+    Cow::Owned(s)
+}
+
+/// Parses every attribute whose bad value `usvg` would quietly replace: the first bad
+/// one is an error at its position.
+fn check_attributes(doc: &roxmltree::Document<'_>, text: &str) -> Result<(), DomainError> {
+    for node in doc.descendants().filter(|n| n.is_element()) {
+        let ns = node.tag_name().namespace();
+        if ns.is_some() && ns != Some(SVG_NS) {
+            continue; // Inkscape's sodipodi:namedview and the like.
         }
-        if rest.starts_with("<![CDATA[") {
-            i = skip_to("]]>")?;
-            continue;
+        let tag = node.tag_name().name();
+        for attr in node.attributes() {
+            if attr.namespace().is_some() {
+                continue;
+            }
+            let (name, value) = (attr.name(), attr.value());
+            let problem = match (tag, name) {
+                (_, "transform") => usvg_transform_problem(value),
+                ("svg", "viewBox") => svgtypes::ViewBox::from_str(value)
+                    .err()
+                    .map(|e| Problem::from(e.to_string().as_str())),
+                ("svg", "preserveAspectRatio") => parsed(svgtypes::AspectRatio::from_str(value)),
+                ("path", "d") => path_problem(value),
+                ("polygon" | "polyline", "points") => points_problem(value),
+                ("svg" | "rect", "width" | "height")
+                | ("rect" | "ellipse", "rx" | "ry")
+                | ("circle", "r") => length_problem(value, true),
+                ("rect", "x" | "y")
+                | ("circle" | "ellipse", "cx" | "cy")
+                | ("line", "x1" | "y1" | "x2" | "y2") => length_problem(value, false),
+                _ => None,
+            };
+            if let Some(problem) = problem {
+                let start = attr.range_value().start;
+                // svgtypes counts characters from 1 in the value as written; entities
+                // or escapes in it would shift that, so then the value's start.
+                let raw = &text[attr.range_value()];
+                let at = match problem.at {
+                    Some(k) if raw == value => {
+                        start + value.char_indices().nth(k - 1).map_or(value.len(), |c| c.0)
+                    }
+                    _ => start,
+                };
+                return Err(error_at(
+                    text,
+                    at,
+                    format!(
+                        "<{tag}> attribute `{name}` = \"{value}\": {}",
+                        problem.message
+                    ),
+                ));
+            }
         }
-        if rest.starts_with("<?") {
-            i = skip_to("?>")?;
-            continue;
-        }
-        if rest.starts_with("<!") || rest.starts_with("</") {
-            i = skip_to(">")?;
-            continue;
-        }
-        // A start tag: name, then attributes up to `>`.
-        let mut j = lt + 1;
-        while j < b.len() && !b[j].is_ascii_whitespace() && b[j] != b'>' && b[j] != b'/' {
-            j += 1;
-        }
-        let name = &doc[lt + 1..j];
-        let local = name.rsplit(':').next().unwrap_or(name);
-        let wanted = match local {
-            "polygon" => Some((Kind::Polygon, "points")),
-            "path" => Some((Kind::Path, "d")),
+    }
+    Ok(())
+}
+
+/// What is wrong with an attribute value, and where in it (a 1-based character
+/// position, as svgtypes counts).
+struct Problem {
+    message: String,
+    at: Option<usize>,
+}
+
+impl From<svgtypes::Error> for Problem {
+    fn from(e: svgtypes::Error) -> Problem {
+        use svgtypes::Error::*;
+        let at = match &e {
+            UnexpectedData(k) | InvalidNumber(k) | InvalidChar(_, k) | InvalidString(_, k) => {
+                Some(*k)
+            }
             _ => None,
         };
-        loop {
-            while j < b.len() && b[j].is_ascii_whitespace() {
-                j += 1;
-            }
-            if j >= b.len() {
-                return Err(c.error_at(lt, format!("unterminated tag `<{name}`")));
-            }
-            if b[j] == b'>' || b[j] == b'/' {
-                j += 1;
-                break;
-            }
-            let attr_start = j;
-            while j < b.len() && !b[j].is_ascii_whitespace() && !b"=>/".contains(&b[j]) {
-                j += 1;
-            }
-            let attr = &doc[attr_start..j];
-            while j < b.len() && b[j].is_ascii_whitespace() {
-                j += 1;
-            }
-            if j >= b.len() || b[j] != b'=' {
-                continue; // An attribute without a value.
-            }
-            j += 1;
-            while j < b.len() && b[j].is_ascii_whitespace() {
-                j += 1;
-            }
-            let (value_start, value_end);
-            if j < b.len() && (b[j] == b'"' || b[j] == b'\'') {
-                let quote = b[j] as char;
-                value_start = j + 1;
-                value_end = doc[value_start..]
-                    .find(quote)
-                    .map(|k| value_start + k)
-                    .ok_or_else(|| c.error_at(j, format!("unterminated value of `{attr}`")))?;
-                j = value_end + 1;
-            } else {
-                value_start = j;
-                while j < b.len() && !b[j].is_ascii_whitespace() && b[j] != b'>' {
-                    j += 1;
-                }
-                value_end = j;
-            }
-            if let Some((kind, wanted_attr)) = wanted {
-                if attr == wanted_attr {
-                    return Ok(Element {
-                        kind,
-                        start: value_start,
-                        end: value_end,
-                    });
-                }
-            }
-        }
-        i = j;
-    }
-    Err(DomainError::parse(
-        ShapeFormat::Svg,
-        None,
-        "no <polygon points=...> or <path d=...> element found",
-    ))
-}
-
-fn polygon_points(c: &mut Cursor<'_>) -> Result<Vec<Point2>, DomainError> {
-    let mut ring = Ring::default();
-    loop {
-        c.skip_separator();
-        if c.at_end() {
-            break;
-        }
-        let x = c.expect_number("an x coordinate")?;
-        c.skip_separator();
-        let y = c.expect_number("the y coordinate of the last pair")?;
-        ring.push(Point2::new(x, y));
-    }
-    Ok(ring.finish().unwrap_or_default())
-}
-
-/// A ring being built: consecutive equal points merged.
-#[derive(Default)]
-struct Ring(Vec<Point2>);
-
-impl Ring {
-    fn push(&mut self, p: Point2) {
-        if self.0.last() != Some(&p) {
-            self.0.push(p);
-        }
-    }
-
-    /// The ring without a closing duplicate, if it has at least 3 points.
-    fn finish(mut self) -> Option<Vec<Point2>> {
-        if self.0.len() > 1 && self.0.first() == self.0.last() {
-            self.0.pop();
-        }
-        (self.0.len() >= 3).then_some(self.0)
+        let message = e.to_string();
+        // The position goes into the line and column instead.
+        let message = match message.rfind(" at position ") {
+            Some(i) if at.is_some() => message[..i].to_string(),
+            _ => message,
+        };
+        Problem { message, at }
     }
 }
 
-/// Subpaths under construction, in SVG coordinates.
-struct Pen {
-    rings: Vec<Vec<Point2>>,
-    current: Ring,
-    at: Point2,
-    start: Point2,
-}
-
-impl Pen {
-    fn finish_subpath(&mut self) {
-        if let Some(r) = std::mem::take(&mut self.current).finish() {
-            self.rings.push(r);
+impl From<&str> for Problem {
+    fn from(message: &str) -> Problem {
+        Problem {
+            message: message.to_string(),
+            at: None,
         }
-    }
-
-    fn move_to(&mut self, p: Point2) {
-        self.finish_subpath();
-        self.current.push(p);
-        self.at = p;
-        self.start = p;
-    }
-
-    fn line_to(&mut self, p: Point2) {
-        if self.current.0.is_empty() {
-            // Drawing right after Z starts a new subpath where the last one began.
-            self.current.push(self.at);
-        }
-        self.current.push(p);
-        self.at = p;
-    }
-
-    fn close(&mut self) {
-        self.finish_subpath();
-        self.at = self.start;
-    }
-
-    fn cubic(&mut self, c1: Point2, c2: Point2, p: Point2) {
-        let p0 = self.at;
-        for k in 1..CURVE_SEGMENTS {
-            let t = k as f64 / CURVE_SEGMENTS as f64;
-            let s = 1.0 - t;
-            let (w0, w1, w2, w3) = (s * s * s, 3.0 * s * s * t, 3.0 * s * t * t, t * t * t);
-            self.line_to(Point2::new(
-                w0 * p0.x + w1 * c1.x + w2 * c2.x + w3 * p.x,
-                w0 * p0.y + w1 * c1.y + w2 * c2.y + w3 * p.y,
-            ));
-        }
-        self.line_to(p);
-    }
-
-    fn quadratic(&mut self, q: Point2, p: Point2) {
-        let p0 = self.at;
-        for k in 1..CURVE_SEGMENTS {
-            let t = k as f64 / CURVE_SEGMENTS as f64;
-            let s = 1.0 - t;
-            let (w0, w1, w2) = (s * s, 2.0 * s * t, t * t);
-            self.line_to(Point2::new(
-                w0 * p0.x + w1 * q.x + w2 * p.x,
-                w0 * p0.y + w1 * q.y + w2 * p.y,
-            ));
-        }
-        self.line_to(p);
-    }
-
-    /// An elliptical arc from the endpoint parameterisation (SVG 1.1, appendix F.6).
-    fn arc(&mut self, radii: (f64, f64), rotation_deg: f64, large: bool, sweep: bool, p: Point2) {
-        let p0 = self.at;
-        if p0 == p {
-            return; // The spec omits such an arc.
-        }
-        let (mut rx, mut ry) = (radii.0.abs(), radii.1.abs());
-        if rx == 0.0 || ry == 0.0 {
-            self.line_to(p);
-            return;
-        }
-        let (sin, cos) = rotation_deg.to_radians().sin_cos();
-        let (hx, hy) = ((p0.x - p.x) / 2.0, (p0.y - p.y) / 2.0);
-        let x1 = cos * hx + sin * hy;
-        let y1 = -sin * hx + cos * hy;
-        // Radii too small to reach: scale them up just enough.
-        let lambda = (x1 * x1) / (rx * rx) + (y1 * y1) / (ry * ry);
-        if lambda > 1.0 {
-            rx *= lambda.sqrt();
-            ry *= lambda.sqrt();
-        }
-        let (rx2, ry2) = (rx * rx, ry * ry);
-        let num = rx2 * ry2 - rx2 * y1 * y1 - ry2 * x1 * x1;
-        let den = rx2 * y1 * y1 + ry2 * x1 * x1;
-        let mut k = (num / den).max(0.0).sqrt();
-        if large == sweep {
-            k = -k;
-        }
-        let (cx1, cy1) = (k * rx * y1 / ry, -k * ry * x1 / rx);
-        let cx = cos * cx1 - sin * cy1 + (p0.x + p.x) / 2.0;
-        let cy = sin * cx1 + cos * cy1 + (p0.y + p.y) / 2.0;
-        let angle =
-            |ux: f64, uy: f64, vx: f64, vy: f64| (ux * vy - uy * vx).atan2(ux * vx + uy * vy);
-        let (ux, uy) = ((x1 - cx1) / rx, (y1 - cy1) / ry);
-        let (vx, vy) = ((-x1 - cx1) / rx, (-y1 - cy1) / ry);
-        let theta = angle(1.0, 0.0, ux, uy);
-        let mut delta = angle(ux, uy, vx, vy);
-        let full = 2.0 * std::f64::consts::PI;
-        if !sweep && delta > 0.0 {
-            delta -= full;
-        } else if sweep && delta < 0.0 {
-            delta += full;
-        }
-        for step in 1..CURVE_SEGMENTS {
-            let t = theta + delta * step as f64 / CURVE_SEGMENTS as f64;
-            let (st, ct) = t.sin_cos();
-            self.line_to(Point2::new(
-                cos * rx * ct - sin * ry * st + cx,
-                sin * rx * ct + cos * ry * st + cy,
-            ));
-        }
-        self.line_to(p);
     }
 }
 
-fn reflect(control: Option<Point2>, about: Point2) -> Point2 {
-    control.map_or(about, |q| {
-        Point2::new(2.0 * about.x - q.x, 2.0 * about.y - q.y)
+fn parsed<T, E: Into<Problem>>(r: Result<T, E>) -> Option<Problem> {
+    r.err().map(Into::into)
+}
+
+fn usvg_transform_problem(value: &str) -> Option<Problem> {
+    svgtypes::TransformListParser::from(value).find_map(parsed)
+}
+
+fn path_problem(value: &str) -> Option<Problem> {
+    if !value.trim_start().is_empty() && !value.trim_start().starts_with(['M', 'm']) {
+        return Some("path data must start with M or m".into());
+    }
+    if let Some(p) = svgtypes::PathParser::from(value).find_map(parsed) {
+        return Some(p);
+    }
+    // Absolute coordinates (relative ones summed) must fit usvg's f32.
+    use svgtypes::SimplePathSegment as S;
+    let too_big = svgtypes::SimplifyingPathParser::from(value)
+        .flatten()
+        .any(|s| match s {
+            S::MoveTo { x, y } | S::LineTo { x, y } => !fits_f32(&[x, y]),
+            S::Quadratic { x1, y1, x, y } => !fits_f32(&[x1, y1, x, y]),
+            S::CurveTo {
+                x1,
+                y1,
+                x2,
+                y2,
+                x,
+                y,
+            } => !fits_f32(&[x1, y1, x2, y2, x, y]),
+            S::ClosePath => false,
+        });
+    too_big.then(|| F32_RANGE.into())
+}
+
+const F32_RANGE: &str = "a coordinate beyond the f32 range (3.4e38) that usvg works in";
+
+fn fits_f32(values: &[f64]) -> bool {
+    values.iter().all(|v| v.abs() <= f64::from(f32::MAX))
+}
+
+fn points_problem(value: &str) -> Option<Problem> {
+    let mut count = 0;
+    for n in svgtypes::NumberListParser::from(value) {
+        match n {
+            Err(e) => return Some(e.into()),
+            Ok(v) if !fits_f32(&[v]) => return Some(F32_RANGE.into()),
+            Ok(_) => count += 1,
+        }
+    }
+    (count % 2 == 1).then(|| Problem {
+        message: format!("{count} numbers, but points come in x, y pairs"),
+        at: None,
     })
 }
 
-fn path_data(c: &mut Cursor<'_>) -> Result<Vec<Vec<Point2>>, DomainError> {
-    let origin = Point2::new(0.0, 0.0);
-    let mut pen = Pen {
-        rings: Vec::new(),
-        current: Ring::default(),
-        at: origin,
-        start: origin,
-    };
-    let mut command: Option<u8> = None;
-    let mut started = false;
-    // Second control point of the last C/S, control point of the last Q/T.
-    let mut last_cubic: Option<Point2> = None;
-    let mut last_quad: Option<Point2> = None;
-    loop {
-        c.skip_separator();
-        let Some(ch) = c.peek() else { break };
-        let cmd = if ch.is_ascii_alphabetic() {
-            c.i += 1;
-            command = Some(ch);
-            ch
-        } else {
-            match command {
-                None => return Err(c.error("path data must start with M or m")),
-                Some(b'Z' | b'z') => {
-                    return Err(c.error(format!("expected a command after Z, found {}", c.found())))
-                }
-                // Coordinates after a moveto are implicit linetos.
-                Some(b'M') => b'L',
-                Some(b'm') => b'l',
-                Some(other) => other,
-            }
-        };
-        if !started && !matches!(cmd, b'M' | b'm') {
-            return Err(c.error_at(c.i - 1, "path data must start with M or m"));
-        }
-        started = true;
-        let base = if cmd.is_ascii_lowercase() {
-            pen.at
-        } else {
-            origin
-        };
-        let point = |c: &mut Cursor<'_>| -> Result<Point2, DomainError> {
-            c.skip_separator();
-            let x = c.expect_number("an x coordinate")?;
-            c.skip_separator();
-            let y = c.expect_number("a y coordinate")?;
-            Ok(Point2::new(base.x + x, base.y + y))
-        };
-        let (mut next_cubic, mut next_quad) = (None, None);
-        match cmd.to_ascii_uppercase() {
-            b'M' => {
-                let p = point(c)?;
-                pen.move_to(p);
-            }
-            b'L' => {
-                let p = point(c)?;
-                pen.line_to(p);
-            }
-            b'H' => {
-                c.skip_separator();
-                let x = c.expect_number("an x coordinate")? + base.x;
-                pen.line_to(Point2::new(x, pen.at.y));
-            }
-            b'V' => {
-                c.skip_separator();
-                let y = c.expect_number("a y coordinate")? + base.y;
-                pen.line_to(Point2::new(pen.at.x, y));
-            }
-            b'C' => {
-                let (c1, c2, p) = (point(c)?, point(c)?, point(c)?);
-                pen.cubic(c1, c2, p);
-                next_cubic = Some(c2);
-            }
-            b'S' => {
-                let c1 = reflect(last_cubic, pen.at);
-                let (c2, p) = (point(c)?, point(c)?);
-                pen.cubic(c1, c2, p);
-                next_cubic = Some(c2);
-            }
-            b'Q' => {
-                let (q, p) = (point(c)?, point(c)?);
-                pen.quadratic(q, p);
-                next_quad = Some(q);
-            }
-            b'T' => {
-                let q = reflect(last_quad, pen.at);
-                let p = point(c)?;
-                pen.quadratic(q, p);
-                next_quad = Some(q);
-            }
-            b'A' => {
-                let mut num = |what: &str| {
-                    c.skip_separator();
-                    c.expect_number(what)
-                };
-                let rx = num("an arc x radius")?;
-                let ry = num("an arc y radius")?;
-                let rotation = num("an arc rotation")?;
-                let large = flag(c)?;
-                let sweep = flag(c)?;
-                let p = point(c)?;
-                pen.arc((rx, ry), rotation, large, sweep, p);
-            }
-            b'Z' => pen.close(),
-            _ => return Err(c.error_at(c.i - 1, format!("unknown path command `{}`", cmd as char))),
-        }
-        last_cubic = next_cubic;
-        last_quad = next_quad;
+fn length_problem(value: &str, size: bool) -> Option<Problem> {
+    if size && value.trim() == "auto" {
+        return None;
     }
-    pen.finish_subpath();
-    Ok(pen.rings)
+    match svgtypes::Length::from_str(value) {
+        Err(e) => Some(e.into()),
+        Ok(l) if !fits_f32(&[l.number]) => Some(F32_RANGE.into()),
+        Ok(l) if size && l.number < 0.0 => Some("a size cannot be negative".into()),
+        Ok(_) => None,
+    }
 }
 
-/// An arc flag: a single `0` or `1`, separators optional.
-fn flag(c: &mut Cursor<'_>) -> Result<bool, DomainError> {
-    c.skip_separator();
-    match c.peek() {
-        Some(b'0') => {
-            c.i += 1;
-            Ok(false)
+/// An affine map `(x, y) -> (a x + c y + e, b x + d y + f)`, in f64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Affine([f64; 6]);
+
+impl From<usvg::Transform> for Affine {
+    fn from(t: usvg::Transform) -> Self {
+        let f = |v: f32| f64::from(v);
+        Affine([f(t.sx), f(t.ky), f(t.kx), f(t.sy), f(t.tx), f(t.ty)])
+    }
+}
+
+impl Affine {
+    fn scale_translate(sx: f64, sy: f64, tx: f64, ty: f64) -> Affine {
+        Affine([sx, 0.0, 0.0, sy, tx, ty])
+    }
+
+    fn flip_y() -> Affine {
+        Affine::scale_translate(1.0, -1.0, 0.0, 0.0)
+    }
+
+    /// `self` after `first`: `p -> self(first(p))`.
+    fn after(&self, first: &Affine) -> Affine {
+        let [a, b, c, d, e, f] = self.0;
+        let [a2, b2, c2, d2, e2, f2] = first.0;
+        Affine([
+            a * a2 + c * b2,
+            b * a2 + d * b2,
+            a * c2 + c * d2,
+            b * c2 + d * d2,
+            a * e2 + c * f2 + e,
+            b * e2 + d * f2 + f,
+        ])
+    }
+
+    fn apply(&self, x: f32, y: f32) -> Point2 {
+        let [a, b, c, d, e, f] = self.0;
+        let (x, y) = (f64::from(x), f64::from(y));
+        // `0.0 +` turns a negative zero (from the y flip) into a positive one.
+        Point2::new(0.0 + (a * x + c * y + e), 0.0 + (b * x + d * y + f))
+    }
+}
+
+/// The inverse of the map `usvg` puts on the root, from the `viewBox` to the canvas
+/// of size `size` (SVG's viewBox and preserveAspectRatio rules): canvas to user units.
+fn user_from_canvas(root: &roxmltree::Node<'_, '_>, size: usvg::Size) -> Affine {
+    let Some(vb) = root
+        .attribute("viewBox")
+        .and_then(|v| svgtypes::ViewBox::from_str(v).ok())
+    else {
+        return Affine::scale_translate(1.0, 1.0, 0.0, 0.0);
+    };
+    let aspect = root
+        .attribute("preserveAspectRatio")
+        .and_then(|v| svgtypes::AspectRatio::from_str(v).ok())
+        .unwrap_or(svgtypes::AspectRatio {
+            defer: false,
+            align: svgtypes::Align::XMidYMid,
+            slice: false,
+        });
+    let (w, h) = (f64::from(size.width()), f64::from(size.height()));
+    let (mut sx, mut sy) = (w / vb.w, h / vb.h);
+    let (mut fx, mut fy) = (0.0, 0.0);
+    use svgtypes::Align::*;
+    if aspect.align != None {
+        let s = if aspect.slice { sx.max(sy) } else { sx.min(sy) };
+        (sx, sy) = (s, s);
+        fx = match aspect.align {
+            XMidYMin | XMidYMid | XMidYMax => 0.5,
+            XMaxYMin | XMaxYMid | XMaxYMax => 1.0,
+            _ => 0.0,
+        };
+        fy = match aspect.align {
+            XMinYMid | XMidYMid | XMaxYMid => 0.5,
+            XMinYMax | XMidYMax | XMaxYMax => 1.0,
+            _ => 0.0,
+        };
+    }
+    // canvas = s * user + t, t = -s * vb.origin + f * (canvas size - s * vb size).
+    let tx = -vb.x * sx + fx * (w - vb.w * sx);
+    let ty = -vb.y * sy + fy * (h - vb.h * sy);
+    Affine::scale_translate(1.0 / sx, 1.0 / sy, -tx / sx, -ty / sy)
+}
+
+fn collect_paths<'a>(group: &'a usvg::Group, out: &mut Vec<&'a usvg::Path>) {
+    for node in group.children() {
+        match node {
+            usvg::Node::Group(g) => collect_paths(g, out),
+            usvg::Node::Path(p) => out.push(p),
+            usvg::Node::Image(_) | usvg::Node::Text(_) => {}
         }
-        Some(b'1') => {
-            c.i += 1;
-            Ok(true)
+    }
+}
+
+fn shape_name(p: &usvg::Path) -> String {
+    if p.id().is_empty() {
+        "an SVG shape without id".to_string()
+    } else {
+        format!("SVG shape `{}`", p.id())
+    }
+}
+
+/// A path segment in domain coordinates.
+enum Segment {
+    Move(Point2),
+    Line(Point2),
+    Quad(Point2, Point2),
+    Cubic(Point2, Point2, Point2),
+    Close,
+}
+
+fn segments(path: &usvg::tiny_skia_path::Path, t: &Affine) -> Vec<Segment> {
+    use usvg::tiny_skia_path::PathSegment as S;
+    let p = |q: usvg::tiny_skia_path::Point| t.apply(q.x, q.y);
+    path.segments()
+        .map(|s| match s {
+            S::MoveTo(a) => Segment::Move(p(a)),
+            S::LineTo(a) => Segment::Line(p(a)),
+            S::QuadTo(a, b) => Segment::Quad(p(a), p(b)),
+            S::CubicTo(a, b, c) => Segment::Cubic(p(a), p(b), p(c)),
+            S::Close => Segment::Close,
+        })
+        .collect()
+}
+
+fn points(s: &Segment) -> Vec<Point2> {
+    match *s {
+        Segment::Move(a) | Segment::Line(a) => vec![a],
+        Segment::Quad(a, b) => vec![a, b],
+        Segment::Cubic(a, b, c) => vec![a, b, c],
+        Segment::Close => vec![],
+    }
+}
+
+/// The subpaths of one shape as rings, named after the shape (and the subpath when it
+/// has several).
+fn flatten(name: &str, segs: &[Segment], tol: f64, out: &mut Vec<DrawnRing>) {
+    let mut subpaths: Vec<Vec<Point2>> = Vec::new();
+    let mut ring = RingBuilder::default();
+    let mut start = None;
+    for s in segs {
+        match *s {
+            Segment::Move(a) => {
+                subpaths.extend(std::mem::take(&mut ring).finish());
+                ring.push(a);
+                start = Some(a);
+            }
+            Segment::Line(a) => ring.push(a),
+            Segment::Quad(a, b) => ring.quadratic(a, b, tol),
+            Segment::Cubic(a, b, c) => ring.cubic(a, b, c, tol),
+            Segment::Close => {
+                subpaths.extend(std::mem::take(&mut ring).finish());
+                // Drawing on after Z starts where the subpath began.
+                if let Some(a) = start {
+                    ring.push(a);
+                }
+            }
         }
-        _ => Err(c.error(format!("expected an arc flag 0 or 1, found {}", c.found()))),
+    }
+    subpaths.extend(ring.finish());
+    let several = subpaths.len() > 1;
+    for (k, points) in subpaths.into_iter().enumerate() {
+        let name = if several {
+            format!("{name}, subpath {}", k + 1)
+        } else {
+            name.to_string()
+        };
+        out.push(DrawnRing { points, name });
     }
 }

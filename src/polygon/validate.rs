@@ -10,6 +10,13 @@ use crate::predicates::{domain, orient2d, Point2};
 
 /// Ring 0 is the outer ring, the others are holes; orientation does not matter.
 pub(crate) fn validate_rings(rings: &[&[Point2]]) -> Result<(), DomainError> {
+    check_rings_apart(rings)?;
+    check_nesting(rings)
+}
+
+/// Every check but the nesting: the rings are valid, simple and pairwise disjoint.
+/// Errors name ring 0 "outer ring" and ring `k` "hole `k - 1`".
+pub(crate) fn check_rings_apart(rings: &[&[Point2]]) -> Result<(), DomainError> {
     for (ring, points) in rings.iter().enumerate() {
         for (i, p) in points.iter().enumerate() {
             domain::validate_point2(i, p)
@@ -60,7 +67,7 @@ pub(crate) fn validate_rings(rings: &[&[Point2]]) -> Result<(), DomainError> {
             }
         });
     }
-    check_nesting(rings)
+    Ok(())
 }
 
 /// Sorts all vertices by position and rejects equal ones. Returns `(ring, index)` in

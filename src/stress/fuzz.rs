@@ -58,9 +58,12 @@ pub fn shape(data: &[u8]) {
             ShapeFormat::GeoJson,
             ShapeFormat::Wkt,
             ShapeFormat::Svg,
+            ShapeFormat::Dxf,
         ]
         .into_iter()
-        .map(|f| Domain::parse_as(&text, f)),
+        .map(|f| Domain::parse_as(&text, f))
+        // DXF may be binary: the bytes as they are.
+        .chain(std::iter::once(Domain::from_dxf(data))),
     );
     for d in parsed.flatten() {
         d.validate()
