@@ -40,6 +40,10 @@ fn a_transformed_group_is_applied_mic_40() {
     let c = polygon_mic(d.outer(), d.holes()).unwrap();
     assert!((c.radius - 40.0).abs() < 1e-9, "r = {}", c.radius);
 
+    // The issue's snippet as it stands: no namespace, no size.
+    let bare = r#"<svg><g transform="translate(10,10) scale(2)"><path d="M0 0 L40 0 L40 40 L0 40Z"/></g></svg>"#;
+    assert_eq!(Domain::from_svg(bare).unwrap().outer(), d.outer());
+
     let path = fixture("transformed_square.svg");
     let out = powerpack(&["mic", "--polygon", path.to_str().unwrap()]);
     assert!(out.status.success(), "{out:?}");
@@ -138,6 +142,29 @@ fn disjoint_outer_rings_are_a_typed_error() {
     let stderr = String::from_utf8(out.stderr).unwrap();
     assert!(stderr.contains("2 separate outer rings"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn used_symbols_rotations_and_matrices_are_placed() {
+    // A plate with two bores placed by <use>, and a rotated, matrix-scaled square.
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink">
+        <defs><circle id="bore" r="5"/></defs>
+        <rect width="100" height="100"/>
+        <use xlink:href="#bore" x="30" y="30"/><use href="#bore" x="70" y="70"/>
+        <g transform="translate(50 20) rotate(45)">
+          <rect width="5" height="5" transform="matrix(2 0 0 2 0 0)"/>
+        </g>
+    </svg>"##;
+    let d = Domain::from_svg(svg).unwrap();
+    assert_eq!(d.holes().len(), 3);
+    let square = d.holes().iter().find(|h| h.len() == 4).unwrap();
+    // The 10 x 10 square turned by 45 degrees about (50, 20): its corners at distance
+    // 10 and 10 sqrt 2, in f32.
+    let far = square
+        .iter()
+        .map(|p| (p.x - 50.0).hypot(p.y + 20.0))
+        .fold(0.0, f64::max);
+    assert!((far - 200f64.sqrt()).abs() < 1e-5, "{far}");
 }
 
 #[test]
