@@ -117,9 +117,14 @@ fn pieces(bound: f64, tol: f64) -> usize {
     }
 }
 
-/// Pieces of an arc so that each chord's sagitta `r (1 - cos(φ/2))` is at most `tol`.
+/// Pieces of an arc so that each chord's sagitta `r (1 - cos(φ/2))` is at most `tol`,
+/// and no chord spans more than a quarter turn (so a circle smaller than the tolerance
+/// still keeps its 4 points rather than vanishing).
 pub(crate) fn arc_pieces(r: f64, sweep: f64, tol: f64) -> usize {
-    let half = (1.0 - tol / r).max(-1.0).acos();
+    let half = (1.0 - tol / r)
+        .max(-1.0)
+        .acos()
+        .min(std::f64::consts::FRAC_PI_4);
     let n = (sweep.abs() / (2.0 * half)).ceil();
     if n.is_finite() {
         (n as usize).clamp(1, 10_000)
@@ -251,5 +256,7 @@ mod tests {
         assert!(10.0 * (1.0 - half.cos()) <= 1e-2);
         let coarser = std::f64::consts::PI / (n - 1) as f64;
         assert!(10.0 * (1.0 - coarser.cos()) > 1e-2, "not the fewest pieces");
+        // A circle below the tolerance keeps a square's worth of points.
+        assert_eq!(arc_pieces(1e-3, std::f64::consts::TAU, 1.0), 4);
     }
 }
