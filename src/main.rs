@@ -98,7 +98,19 @@ enum Command {
         /// Output folder (default: powerpack-out/NAME).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// No progress bar.
+        /// Stop densifying at porosity P (ours and paper): the densest packing is thinned
+        /// uniformly to P, within 0.001, keeping the PSD; a P below the densest porosity
+        /// reached is an error after the run, giving that figure.
+        #[arg(long, value_name = "P")]
+        porosity: Option<f64>,
+        /// About N discs (ours and paper): every radius of the PSD is scaled by one factor
+        /// (printed, and in summary.json) so that the estimated count is N.
+        #[arg(long, value_name = "N")]
+        count: Option<usize>,
+        /// Refuse a run estimated (before it starts) to make more discs than this.
+        #[arg(long, value_name = "N", default_value_t = 20_000_000)]
+        max_particles: usize,
+        /// No progress bar, no disc estimate, no status lines.
         #[arg(long)]
         quiet: bool,
         /// Also export the packing (liggghts, yade, vtk, csv, json; repeat or
@@ -330,6 +342,9 @@ fn main() -> ExitCode {
             attempts,
             thorough,
             out,
+            porosity,
+            count,
+            max_particles,
             quiet,
             export,
             export_scale,
@@ -347,6 +362,9 @@ fn main() -> ExitCode {
             attempts: *attempts,
             thorough: *thorough,
             out: out.as_deref(),
+            porosity: *porosity,
+            count: *count,
+            max_particles: *max_particles,
             quiet: *quiet,
             export,
             export_scale: *export_scale,

@@ -8,6 +8,7 @@ pub(crate) mod export;
 pub(crate) mod mic;
 pub(crate) mod sample;
 pub(crate) mod skeleton;
+pub(crate) mod status;
 pub(crate) mod stress;
 pub(crate) mod table;
 pub(crate) mod triangulate;
@@ -63,6 +64,8 @@ pub(crate) enum CliError {
     Sample(#[from] powerpack::optimize::sampler::SampleError),
     #[error("unknown method `{0}`: use ours, paper, poisson, sph or front")]
     Method(String),
+    #[error("--porosity and --count apply to --method ours or paper, not the baseline `{0}`")]
+    TargetsNeedSampler(String),
     #[error("unknown start `{0}`: use front or diagram")]
     Start(String),
     #[error("{0}")]

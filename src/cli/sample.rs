@@ -17,6 +17,9 @@ pub(crate) struct SampleArgs<'a> {
     pub(crate) attempts: Option<usize>,
     pub(crate) thorough: bool,
     pub(crate) out: Option<&'a Path>,
+    pub(crate) porosity: Option<f64>,
+    pub(crate) count: Option<usize>,
+    pub(crate) max_particles: usize,
     pub(crate) quiet: bool,
     pub(crate) export: &'a [String],
     pub(crate) export_scale: f64,
@@ -24,9 +27,9 @@ pub(crate) struct SampleArgs<'a> {
 
 pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
     use powerpack::io::{particles, plots};
+    use powerpack::optimize::budget;
     use powerpack::optimize::psd::Psd;
-    use powerpack::optimize::sampler::{self, Method, SampleOptions, Start};
-    use std::io::IsTerminal;
+    use powerpack::optimize::sampler::{Method, SampleOptions, Start};
 
     let name = if a.polygon.is_none() {
         Some(a.name.unwrap_or("bunny"))
@@ -53,7 +56,15 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         "ours" => Method::Ours,
         "paper" => Method::Paper,
         other => match powerpack::baselines::Baseline::from_name(other) {
-            Some(b) => return sample_baseline(a, &domain, &psd, b),
+            Some(_) if a.porosity.is_some() || a.count.is_some() => {
+                return Err(CliError::TargetsNeedSampler(other.to_string()))
+            }
+            Some(b) => {
+                let limit = SampleOptions::default().with_max_particles(a.max_particles);
+                let plan = budget::plan(&domain, &psd, &limit)?;
+                say_estimate(a, &plan);
+                return sample_baseline(a, &domain, &psd, b);
+            }
             None => return Err(CliError::Method(other.to_string())),
         },
     };
@@ -91,46 +102,37 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
     }
     options = options
         .with_thorough(a.thorough)
-        .with_iterations_or_method_default(a.iterations);
+        .with_iterations_or_method_default(a.iterations)
+        .with_target_porosity(a.porosity)
+        .with_target_count(a.count)
+        .with_max_particles(a.max_particles);
+    // Before any work: what the run will make, and a refusal over the limit.
+    let plan = budget::plan(&domain, &psd, &options)?;
+    say_estimate(a, &plan);
+    let given = psd;
+    let psd = plan.psd.clone();
     let label = domain.name().unwrap_or("polygon").to_string();
     let dir = a
         .out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| Path::new("powerpack-out").join(&label));
-    let bar = if a.quiet || !std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::hidden()
-    } else {
-        let b = indicatif::ProgressBar::new(options.iterations as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {bar:30} {pos}/{len} iterations  {msg}",
-            )
-            .expect("a valid template"),
-        );
-        b
-    };
+    let diagram = method == Method::Paper || start == Start::Diagram;
+    let status =
+        super::status::RunStatus::start(if diagram { "diagram" } else { "starting" }, a.quiet);
+    if diagram {
+        status.set_iterations(options.iterations);
+    }
     let t0 = Instant::now();
-    // The library's front door, as the Python module calls it; progress goes to the bar.
-    let shown = bar.clone();
+    // The library's front door, as the Python module calls it, with the given PSD (it
+    // scales it itself); progress goes to the bar or the status lines.
+    let show = status.observer();
     let observed = options.clone().with_observer(move |p| {
-        match p {
-            sampler::Progress::Iteration(row) => {
-                shown.set_position(row.iteration as u64);
-                shown.set_message(format!(
-                    "porosity {:.4}  particles {}",
-                    row.porosity, row.particles
-                ));
-            }
-            sampler::Progress::Stage(stage) => {
-                // The later stages have no count: keep the bar moving while they run.
-                shown.enable_steady_tick(std::time::Duration::from_millis(120));
-                shown.set_message(stage.to_string());
-            }
-        }
+        show(p);
         std::ops::ControlFlow::Continue(())
     });
-    let result = powerpack::sample(&domain, &psd, &observed)?;
-    bar.finish_and_clear();
+    let result = powerpack::sample(&domain, &given, &observed);
+    let stages = status.finish();
+    let result = result?;
     let seconds = t0.elapsed().as_secs_f64();
     let m = &result.metrics;
     let summary = serde_json::json!({
@@ -139,6 +141,11 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         "domain_area": domain.area(),
         "psd": psd.to_string(),
         "psd_basis": psd.basis(),
+        "psd_given": given.to_string(),
+        "psd_scale": result.psd_scale,
+        "estimated_particles": plan.estimate,
+        "thinning": result.thinning,
+        "stage_seconds": stage_json(&stages),
         "options": &options,
         "metrics": m,
         "iterations": result.iterations,
@@ -193,6 +200,19 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
     ));
     lines.push(format!("  KS distance      {:.4}", m.ks));
     lines.push(format!("  overlaps         {} (exact check)", m.overlaps));
+    if let Some(n) = a.count {
+        lines.push(format!(
+            "  PSD scale        {:.4} (--count {n}: every radius times this; {:+.1} % off)",
+            result.psd_scale,
+            100.0 * (m.count as f64 / n as f64 - 1.0)
+        ));
+    }
+    if let Some(t) = &result.thinning {
+        lines.push(format!(
+            "  thinned          from porosity {:.4} (the densest): {} discs taken out",
+            t.densest, t.removed
+        ));
+    }
     if method == Method::Ours && start == Start::Front {
         lines.push(format!(
             "  start            advancing front, then jamming; {seconds:.2} s"
@@ -230,6 +250,30 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// On standard error, unless `--quiet`: the disc estimate of a run, before it starts.
+fn say_estimate(a: &SampleArgs, plan: &powerpack::optimize::budget::Plan) {
+    if a.quiet {
+        return;
+    }
+    let scaled = if plan.psd_scale == 1.0 {
+        String::new()
+    } else {
+        format!("; PSD radii times {:.4}", plan.psd_scale)
+    };
+    eprintln!(
+        "powerpack sample: about {:.0} discs expected (at porosity {}{scaled})",
+        plan.estimate, plan.porosity
+    );
+}
+
+/// summary.json's `stage_seconds`: `[{"stage": ..., "seconds": ...}, ...]`, in order.
+fn stage_json(stages: &[(String, f64)]) -> serde_json::Value {
+    stages
+        .iter()
+        .map(|(stage, seconds)| serde_json::json!({ "stage": stage, "seconds": seconds }))
+        .collect()
+}
+
 /// `sample --method poisson|sph|front`: the same run folder as `ours`, plus
 /// particles_unfixed.csv for poisson and sph.
 pub(crate) fn sample_baseline(
@@ -247,7 +291,10 @@ pub(crate) fn sample_baseline(
         .map(Path::to_path_buf)
         .unwrap_or_else(|| Path::new("powerpack-out").join(&label));
     let t0 = Instant::now();
-    let result = baselines::run(baseline, domain, psd, &options)?;
+    let status = super::status::RunStatus::start(baseline.name(), a.quiet);
+    let result = baselines::run(baseline, domain, psd, &options);
+    let stages = status.finish();
+    let result = result?;
     let seconds = t0.elapsed().as_secs_f64();
     let m = &result.metrics;
     let summary = serde_json::json!({
@@ -266,6 +313,7 @@ pub(crate) fn sample_baseline(
         "dropped_particles": result.dropped,
         "shrunk_particles": result.shrunk,
         "work": result.work,
+        "stage_seconds": stage_json(&stages),
         "seconds": seconds,
     });
     let mut files = vec![

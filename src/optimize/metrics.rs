@@ -196,6 +196,98 @@ pub fn porosity_by_depth_estimate(
     depth: f64,
     samples: usize,
 ) -> DepthPorosity {
+    // [points, covered] in the band and in the bulk.
+    let mut count = [[0usize; 2]; 2];
+    for_each_sample(packing, domain, samples, |q, inside, covered| {
+        if inside {
+            let k = usize::from(domain.distance_to_boundary_approx(&q) >= depth);
+            count[k][0] += 1;
+            count[k][1] += usize::from(covered);
+        }
+    });
+    let porosity = |[n, c]: [usize; 2]| {
+        if n == 0 {
+            f64::NAN
+        } else {
+            1.0 - c as f64 / n as f64
+        }
+    };
+    let total = (count[0][0] + count[1][0]).max(1) as f64;
+    DepthPorosity {
+        depth,
+        band_fraction: count[0][0] as f64 / total,
+        band: porosity(count[0]),
+        bulk: porosity(count[1]),
+    }
+}
+
+/// How evenly the solid is spread: the porosity of square windows of side `window`
+/// tiling the domain's bounding box, over the windows that lie wholly inside the domain
+/// (every sample point of the window inside), so the wall's looser band does not count.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct WindowPorosity {
+    pub window: f64,
+    /// Windows wholly inside the domain.
+    pub windows: usize,
+    pub mean: f64,
+    /// Standard deviation of the windows' porosities (NaN for no window).
+    pub spread: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// Estimates [`WindowPorosity`] from about `samples` grid points over the bounding box
+/// (as [`porosity_by_depth_estimate`] does). A window spanning a few dozen discs
+/// shows a packing dense in one part and loose in another as a large spread.
+pub fn window_porosity_estimate(
+    packing: &Packing,
+    domain: &Domain,
+    window: f64,
+    samples: usize,
+) -> WindowPorosity {
+    let (lo, hi) = domain.bbox();
+    let cols = ((hi.x - lo.x) / window).ceil().max(1.0) as usize;
+    let rows = ((hi.y - lo.y) / window).ceil().max(1.0) as usize;
+    // Per window: [points, covered, points outside the domain].
+    let mut tally = vec![[0usize; 3]; cols * rows];
+    for_each_sample(packing, domain, samples, |q, inside, covered| {
+        let cx = (((q.x - lo.x) / window) as usize).min(cols - 1);
+        let cy = (((q.y - lo.y) / window) as usize).min(rows - 1);
+        let t = &mut tally[cy * cols + cx];
+        if inside {
+            t[0] += 1;
+            t[1] += usize::from(covered);
+        } else {
+            t[2] += 1;
+        }
+    });
+    let p: Vec<f64> = tally
+        .iter()
+        .filter(|t| t[2] == 0 && t[0] > 0)
+        .map(|t| 1.0 - t[1] as f64 / t[0] as f64)
+        .collect();
+    let n = p.len() as f64;
+    let mean = p.iter().sum::<f64>() / n;
+    let spread = (p.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+    WindowPorosity {
+        window,
+        windows: p.len(),
+        mean,
+        spread,
+        min: p.iter().copied().fold(f64::INFINITY, f64::min),
+        max: p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
+/// Calls `visit(point, inside the domain, covered by a disc)` for each point of a regular
+/// grid of about `samples` points over the domain's bounding box (the covered flag is
+/// false outside the domain).
+fn for_each_sample(
+    packing: &Packing,
+    domain: &Domain,
+    samples: usize,
+    mut visit: impl FnMut(crate::predicates::Point2, bool, bool),
+) {
     let ps = &packing.particles;
     let (lo, hi) = domain.bbox();
     let (w, h) = (hi.x - lo.x, hi.y - lo.y);
@@ -229,8 +321,6 @@ pub fn porosity_by_depth_estimate(
             })
         })
     };
-    // [points, covered] in the band and in the bulk.
-    let mut count = [[0usize; 2]; 2];
     let (nx, ny) = ((w / step).ceil() as usize, (h / step).ceil() as usize);
     for iy in 0..ny {
         for ix in 0..nx {
@@ -239,26 +329,11 @@ pub fn porosity_by_depth_estimate(
                 lo.y + (iy as f64 + 0.5) * step,
             );
             if domain.contains(&q) != crate::polygon::Containment::Inside {
+                visit(q, false, false);
                 continue;
             }
-            let k = usize::from(domain.distance_to_boundary_approx(&q) >= depth);
-            count[k][0] += 1;
-            count[k][1] += usize::from(covered(q.x, q.y));
+            visit(q, true, covered(q.x, q.y));
         }
-    }
-    let porosity = |[n, c]: [usize; 2]| {
-        if n == 0 {
-            f64::NAN
-        } else {
-            1.0 - c as f64 / n as f64
-        }
-    };
-    let total = (count[0][0] + count[1][0]).max(1) as f64;
-    DepthPorosity {
-        depth,
-        band_fraction: count[0][0] as f64 / total,
-        band: porosity(count[0]),
-        bulk: porosity(count[1]),
     }
 }
 

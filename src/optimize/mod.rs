@@ -8,17 +8,23 @@
 //! - [`BoundaryIndex`]: exact disc-in-domain and point containment tests over a
 //!   bounding-volume hierarchy of the boundary;
 //! - [`measure`], [`Metrics`]: porosity, size errors (per particle, per bin, KS),
-//!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run.
+//!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run;
+//!   [`window_porosity_estimate`]: how evenly the solid is spread;
+//! - [`budget`]: the disc count a run will make, known before it starts, and its limit;
+//! - [`thinning`]: a target porosity, by thinning the densest packing uniformly.
 
+pub mod budget;
 pub mod jamming;
 pub mod metrics;
 pub mod packing;
 mod paper;
 pub mod psd;
 pub mod sampler;
+pub mod thinning;
 
 pub use metrics::{
-    ks_distance, measure, porosity_by_depth_estimate, DepthPorosity, HistoryRow, Metrics,
+    ks_distance, measure, porosity_by_depth_estimate, window_porosity_estimate, DepthPorosity,
+    HistoryRow, Metrics, WindowPorosity,
 };
 pub use packing::{
     BoundaryIndex, DiscViolation, Packing, PackingError, Particle, ShrinkReport, MAX_SHRINK_ULPS,

@@ -652,6 +652,20 @@ impl Psd {
         .with_basis(Basis::Count))
     }
 
+    /// The same distribution with every radius times `factor` (fractions and basis
+    /// kept): what `sample --count N` packs.
+    ///
+    /// # Errors
+    /// [`PsdError::BadRadius`] when a scaled radius is not a positive finite number.
+    pub fn scaled(&self, factor: f64) -> Result<Psd, PsdError> {
+        let bins: Vec<(f64, f64, f64)> = self
+            .bins()
+            .into_iter()
+            .map(|(lo, hi, p)| (lo * factor, hi * factor, p / self.total))
+            .collect();
+        Ok(Psd::from_bins(&bins)?.with_basis(self.basis))
+    }
+
     /// The basis of the fractions: [`Basis::Count`] unless a file's `basis` field or
     /// [`Psd::with_basis`] said [`Basis::Mass`].
     pub fn basis(&self) -> Basis {

@@ -180,6 +180,18 @@ pub struct SampleOptions {
     /// boundary. Default: none.
     #[serde(skip)]
     pub observer: Option<Observer>,
+    /// Stop densifying at this porosity: the densest packing is thinned uniformly to it,
+    /// keeping the PSD (`thinning.rs`). A target below the densest porosity reached is
+    /// [`SampleError::Porosity`], after the run. Default: none (as dense as possible).
+    pub target_porosity: Option<f64>,
+    /// About this many discs: every radius of the PSD is scaled so that the estimated
+    /// count (`budget.rs`, at the target porosity or the typical one) is this;
+    /// [`SampleResult::psd_scale`] says by how much. Default: none (the PSD as given).
+    pub target_count: Option<usize>,
+    /// The most discs a run may be estimated to make before it starts
+    /// ([`SampleError::OverBudget`] otherwise). Default: 2e7
+    /// ([`super::budget::DEFAULT_MAX_PARTICLES`]).
+    pub max_particles: usize,
 }
 
 /// A progress observer for [`SampleOptions::observer`].
@@ -226,6 +238,9 @@ impl Default for SampleOptions {
             grow: true,
             stop_when_frozen: true,
             observer: None,
+            target_porosity: None,
+            target_count: None,
+            max_particles: super::budget::DEFAULT_MAX_PARTICLES,
         }
     }
 }
@@ -278,6 +293,21 @@ impl SampleOptions {
             (None, Method::Ours) => self,
         }
     }
+    /// See [`SampleOptions::target_porosity`].
+    pub fn with_target_porosity(mut self, porosity: Option<f64>) -> Self {
+        self.target_porosity = porosity;
+        self
+    }
+    /// See [`SampleOptions::target_count`].
+    pub fn with_target_count(mut self, count: Option<usize>) -> Self {
+        self.target_count = count;
+        self
+    }
+    /// See [`SampleOptions::max_particles`].
+    pub fn with_max_particles(mut self, limit: usize) -> Self {
+        self.max_particles = limit;
+        self
+    }
     /// Reports progress to `f`, which may stop the run (see [`SampleOptions::observer`]).
     pub fn with_observer(
         mut self,
@@ -304,6 +334,10 @@ pub enum SampleError {
     Invalid(String),
     #[error("the run was stopped by its observer")]
     Cancelled,
+    #[error("{0}")]
+    OverBudget(#[from] super::budget::OverBudget),
+    #[error("{0}")]
+    Porosity(#[from] super::thinning::ThinningError),
 }
 
 /// The outcome of a run.
@@ -322,6 +356,10 @@ pub struct SampleResult {
     pub shrunk: usize,
     /// `paper` only: what its appending and removal did.
     pub paper: Option<PaperReport>,
+    /// The factor on the PSD's radii ([`SampleOptions::target_count`]); 1 otherwise.
+    pub psd_scale: f64,
+    /// What the thinning to [`SampleOptions::target_porosity`] did, if one was asked.
+    pub thinning: Option<super::thinning::Thinning>,
 }
 
 /// What a `paper` run's appending, removal and freeze detection did.
@@ -404,6 +442,9 @@ pub enum Progress<'a> {
     Iteration(&'a HistoryRow),
     /// A later stage of the first attempt began.
     Stage(&'static str),
+    /// The current stage has done `done` of at most `total` steps (the hand-out
+    /// rounds, which may stop early).
+    Steps { done: usize, total: usize },
 }
 
 /// Samples discs in `domain` following `psd`. `progress` is called after each iteration
@@ -439,8 +480,37 @@ pub fn sample_reporting(
     })
 }
 
-/// The run; `progress` may stop it at each event.
+/// The run: the budget check (with the PSD scaled for a target count), the densest
+/// packing, then the thinning to a target porosity; `progress` may stop it at each event.
 fn sample_observed(
+    domain: &Domain,
+    psd: &Psd,
+    options: &SampleOptions,
+    progress: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+) -> Result<SampleResult, SampleError> {
+    let plan = super::budget::plan(domain, psd, options)?;
+    let psd = &plan.psd;
+    let mut result = sample_densest(domain, psd, options, progress)?;
+    result.psd_scale = plan.psd_scale;
+    if let Some(target) = options.target_porosity {
+        use super::thinning::{spread_out, thin_to_porosity};
+        report(progress, Progress::Stage("thinning to the target porosity"))?;
+        let mut particles = std::mem::take(&mut result.packing.particles);
+        let done = thin_to_porosity(&mut particles, domain, psd, target, options.seed)?;
+        report(progress, Progress::Stage("spreading the thinned discs"))?;
+        spread_out(&mut particles, domain, super::thinning::SPREAD_ROUNDS)?;
+        settle(&mut particles, domain, false);
+        let thinned = finish(particles, domain, psd, Vec::new(), 0, 0, 0)?;
+        result.packing = thinned.packing;
+        result.metrics = thinned.metrics;
+        result.shrunk += thinned.shrunk;
+        result.thinning = Some(done);
+    }
+    Ok(result)
+}
+
+/// The densest packing the method makes.
+fn sample_densest(
     domain: &Domain,
     psd: &Psd,
     options: &SampleOptions,
@@ -834,7 +904,14 @@ fn jamming_stage(
                 .clamp(20.0, 160.0) as usize,
             k => k,
         };
-        for _ in 0..rounds {
+        for round in 0..rounds {
+            report(
+                progress,
+                Progress::Steps {
+                    done: round,
+                    total: rounds,
+                },
+            )?;
             swap_targets_by_room(particles, domain);
             let c = caps(particles, psd, options.oversize);
             super::jamming::compress(particles, domain, &c, &jam);
@@ -917,6 +994,8 @@ fn finish(
         dropped,
         shrunk: report.particles_shrunk,
         paper: None,
+        psd_scale: 1.0,
+        thinning: None,
     })
 }
 

@@ -48,7 +48,7 @@ const HILBERT4: [(u8, u8); 1024] = {
 
 /// Position of `(x, y)` (each in `0..2^16`) along the Hilbert curve of order 16, below
 /// 2^32.
-fn hilbert_key(x: u32, y: u32) -> u64 {
+pub(crate) fn hilbert_key(x: u32, y: u32) -> u64 {
     let mut d: u64 = 0;
     let mut state = 0usize;
     for step in (0..4).rev() {
