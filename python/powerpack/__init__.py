@@ -162,6 +162,9 @@ def sample(
     run_frozen: bool = False,
     progress: bool = False,
     psd_basis: str | None = None,
+    porosity: float | None = None,
+    count: int | None = None,
+    max_particles: int | None = None,
 ) -> Packing:
     """Discs in ``domain`` following ``psd`` (a spec ``"p:a-b,..."``, a preset such
     as ``"paper"``, or a CDF file ``radius,F`` or ``diameter,passing%``), as
@@ -175,12 +178,18 @@ def sample(
     ``method``: ``"ours"`` (default), ``"paper"`` (the authors' method), or a baseline:
     ``"poisson"``, ``"sph"``, ``"front"``. The other keywords mirror the CLI's options.
     ``progress=True`` shows a progress line on stderr; Ctrl-C interrupts a run.
+
+    ``porosity``: stop densifying at this porosity (``--porosity``): the densest
+    packing thinned uniformly to it, keeping the PSD; a porosity below the densest
+    reached raises ``InputError`` giving that figure. ``count``: about this many discs
+    (``--count``), every radius of the PSD scaled by one factor. ``max_particles``:
+    refuse a run estimated over this many discs (default 2e7, ``--max-particles``).
     """
     d = as_domain(domain)
     return Packing(
         _powerpack.sample(
             d, psd, method, start, seed, iterations, initial, attempts, thorough,
-            run_frozen, progress, psd_basis,
+            run_frozen, progress, psd_basis, porosity, count, max_particles,
         )
     )
 

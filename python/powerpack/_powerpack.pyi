@@ -88,6 +88,10 @@ def sample(
     thorough: bool,
     run_frozen: bool,
     progress: bool,
+    psd_basis: str | None = None,
+    porosity: float | None = None,
+    count: int | None = None,
+    max_particles: int | None = None,
 ) -> Packing: ...
 def regular_triangulation(
     points: npt.NDArray[np.float64], weights: npt.NDArray[np.float64] | None = None

@@ -314,7 +314,7 @@ impl PyPacking {
 
 /// Samples discs in `domain` (see `powerpack.sample`).
 #[pyfunction]
-#[pyo3(signature = (domain, psd, method, start, seed, iterations, initial, attempts, thorough, run_frozen, progress, psd_basis=None))]
+#[pyo3(signature = (domain, psd, method, start, seed, iterations, initial, attempts, thorough, run_frozen, progress, psd_basis=None, porosity=None, count=None, max_particles=None))]
 #[allow(clippy::too_many_arguments)]
 fn sample(
     py: Python<'_>,
@@ -330,10 +330,18 @@ fn sample(
     run_frozen: bool,
     progress: bool,
     psd_basis: Option<&str>,
+    porosity: Option<f64>,
+    count: Option<usize>,
+    max_particles: Option<usize>,
 ) -> PyResult<PyPacking> {
     let psd = parse_psd(psd, psd_basis)?;
     let domain = domain.0.clone();
     if let Some(b) = powerpack::baselines::Baseline::from_name(method) {
+        if porosity.is_some() || count.is_some() {
+            return Err(InputError::new_err(format!(
+                "porosity and count apply to method ours or paper, not the baseline `{method}`"
+            )));
+        }
         let options = powerpack::baselines::BaselineOptions::default().with_seed(seed);
         let r = py
             .detach(|| powerpack::baselines::run(b, &domain, &psd, &options))
@@ -371,7 +379,12 @@ fn sample(
         .with_initial(initial)
         .with_stop_when_frozen(!run_frozen)
         .with_thorough(thorough)
-        .with_iterations_or_method_default(iterations);
+        .with_iterations_or_method_default(iterations)
+        .with_target_porosity(porosity)
+        .with_target_count(count);
+    if let Some(limit) = max_particles {
+        options = options.with_max_particles(limit);
+    }
     if let Some(k) = attempts {
         options.attempts = k;
     }
@@ -404,6 +417,7 @@ fn sample(
                         b.set_message(s.to_string());
                         b.tick();
                     }
+                    powerpack::Progress::Steps { .. } => b.tick(),
                 }
             }
             match Python::attach(|py| py.check_signals()) {

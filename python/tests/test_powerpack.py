@@ -173,6 +173,9 @@ def test_mic_and_skeleton():
         lambda: powerpack.sample("bunny").export("pdf", "/tmp/x"),
         lambda: powerpack.sample("woody", psd="paper", psd_basis="mass"),
         lambda: powerpack.sample("woody", psd="0.5:20-30,0.5:30-40", psd_basis="volume"),
+        lambda: powerpack.sample("bunny", psd="1:0.01-0.02"),
+        lambda: powerpack.sample("bunny", porosity=1.5),
+        lambda: powerpack.sample("bunny", method="front", count=100),
     ],
 )
 def test_bad_input_raises_input_error(call):
@@ -193,6 +196,18 @@ def test_psd_basis_mass_follows_the_mass_fractions():
     assert m["bin_mass_fractions"][0] == pytest.approx(small)
     # By count the same PSD is mostly small discs.
     assert m["bin_fractions"][0] > 0.5
+
+
+def test_target_porosity_and_budget():
+    """``porosity=`` lands on its target (as ``--porosity``); a porosity below the
+    densest reached and a run over ``max_particles`` raise with the figures."""
+    p = powerpack.sample("teapot", porosity=0.2, attempts=1)
+    assert abs(p.metrics["porosity"] - 0.2) <= 0.001
+    assert p.metrics["overlaps"] == 0
+    with pytest.raises(InputError, match="densest packing has porosity"):
+        powerpack.sample("teapot", porosity=0.05, attempts=1)
+    with pytest.raises(InputError, match="over the limit of 100"):
+        powerpack.sample("bunny", max_particles=100)
 
 
 def test_readme_example_runs(tmp_path, monkeypatch):
