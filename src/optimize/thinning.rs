@@ -18,7 +18,7 @@
 //! A disc taken out leaves a hole its size; [`spread_out`] then shares the holes out
 //! among the neighbours. On the bunny at 0.2 (seed 1) the porosity of the 500-wide
 //! windows inside it spreads by 0.029 (0.006 for the densest packing); in 350-wide
-//! windows, which a hole left by a large disc can half empty, by 0.086 (0.100 before the
+//! windows, which a hole left by a large disc can half empty, by 0.086 (0.115 before the
 //! spreading, 0.020 for the densest).
 
 use super::packing::Particle;
