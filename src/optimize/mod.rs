@@ -9,9 +9,13 @@
 //!   bounding-volume hierarchy of the boundary;
 //! - [`measure`], [`Metrics`]: porosity, size errors (per particle, per bin, KS),
 //!   overlaps, as DESIGN.md defines them; [`HistoryRow`]: one iteration of a run;
+//!   [`window_porosity_estimate`]: how evenly the solid is spread;
+//! - [`budget`]: the disc count a run will make, known before it starts, and its limit;
+//! - [`thinning`]: a target porosity, by thinning the densest packing uniformly;
 //! - [`front`]: the advancing-front packing the sampler starts from (also the `front`
 //!   baseline), over the exact acceptance test of `DiscGrid`.
 
+pub mod budget;
 mod disc_grid;
 pub mod front;
 pub mod jamming;
@@ -20,10 +24,12 @@ pub mod packing;
 mod paper;
 pub mod psd;
 pub mod sampler;
+pub mod thinning;
 
 pub(crate) use disc_grid::DiscGrid;
 pub use metrics::{
-    ks_distance, measure, porosity_by_depth_estimate, DepthPorosity, HistoryRow, Metrics,
+    ks_distance, measure, porosity_by_depth_estimate, window_porosity_estimate, DepthPorosity,
+    HistoryRow, Metrics, WindowPorosity,
 };
 pub use packing::{
     BoundaryIndex, DiscViolation, Packing, PackingError, Particle, ShrinkReport, MAX_SHRINK_ULPS,
