@@ -310,10 +310,6 @@ impl Mobile {
 struct Neighbours {
     /// Pairs with at least one mobile disc.
     pairs: Vec<(u32, u32)>,
-    /// Per disc of `touched` (same order), its pairs in list order: `pair << 1 | 1`
-    /// where it is the pair's second disc. `incident[starts[k]..starts[k + 1]]`.
-    incident: Vec<u32>,
-    starts: Vec<u32>,
     /// Every disc in a pair or mobile: those whose forces are computed.
     touched: Vec<u32>,
     /// `(disc, edge)` for edges within reach of the disc.
@@ -427,11 +423,8 @@ impl Neighbours {
             t.dedup();
             t
         };
-        let (incident, starts) = incidence(&pairs, &touched, pos.len());
         Neighbours {
             pairs,
-            incident,
-            starts,
             touched,
             edges,
             anchor: pos.to_vec(),
@@ -456,66 +449,12 @@ impl Neighbours {
     }
 }
 
-/// Each touched disc's pairs, in the order of the pair list (a counting sort, so a
-/// disc's force sums its pairs in the same order as one pass over the list would).
-fn incidence(pairs: &[(u32, u32)], touched: &[u32], n: usize) -> (Vec<u32>, Vec<u32>) {
-    let mut slot = vec![u32::MAX; n];
-    for (k, &i) in touched.iter().enumerate() {
-        slot[i as usize] = k as u32;
-    }
-    let mut starts = vec![0u32; touched.len() + 1];
-    for &(i, j) in pairs {
-        starts[slot[i as usize] as usize + 1] += 1;
-        starts[slot[j as usize] as usize + 1] += 1;
-    }
-    for k in 1..starts.len() {
-        starts[k] += starts[k - 1];
-    }
-    let mut fill = starts.clone();
-    let mut incident = vec![0u32; 2 * pairs.len()];
-    for (p, &(i, j)) in pairs.iter().enumerate() {
-        for (disc, second) in [(i, 0), (j, 1)] {
-            let k = slot[disc as usize] as usize;
-            incident[fill[k] as usize] = (p as u32) << 1 | second;
-            fill[k] += 1;
-        }
-    }
-    (incident, starts)
-}
-
 /// Disc-disc or disc-edge index pairs.
 type IndexPairs = Vec<(u32, u32)>;
 
 /// Neighbour lists of at least this many mobile discs are built on all cores (the same
 /// lists either way).
 const PARALLEL_DISCS: usize = 4096;
-
-/// Pair lists at least this long are worked on all cores; the result is the same bits
-/// either way (each disc sums its own pairs in list order).
-const PARALLEL_PAIRS: usize = 20_000;
-
-/// A pair's push on its first disc (the second gets the opposite) and its overlap
-/// relative to the smaller radius; `None` when the discs do not overlap.
-fn pair_push(pos: &[Point2], r: &[f64], (i, j): (u32, u32)) -> Option<(Point2, f64)> {
-    let (i, j) = (i as usize, j as usize);
-    let (p, q) = (pos[i], pos[j]);
-    let (dx, dy) = (q.x - p.x, q.y - p.y);
-    let sum = r[i] + r[j];
-    let d2 = dx * dx + dy * dy;
-    if d2 >= sum * sum {
-        return None;
-    }
-    let d = d2.sqrt();
-    let overlap = sum - d;
-    // Coincident centres: any direction separates them.
-    let (ux, uy) = if d > 0.0 {
-        (dx / d, dy / d)
-    } else {
-        (1.0, 0.0)
-    };
-    let k = 2.0 * overlap;
-    Some((Point2::new(k * ux, k * uy), overlap / r[i].min(r[j])))
-}
 
 /// Forces of the energy `sum overlap^2` (pairs and boundary) at radii `r`, and, when
 /// `excess` is given, each disc's largest overlap relative to the smaller radius; returns
@@ -528,57 +467,43 @@ fn forces(
     f: &mut [Point2],
     mut excess: Option<&mut [f64]>,
 ) -> f64 {
-    use rayon::prelude::*;
-    let parallel = lists.pairs.len() >= PARALLEL_PAIRS;
-    let pushes: Vec<Option<(Point2, f64)>> = if parallel {
-        lists
-            .pairs
-            .par_iter()
-            .map(|&ij| pair_push(pos, r, ij))
-            .collect()
-    } else {
-        lists
-            .pairs
-            .iter()
-            .map(|&ij| pair_push(pos, r, ij))
-            .collect()
-    };
-    // Each disc: its pairs' pushes in list order, then its largest overlap.
-    let gather = |k: usize| {
-        let mut sum = Point2::new(0.0, 0.0);
-        let mut most: f64 = 0.0;
-        for &code in &lists.incident[lists.starts[k] as usize..lists.starts[k + 1] as usize] {
-            if let Some((push, rel)) = pushes[(code >> 1) as usize] {
-                if code & 1 == 0 {
-                    sum.x -= push.x;
-                    sum.y -= push.y;
-                } else {
-                    sum.x += push.x;
-                    sum.y += push.y;
-                }
-                most = most.max(rel);
-            }
-        }
-        (sum, most)
-    };
-    let sums: Vec<(Point2, f64)> = if parallel {
-        (0..lists.touched.len())
-            .into_par_iter()
-            .map(gather)
-            .collect()
-    } else {
-        (0..lists.touched.len()).map(gather).collect()
-    };
+    for &i in &lists.touched {
+        f[i as usize] = Point2::new(0.0, 0.0);
+    }
     if let Some(e) = excess.as_deref_mut() {
         e.iter_mut().for_each(|e| *e = 0.0);
     }
     let mut worst: f64 = 0.0;
-    for (&i, &(sum, most)) in lists.touched.iter().zip(&sums) {
-        f[i as usize] = sum;
-        worst = worst.max(most);
-        if let Some(e) = excess.as_deref_mut() {
-            e[i as usize] = most;
+    for &(i, j) in &lists.pairs {
+        let (i, j) = (i as usize, j as usize);
+        let (p, q) = (pos[i], pos[j]);
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let sum = r[i] + r[j];
+        let d2 = dx * dx + dy * dy;
+        if d2 >= sum * sum {
+            continue;
         }
+        let d = d2.sqrt();
+        let overlap = sum - d;
+        let rel = overlap / r[i].min(r[j]);
+        if rel > worst {
+            worst = rel;
+        }
+        if let Some(e) = excess.as_deref_mut() {
+            e[i] = e[i].max(rel);
+            e[j] = e[j].max(rel);
+        }
+        // Coincident centres: any direction separates them.
+        let (ux, uy) = if d > 0.0 {
+            (dx / d, dy / d)
+        } else {
+            (1.0, 0.0)
+        };
+        let k = 2.0 * overlap;
+        f[i].x -= k * ux;
+        f[i].y -= k * uy;
+        f[j].x += k * ux;
+        f[j].y += k * uy;
     }
     // Each disc's edges are consecutive in the list: the nearest of them decides.
     let mut k = 0;
