@@ -175,9 +175,10 @@ enum Command {
         /// Print counts and timings to standard error.
         #[arg(long)]
         stats: bool,
-        /// Skip the exact self-check before writing (for benchmarks).
-        #[arg(long)]
-        no_validate: bool,
+        /// Skip the exact self-check before writing: for benchmarks only (the check is
+        /// on by default and cheap, see `RegularTriangulation::validate`).
+        #[arg(long, alias = "no-validate")]
+        no_check: bool,
     },
     /// List the embedded shapes (usable by name wherever a polygon is expected).
     Shapes,
@@ -391,8 +392,8 @@ fn main() -> ExitCode {
             input,
             output,
             stats,
-            no_validate,
-        } => triangulate(input, output.as_deref(), *stats, !*no_validate),
+            no_check,
+        } => triangulate(input, output.as_deref(), *stats, !*no_check),
         Command::Cells {
             name,
             polygon,

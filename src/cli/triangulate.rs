@@ -37,5 +37,10 @@ pub(crate) fn triangulate(
             eprintln!("validate_seconds {validate_s:.6}");
         }
     }
-    write_output_with(output, |w| write_canonical(t, w))
+    let t3 = Instant::now();
+    write_output_with(output, |w| write_canonical(t, w))?;
+    if stats {
+        eprintln!("write_seconds {:.6}", t3.elapsed().as_secs_f64());
+    }
+    Ok(())
 }
