@@ -10,8 +10,10 @@
 //! ```
 
 use crate::power::RegularTriangulation;
+use rayon::prelude::*;
 use std::fmt;
 use std::io::{self, Write};
+use std::ops::Range;
 
 /// The content of a triangulation text file.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -46,25 +48,106 @@ pub fn canonical_face([a, b, c]: [usize; 3]) -> [usize; 3] {
 /// `TriangulationText::of(&t).to_string()` gives, without building it in memory
 /// (consumes `t` to sort its faces in its place, see
 /// [`RegularTriangulation::into_sorted_triangles`]).
+///
+/// The lines are formatted with `itoa` into buffers, a few hundred thousand at a time on
+/// every core, and written in order ([`Lines::write`]), so the output is the same bytes
+/// as line-by-line `writeln!`.
 pub fn write_canonical<W: Write + ?Sized>(t: RegularTriangulation, w: &mut W) -> io::Result<()> {
+    write_canonical_sized(t, w, TASK_ITEMS, BATCH_TASKS)
+}
+
+/// [`write_canonical`] with `task` items per formatting task and `batch` tasks between
+/// writes (tests use small ones to cross many boundaries).
+fn write_canonical_sized<W: Write + ?Sized>(
+    t: RegularTriangulation,
+    w: &mut W,
+    task: usize,
+    batch: usize,
+) -> io::Result<()> {
     let n = t.num_sites();
-    let vertices = (0..n).filter(|&i| t.is_vertex(i)).count();
+    let vertices = (0..n).into_par_iter().filter(|&i| t.is_vertex(i)).count();
+    let mut lines = Lines::default();
     writeln!(w, "n_input {n}")?;
     writeln!(w, "dimension {}", t.dimension())?;
     writeln!(w, "vertices {vertices}")?;
-    for i in (0..n).filter(|&i| t.is_vertex(i)) {
-        writeln!(w, "{i}")?;
-    }
+    lines.write(w, n, task, batch, |range, out| {
+        let mut num = itoa::Buffer::new();
+        for i in range.filter(|&i| t.is_vertex(i)) {
+            out.extend_from_slice(num.format(i).as_bytes());
+            out.push(b'\n');
+        }
+    })?;
     writeln!(w, "hidden {}", n - vertices)?;
-    for i in (0..n).filter(|&i| !t.is_vertex(i)) {
-        writeln!(w, "{i}")?;
-    }
+    lines.write(w, n, task, batch, |range, out| {
+        let mut num = itoa::Buffer::new();
+        for i in range.filter(|&i| !t.is_vertex(i)) {
+            out.extend_from_slice(num.format(i).as_bytes());
+            out.push(b'\n');
+        }
+    })?;
     let faces = t.into_sorted_triangles();
     writeln!(w, "faces {}", faces.len())?;
-    for [a, b, c] in faces {
-        writeln!(w, "{a} {b} {c}")?;
+    lines.write(w, faces.len(), task, batch, |range, out| {
+        let mut num = itoa::Buffer::new();
+        for [a, b, c] in &faces[range] {
+            out.extend_from_slice(num.format(*a).as_bytes());
+            out.push(b' ');
+            out.extend_from_slice(num.format(*b).as_bytes());
+            out.push(b' ');
+            out.extend_from_slice(num.format(*c).as_bytes());
+            out.push(b'\n');
+        }
+    })
+}
+
+/// Items formatted by one task of [`Lines::write`].
+const TASK_ITEMS: usize = 1 << 15;
+/// Tasks formatted at once before their text is written: the text in memory stays at a
+/// few megabytes, whatever the output's size.
+const BATCH_TASKS: usize = 8;
+
+/// Reused text buffers for [`Lines::write`].
+#[derive(Default)]
+struct Lines {
+    bufs: Vec<Vec<u8>>,
+}
+
+impl Lines {
+    /// Writes the text of items `0..count` in order: `fill(range, out)` appends the text
+    /// of the items in `range` to `out`. Ranges of `task` items are filled at once on
+    /// every core, `batch` of them between writes.
+    fn write<W: Write + ?Sized>(
+        &mut self,
+        w: &mut W,
+        count: usize,
+        task: usize,
+        batch: usize,
+        fill: impl Fn(Range<usize>, &mut Vec<u8>) + Sync,
+    ) -> io::Result<()> {
+        let step = task * batch;
+        for start in (0..count).step_by(step) {
+            let end = count.min(start + step);
+            let ranges: Vec<Range<usize>> = (start..end)
+                .step_by(task)
+                .map(|a| a..end.min(a + task))
+                .collect();
+            let tasks = ranges.len();
+            if self.bufs.len() < tasks {
+                self.bufs.resize_with(tasks, Vec::new);
+            }
+            self.bufs[..tasks]
+                .par_iter_mut()
+                .zip(ranges)
+                .for_each(|(out, range)| {
+                    out.clear();
+                    fill(range, out);
+                });
+            for out in &self.bufs[..tasks] {
+                w.write_all(out)?;
+            }
+        }
+        Ok(())
     }
-    Ok(())
 }
 
 impl TriangulationText {
@@ -204,12 +287,27 @@ mod tests {
             .map(|i| WeightedPoint::new(i as f64, 2.0 * i as f64, 0.0))
             .collect();
         let one = vec![WeightedPoint::new(1.0, 1.0, 0.0); 3];
-        for pts in [random, grid, line, one, Vec::new()] {
+        let mut heavy = random.clone();
+        for p in heavy.iter_mut().step_by(3) {
+            p.w = 0.2;
+        }
+        let dup = vec![
+            WeightedPoint::new(0.0, 0.0, 0.0),
+            WeightedPoint::new(1.0, 0.0, 0.0),
+            WeightedPoint::new(0.0, 0.0, 1.0),
+            WeightedPoint::new(0.0, 1.0, 0.0),
+            WeightedPoint::new(1.0, 0.0, 0.0),
+        ];
+        for pts in [random, heavy, grid, line, one, dup, Vec::new()] {
             let t = RegularTriangulation::new(&pts).unwrap();
             let want = TriangulationText::of(&t).to_string();
-            let mut got = Vec::new();
-            write_canonical(t, &mut got).unwrap();
-            assert_eq!(String::from_utf8(got).unwrap(), want);
+            // The default sizes, and small ones that cut every section into many tasks
+            // and batches (sizes that divide the counts and sizes that do not).
+            for (task, batch) in [(TASK_ITEMS, BATCH_TASKS), (1, 1), (7, 3), (10, 5), (64, 1)] {
+                let mut got = Vec::new();
+                write_canonical_sized(t.clone(), &mut got, task, batch).unwrap();
+                assert_eq!(String::from_utf8(got).unwrap(), want, "{task} {batch}");
+            }
         }
     }
 
