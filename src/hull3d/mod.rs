@@ -280,41 +280,76 @@ impl Hull {
     }
 
     /// Checks the combinatorics: twin links, one face per vertex slot, Euler's formula for
-    /// a sphere. Returns a description of the first problem found.
+    /// a sphere. Returns a description of the first problem found (the first failing face,
+    /// then the first failing vertex, in id order, on every core).
     pub fn check_topology(&self) -> Result<(), String> {
-        let mut live = 0usize;
-        for f in self.live_faces() {
-            live += 1;
+        use rayon::prelude::*;
+        const CHUNK: usize = 1 << 14;
+        let check_face = |f: FaceId| -> Option<String> {
             let v = self.faces[f as usize].v;
             if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
-                return Err(format!("face {f} repeats a vertex: {v:?}"));
+                return Some(format!("face {f} repeats a vertex: {v:?}"));
             }
             for i in 0..3 {
                 let g = self.faces[f as usize].n[i];
                 if g as usize >= self.faces.len() || !self.is_alive(g) {
-                    return Err(format!("face {f} has a dead neighbour {g}"));
+                    return Some(format!("face {f} has a dead neighbour {g}"));
                 }
                 let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
                 let w = self.faces[g as usize].v;
                 let k = (0..3).find(|&k| w[(k + 1) % 3] == b && w[(k + 2) % 3] == a);
                 match k {
                     Some(k) if self.faces[g as usize].n[k] == f => {}
-                    _ => return Err(format!("edge {a}-{b} of face {f} has no twin in {g}")),
+                    _ => return Some(format!("edge {a}-{b} of face {f} has no twin in {g}")),
                 }
             }
+            None
+        };
+        let face_failure = (0..self.faces.len() as FaceId)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .filter(|&f| self.is_alive(f))
+            .map(check_face)
+            .find_first(Option::is_some)
+            .flatten();
+        if let Some(message) = face_failure {
+            return Err(message);
         }
-        let mut vertices = 0usize;
-        for (v, &f) in self.vertex_face.iter().enumerate() {
-            if f == NO_FACE {
-                continue;
-            }
-            vertices += 1;
-            if !self.is_alive(f) || !self.faces[f as usize].v.contains(&(v as VertexId)) {
-                return Err(format!(
-                    "vertex {v} points at face {f}, which does not hold it"
-                ));
-            }
+        self.check_vertex_records()
+    }
+
+    /// The part of [`Hull::check_topology`] after the faces' links: every vertex's face
+    /// record is a live face holding it, and Euler's formula for a sphere.
+    pub fn check_vertex_records(&self) -> Result<(), String> {
+        use rayon::prelude::*;
+        const CHUNK: usize = 1 << 14;
+        let live = (0..self.faces.len() as FaceId)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .filter(|&f| self.is_alive(f))
+            .count();
+        let bad_vertex = self
+            .vertex_face
+            .par_iter()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .find_first(|&(v, &f)| {
+                f != NO_FACE
+                    && (f as usize >= self.faces.len()
+                        || !self.is_alive(f)
+                        || !self.faces[f as usize].v.contains(&(v as VertexId)))
+            });
+        if let Some((v, f)) = bad_vertex {
+            return Err(format!(
+                "vertex {v} points at face {f}, which does not hold it"
+            ));
         }
+        let vertices = self
+            .vertex_face
+            .par_iter()
+            .with_min_len(CHUNK)
+            .filter(|&&f| f != NO_FACE)
+            .count();
         // Sphere: V - E + F = 2 with E = 3F / 2.
         if live % 2 != 0 || vertices as i64 - (3 * live / 2) as i64 + live as i64 != 2 {
             return Err(format!(

@@ -11,6 +11,7 @@ use crate::predicates::{
     WeightedPoint,
 };
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// What became of one input site.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -723,7 +724,8 @@ impl RegularTriangulation {
             });
         }
         drop(self);
-        out.sort_unstable();
+        // The faces are distinct, so any sort gives the same order: sort on every core.
+        out.par_sort_unstable();
         out
     }
 
@@ -981,17 +983,46 @@ impl RegularTriangulation {
         self.stats
     }
 
-    /// Checks everything with exact, unperturbed predicates: mesh topology and Euler's
-    /// formula, counterclockwise triangles, every interior edge locally regular, a convex
-    /// hull, every vertex's status, and every hidden site redundant (its lift on or above
-    /// the triangulation's lifted surface).
-    /// The checks of one live face for [`Self::validate`]: at most one infinite vertex,
-    /// a finite face counterclockwise and every edge with a finite neighbour locally
-    /// regular (exact predicates). `None` if it passes.
+    /// The checks of one live face for [`Self::validate_full`]: at most one infinite
+    /// vertex, every finite vertex with an incident face on record, a finite face
+    /// counterclockwise and every edge with a finite neighbour locally regular (exact
+    /// predicates). `None` if it passes.
     fn check_face(&self, f: FaceId) -> Option<String> {
         let v = self.hull.face(f);
+        if let Some(message) = self.check_face_vertices(f, v) {
+            return Some(message);
+        }
+        if v.contains(&INFINITE) {
+            return None;
+        }
+        for i in 0..3 {
+            let g = self.hull.neighbours(f)[i];
+            let w = self.hull.face(g);
+            if w.contains(&INFINITE) {
+                continue;
+            }
+            if let Some(message) = self.check_edge(v, i, w) {
+                return Some(message);
+            }
+        }
+        None
+    }
+
+    /// The checks of face `f` (vertices `v`) on its own: at most one infinite vertex,
+    /// every finite vertex with an incident face on record, counterclockwise if finite.
+    #[inline]
+    fn check_face_vertices(&self, f: FaceId, v: [VertexId; 3]) -> Option<String> {
         if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
             return Some(format!("face {f} has the infinite vertex twice"));
+        }
+        if let Some(&x) = v
+            .iter()
+            .find(|&&x| x != INFINITE && self.hull.vertex_face(x) == NO_FACE)
+        {
+            return Some(format!(
+                "site {} is in face {f} but has no face on record",
+                self.idx(x)
+            ));
         }
         if v.contains(&INFINITE) {
             return None;
@@ -1003,28 +1034,134 @@ impl RegularTriangulation {
                 v.map(|x| self.idx(x))
             ));
         }
-        for i in 0..3 {
-            let g = self.hull.neighbours(f)[i];
-            let w = self.hull.face(g);
-            if w.contains(&INFINITE) {
-                continue;
-            }
-            let k = (0..3)
-                .find(|&k| !v.contains(&w[k]))
-                .expect("neighbour has an apex");
-            let [pa, pb, pc] = v.map(|x| self.site(self.idx(x)));
-            if power_test(pa, pb, pc, self.site(self.idx(w[k]))) == Sign::Positive {
-                return Some(format!(
-                    "edge {}-{} is not locally regular",
-                    self.idx(v[(i + 1) % 3]),
-                    self.idx(v[(i + 2) % 3])
-                ));
-            }
-        }
         None
     }
 
+    /// Local regularity of the edge opposite `v[i]` of a finite face with vertices `v`,
+    /// whose finite neighbour across it has vertices `w` (exact, unperturbed).
+    #[inline]
+    fn check_edge(&self, v: [VertexId; 3], i: usize, w: [VertexId; 3]) -> Option<String> {
+        let Some(k) = (0..3).find(|&k| !v.contains(&w[k])) else {
+            return Some(format!("faces {v:?} and {w:?} have the same vertices"));
+        };
+        let [pa, pb, pc] = v.map(|x| &self.by_vertex[x as usize]);
+        (power_test(pa, pb, pc, &self.by_vertex[w[k] as usize]) == Sign::Positive).then(|| {
+            format!(
+                "edge {}-{} is not locally regular",
+                self.idx(v[(i + 1) % 3]),
+                self.idx(v[(i + 2) % 3])
+            )
+        })
+    }
+
+    /// [`Self::validate`]'s pass over the live faces among `faces`, each edge seen once,
+    /// from its face with the smaller id: the face's own checks
+    /// ([`Self::check_face_vertices`]), its links (a live neighbour across each edge whose
+    /// link comes back across the same edge reversed, as in [`Hull::check_topology`]),
+    /// and the local regularity of the edges the build did not prove (see
+    /// [`Self::validate`]). Returns the number of links checked both ways (from the face
+    /// with the smaller id), or the first failure.
+    fn check_faces_once(&self, faces: Range<usize>) -> Result<usize, String> {
+        let slots = self.hull.face_slots();
+        let mut pairs = 0;
+        for f in faces {
+            let f = f as FaceId;
+            if !self.hull.is_alive(f) {
+                continue;
+            }
+            let v = self.hull.face(f);
+            if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
+                return Err(format!("face {f} repeats a vertex: {v:?}"));
+            }
+            if let Some(message) = self.check_face_vertices(f, v) {
+                return Err(message);
+            }
+            let n = self.hull.neighbours(f);
+            for i in 0..3 {
+                let g = n[i];
+                if g as usize >= slots {
+                    return Err(format!("face {f} has a dead neighbour {g}"));
+                }
+                if g < f {
+                    // Seen from g, which counts it if it comes back here.
+                    continue;
+                }
+                if !self.hull.is_alive(g) {
+                    return Err(format!("face {f} has a dead neighbour {g}"));
+                }
+                let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                let w = self.hull.face(g);
+                match (0..3).find(|&k| w[(k + 1) % 3] == b && w[(k + 2) % 3] == a) {
+                    Some(k) if self.hull.neighbours(g)[k] == f => pairs += 1,
+                    _ => return Err(format!("edge {a}-{b} of face {f} has no twin in {g}")),
+                }
+                if v.contains(&INFINITE) || w.contains(&INFINITE) {
+                    continue;
+                }
+                // Proven by the build unless the newest of the four vertices is on the edge.
+                let newest = v[0].max(v[1]).max(v[2]).max(w[0]).max(w[1]).max(w[2]);
+                if newest != a && newest != b {
+                    continue;
+                }
+                if let Some(message) = self.check_edge(v, i, w) {
+                    return Err(message);
+                }
+            }
+        }
+        Ok(pairs)
+    }
+
+    /// Checks the result with exact, unperturbed predicates: mesh topology and Euler's
+    /// formula, counterclockwise triangles, every interior edge locally regular, a convex
+    /// hull, every vertex's status, and every hidden site redundant (its lift on or above
+    /// the triangulation's lifted surface). Runs on every core.
+    ///
+    /// What the build already proved is not tested again. After an exact build (not
+    /// [`Self::new_naive`]) an interior edge between faces `f` and `g` is locally regular
+    /// when the newest of their four vertices is not on the edge:
+    /// - faces are only made by [`Hull::insert`] (and the first four by
+    ///   [`Hull::init_tetrahedron`], of which one is finite), their vertices never change,
+    ///   and vertex ids follow insertion order, so a face's newest vertex is the point
+    ///   whose insertion made it, and a face made later holds no vertex newer than its
+    ///   own newest;
+    /// - two faces become neighbours only when the younger one, say `g`, is made, by the
+    ///   insertion of its newest vertex `p`: either across the edge opposite `p`, and then
+    ///   the older face was the horizon face beyond it, found not visible from `p` by the
+    ///   exact, perturbed power test of `p` against it ([`Hull::insert`]'s search tests
+    ///   every face next to the removed region); or across an edge through `p`, and then
+    ///   both are new faces of that insertion (siblings), tested by nothing;
+    /// - a perturbed sign is the exact sign whenever the exact one is not zero, so "not
+    ///   visible" means the unperturbed test of `p` against the older face is not
+    ///   positive: the very test below, of the same four points in the same order;
+    /// - so the edge was proven when the newest vertex of the younger face (the newest of
+    ///   all four) is the apex of one of the two faces. When it is on the edge, the two
+    ///   faces are siblings that still meet, and the edge is tested, from one side: the
+    ///   test from the other side is the same 4x4 lifted determinant with its rows in an
+    ///   even permutation, so it has the same sign.
+    ///
+    /// The links between faces are what this argument reads, so they are checked in
+    /// full, in the same pass (each link both ways, from the face with the smaller id,
+    /// and all `3F / 2` of them, with the vertices' face records and Euler's formula as
+    /// in [`Hull::check_topology`]); so are the orientations, the statuses, the convex
+    /// hull and the hidden sites. The naive build, which proves nothing, and
+    /// [`Self::validate_full`] test every edge from both sides.
+    ///
+    /// What is not checked again is a predicate's value the build relied on: the check
+    /// finds any wrong mesh the code could make from right predicate values (a missed
+    /// horizon face, a bad link, a lost vertex), but not points changed after the build.
     pub fn validate(&self) -> Result<(), ValidationError> {
+        self.validate_with(!self.naive)
+    }
+
+    /// [`Self::validate`] trusting nothing the build did: every interior edge is tested,
+    /// from both sides. For tests that change a triangulation after its build, and for
+    /// measuring what the trust saves.
+    #[doc(hidden)]
+    pub fn validate_full(&self) -> Result<(), ValidationError> {
+        self.validate_with(false)
+    }
+
+    fn validate_with(&self, trust_build: bool) -> Result<(), ValidationError> {
         let err = |s: String| Err(ValidationError(s));
         let n = self.vertex_of.len();
         match self.dimension {
@@ -1053,42 +1190,62 @@ impl RegularTriangulation {
             1 => return self.validate_1d(),
             _ => {}
         }
-        self.hull.check_topology().map_err(ValidationError)?;
-        // Each face's orientation and the local regularity of its edges are independent
-        // checks: spread over the cores, reporting the first failing face in face order
-        // (the same message as a sequential check).
+        // Each face's checks are independent: spread over the cores, reporting the first
+        // failing face in face order (the same message as a sequential check).
         let faces = self.hull.face_slots();
-        let first_failure = (0..faces)
-            .into_par_iter()
-            .with_min_len(VALIDATE_CHUNK)
-            .filter(|&f| self.hull.is_alive(f as FaceId))
-            .map(|f| self.check_face(f as FaceId))
-            .find_first(Option::is_some)
-            .flatten();
-        if let Some(message) = first_failure {
-            return err(message);
-        }
-        let mut vertex_seen = vec![false; n];
-        for f in self.hull.live_faces() {
-            for &x in &self.hull.face(f) {
-                if x != INFINITE {
-                    vertex_seen[self.idx(x)] = true;
-                }
+        if trust_build {
+            // One pass, each edge seen once: links, orientations, unproven edges. Links
+            // checked both ways from the smaller face, 3F / 2 of them, are all the links:
+            // no face has a link that does not come back.
+            let chunks: Vec<Result<usize, String>> = (0..faces.div_ceil(VALIDATE_CHUNK))
+                .into_par_iter()
+                .map(|c| {
+                    let start = c * VALIDATE_CHUNK;
+                    self.check_faces_once(start..faces.min(start + VALIDATE_CHUNK))
+                })
+                .collect();
+            let mut pairs = 0;
+            for chunk in chunks {
+                pairs += chunk.map_err(ValidationError)?;
             }
-        }
-        for (i, &seen) in vertex_seen.iter().enumerate() {
-            let is_vertex = self.status[i] == SiteStatus::Vertex;
-            if is_vertex != seen {
+            let live = self.hull.live_faces().count();
+            if 2 * pairs != 3 * live {
                 return err(format!(
-                    "site {i} is {:?} but {} in the mesh",
-                    self.status[i],
-                    if vertex_seen[i] {
-                        "appears"
-                    } else {
-                        "does not appear"
-                    }
+                    "{live} faces but {pairs} links checked both ways, not {}",
+                    3 * live / 2
                 ));
             }
+            self.hull.check_vertex_records().map_err(ValidationError)?;
+        } else {
+            self.hull.check_topology().map_err(ValidationError)?;
+            let first_failure = (0..faces)
+                .into_par_iter()
+                .with_min_len(VALIDATE_CHUNK)
+                .filter(|&f| self.hull.is_alive(f as FaceId))
+                .map(|f| self.check_face(f as FaceId))
+                .find_first(Option::is_some)
+                .flatten();
+            if let Some(message) = first_failure {
+                return err(message);
+            }
+        }
+        // A site is in the mesh exactly when it has an incident face on record: the
+        // topology check proved every record holds its vertex, the face checks that every
+        // vertex of a face has a record.
+        let wrong_status = (0..n)
+            .into_par_iter()
+            .with_min_len(VALIDATE_CHUNK)
+            .find_first(|&i| {
+                let seen = self.hull.vertex_face(self.vertex_of[i]) != NO_FACE;
+                (self.status[i] == SiteStatus::Vertex) != seen
+            });
+        if let Some(i) = wrong_status {
+            let seen = self.hull.vertex_face(self.vertex_of[i]) != NO_FACE;
+            return err(format!(
+                "site {i} is {:?} but {} in the mesh",
+                self.status[i],
+                if seen { "appears" } else { "does not appear" }
+            ));
         }
         // Convex hull: left turns, and collinear hull vertices not above their chord.
         let hull = self.convex_hull();
@@ -1106,40 +1263,46 @@ impl RegularTriangulation {
                 Sign::Positive => {}
             }
         }
-        // Hidden sites are redundant.
+        // Hidden sites are redundant, each walked to from its own start with its own
+        // random state (any face holding the site decides): the first failing site in
+        // input order is reported, whatever the thread count.
         // The check stays exact even for a naive build.
-        let mut seed = self.walk_seed;
-        for i in 0..n {
-            if self.status[i] == SiteStatus::Vertex {
-                continue;
-            }
-            let p = *self.site(i);
-            // Start next to the vertex inserted just before it: close in space (BRIO).
-            let v = self.vid(i as u32) as usize;
-            let start = (1..v)
-                .rev()
-                .chain(v + 1..self.by_vertex.len())
-                .map(|u| self.hull.vertex_face(u as VertexId))
-                .find(|&f| f != NO_FACE)
-                .unwrap_or(self.hint);
-            match self.walk_with(&p.position(), start, false, &mut seed, &mut 0) {
-                Walk::Outside(_) => return err(format!("hidden site {i} is outside the hull")),
-                Walk::Vertex(_, v) => {
-                    if self.site(self.idx(v)).w < p.w {
-                        return err(format!(
-                            "site {i} is heavier than the vertex at its position"
-                        ));
-                    }
-                }
-                Walk::Face(f) => {
-                    let [a, b, c] = self.hull.face(f).map(|x| self.site(self.idx(x)));
-                    if power_test(a, b, c, &p) == Sign::Positive {
-                        return err(format!("hidden site {i} is below the lifted surface"));
-                    }
-                }
-            }
+        let hidden_failure = (0..n)
+            .into_par_iter()
+            .with_min_len(VALIDATE_CHUNK)
+            .filter(|&i| self.status[i] != SiteStatus::Vertex)
+            .map(|i| self.check_hidden(i))
+            .find_first(Option::is_some)
+            .flatten();
+        if let Some(message) = hidden_failure {
+            return err(message);
         }
         Ok(())
+    }
+
+    /// [`Self::validate`]'s check of hidden site `i`: inside the hull, its lift on or above
+    /// the lifted surface (or no heavier than the vertex at its position).
+    fn check_hidden(&self, i: usize) -> Option<String> {
+        let p = *self.site(i);
+        // Start next to the vertex inserted just before it: close in space (BRIO).
+        let v = self.vid(i as u32) as usize;
+        let start = (1..v)
+            .rev()
+            .chain(v + 1..self.by_vertex.len())
+            .map(|u| self.hull.vertex_face(u as VertexId))
+            .find(|&f| f != NO_FACE)
+            .unwrap_or(self.hint);
+        let mut seed = self.walk_seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+        match self.walk_with(&p.position(), start, false, &mut seed, &mut 0) {
+            Walk::Outside(_) => Some(format!("hidden site {i} is outside the hull")),
+            Walk::Vertex(_, v) => (self.site(self.idx(v)).w < p.w)
+                .then(|| format!("site {i} is heavier than the vertex at its position")),
+            Walk::Face(f) => {
+                let [a, b, c] = self.hull.face(f).map(|x| self.site(self.idx(x)));
+                (power_test(a, b, c, &p) == Sign::Positive)
+                    .then(|| format!("hidden site {i} is below the lifted surface"))
+            }
+        }
     }
 
     fn validate_1d(&self) -> Result<(), ValidationError> {
@@ -1219,15 +1382,75 @@ mod validate_tests {
             .collect();
         let mut t = RegularTriangulation::new(&pts).unwrap();
         t.validate().unwrap();
+        t.validate_full().unwrap();
         let v = t.vertex_of[210] as usize;
+        // Changed after the build: what the build proved no longer holds, so only the
+        // full check is sure to see it.
         t.by_vertex[v].w = -100.0;
-        let e = t.validate().unwrap_err();
+        let e = t.validate_full().unwrap_err();
         assert!(e.0.contains("not locally regular"), "{e}");
         // The first failure in face order, whatever the thread count.
         let one = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
             .unwrap();
-        assert_eq!(one.install(|| t.validate().unwrap_err()), e);
+        assert_eq!(one.install(|| t.validate_full().unwrap_err()), e);
+    }
+
+    /// The claims `validate` rests on, checked on every interior edge of a few meshes
+    /// (random, cocircular grid, weighted with hidden sites, duplicates): the two one-sided
+    /// power tests of an edge have the same sign, and every edge whose newest vertex is an
+    /// apex (the ones `validate` takes as proven by the build) is locally regular.
+    #[test]
+    fn what_validate_trusts_holds() {
+        let h = |i: u64, k: u64| ((i * 2654435761 + k * 40503) % 10007) as f64 / 10007.0;
+        let random: Vec<WeightedPoint> = (0..3000u64)
+            .map(|i| WeightedPoint::new(h(i, 1), h(i, 2), 0.0))
+            .collect();
+        let weighted: Vec<WeightedPoint> = (0..3000u64)
+            .map(|i| WeightedPoint::new(h(i, 1), h(i, 2), 0.002 * h(i, 3)))
+            .collect();
+        let grid: Vec<WeightedPoint> = (0..900)
+            .map(|i| WeightedPoint::new((i % 30) as f64, (i / 30) as f64, 0.0))
+            .collect();
+        let mut dups = grid.clone();
+        dups.extend(
+            grid.iter()
+                .step_by(7)
+                .map(|p| WeightedPoint::new(p.x, p.y, 0.5)),
+        );
+        for pts in [random, weighted, grid, dups] {
+            let t = RegularTriangulation::new(&pts).unwrap();
+            t.validate().unwrap();
+            t.validate_full().unwrap();
+            let (mut proven, mut tested) = (0, 0);
+            for f in t.hull.live_faces() {
+                let v = t.hull.face(f);
+                if v.contains(&INFINITE) {
+                    continue;
+                }
+                for i in 0..3 {
+                    let g = t.hull.neighbours(f)[i];
+                    let w = t.hull.face(g);
+                    if w.contains(&INFINITE) {
+                        continue;
+                    }
+                    let k = (0..3).find(|&k| !v.contains(&w[k])).unwrap();
+                    assert!(!w.contains(&v[i]), "the apex of f is not in g");
+                    let site = |x: VertexId| &t.by_vertex[x as usize];
+                    let here = power_test(site(v[0]), site(v[1]), site(v[2]), site(w[k]));
+                    let there = power_test(site(w[0]), site(w[1]), site(w[2]), site(v[i]));
+                    assert_eq!(here, there, "one edge, two signs");
+                    let newest = v.iter().chain(&w).copied().max().unwrap();
+                    if newest == v[i] || newest == w[k] {
+                        proven += 1;
+                        assert_ne!(here, Sign::Positive);
+                    } else {
+                        tested += 1;
+                    }
+                }
+            }
+            assert!(proven > 0 && tested > 0, "{proven} {tested}");
+        }
     }
 }
