@@ -315,19 +315,20 @@ impl Hull {
         if let Some(message) = face_failure {
             return Err(message);
         }
-        self.check_vertex_records()
-    }
-
-    /// The part of [`Hull::check_topology`] after the faces' links: every vertex's face
-    /// record is a live face holding it, and Euler's formula for a sphere.
-    pub fn check_vertex_records(&self) -> Result<(), String> {
-        use rayon::prelude::*;
-        const CHUNK: usize = 1 << 14;
         let live = (0..self.faces.len() as FaceId)
             .into_par_iter()
             .with_min_len(CHUNK)
             .filter(|&f| self.is_alive(f))
             .count();
+        self.check_vertex_records(live)
+    }
+
+    /// The part of [`Hull::check_topology`] after the faces' links, given the number of
+    /// live faces: every vertex's face record is a live face holding it, and Euler's
+    /// formula for a sphere.
+    pub fn check_vertex_records(&self, live: usize) -> Result<(), String> {
+        use rayon::prelude::*;
+        const CHUNK: usize = 1 << 14;
         let bad_vertex = self
             .vertex_face
             .par_iter()

@@ -1059,16 +1059,17 @@ impl RegularTriangulation {
     /// ([`Self::check_face_vertices`]), its links (a live neighbour across each edge whose
     /// link comes back across the same edge reversed, as in [`Hull::check_topology`]),
     /// and the local regularity of the edges the build did not prove (see
-    /// [`Self::validate`]). Returns the number of links checked both ways (from the face
-    /// with the smaller id), or the first failure.
-    fn check_faces_once(&self, faces: Range<usize>) -> Result<usize, String> {
+    /// [`Self::validate`]). Returns the number of live faces and of links checked both
+    /// ways (from the face with the smaller id), or the first failure.
+    fn check_faces_once(&self, faces: Range<usize>) -> Result<(usize, usize), String> {
         let slots = self.hull.face_slots();
-        let mut pairs = 0;
+        let (mut live, mut pairs) = (0, 0);
         for f in faces {
             let f = f as FaceId;
             if !self.hull.is_alive(f) {
                 continue;
             }
+            live += 1;
             let v = self.hull.face(f);
             if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
                 return Err(format!("face {f} repeats a vertex: {v:?}"));
@@ -1108,7 +1109,7 @@ impl RegularTriangulation {
                 }
             }
         }
-        Ok(pairs)
+        Ok((live, pairs))
     }
 
     /// Checks the result with exact, unperturbed predicates: mesh topology and Euler's
@@ -1197,25 +1198,28 @@ impl RegularTriangulation {
             // One pass, each edge seen once: links, orientations, unproven edges. Links
             // checked both ways from the smaller face, 3F / 2 of them, are all the links:
             // no face has a link that does not come back.
-            let chunks: Vec<Result<usize, String>> = (0..faces.div_ceil(VALIDATE_CHUNK))
+            let chunks: Vec<Result<(usize, usize), String>> = (0..faces.div_ceil(VALIDATE_CHUNK))
                 .into_par_iter()
                 .map(|c| {
                     let start = c * VALIDATE_CHUNK;
                     self.check_faces_once(start..faces.min(start + VALIDATE_CHUNK))
                 })
                 .collect();
-            let mut pairs = 0;
+            let (mut live, mut pairs) = (0, 0);
             for chunk in chunks {
-                pairs += chunk.map_err(ValidationError)?;
+                let (l, p) = chunk.map_err(ValidationError)?;
+                live += l;
+                pairs += p;
             }
-            let live = self.hull.live_faces().count();
             if 2 * pairs != 3 * live {
                 return err(format!(
                     "{live} faces but {pairs} links checked both ways, not {}",
                     3 * live / 2
                 ));
             }
-            self.hull.check_vertex_records().map_err(ValidationError)?;
+            self.hull
+                .check_vertex_records(live)
+                .map_err(ValidationError)?;
         } else {
             self.hull.check_topology().map_err(ValidationError)?;
             let first_failure = (0..faces)
@@ -1395,6 +1399,39 @@ mod validate_tests {
             .build()
             .unwrap();
         assert_eq!(one.install(|| t.validate_full().unwrap_err()), e);
+    }
+
+    /// What the build cannot have proved is still checked by `validate`: a link between
+    /// faces, a vertex's face record, a site's status.
+    #[test]
+    fn validate_still_checks_links_records_and_statuses() {
+        let pts: Vec<WeightedPoint> = (0..400)
+            .map(|k| {
+                let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                WeightedPoint::new(i + 0.013 * j * j, j + 0.011 * i * i, 0.0)
+            })
+            .collect();
+        let t = RegularTriangulation::new(&pts).unwrap();
+        t.validate().unwrap();
+        let faces: Vec<FaceId> = t.hull.live_faces().collect();
+        let (f, g) = (faces[10], faces[faces.len() - 10]);
+        let mut bad = t.clone();
+        bad.hull.faces[f as usize].n[1] = g;
+        let e = bad.validate().unwrap_err();
+        assert!(e.0.contains("twin"), "{e}");
+        let mut bad = t.clone();
+        bad.hull.faces[g as usize].n[2] = f;
+        let e = bad.validate().unwrap_err();
+        assert!(e.0.contains("twin"), "{e}");
+        let v = *t.hull.face(f).iter().find(|&&x| x != INFINITE).unwrap();
+        let mut bad = t.clone();
+        bad.hull.vertex_face[v as usize] = NO_FACE;
+        assert!(bad.validate().is_err());
+        let i = t.idx(v);
+        let mut bad = t.clone();
+        bad.status[i] = SiteStatus::Hidden;
+        let e = bad.validate().unwrap_err();
+        assert!(e.0.contains("appears"), "{e}");
     }
 
     /// The claims `validate` rests on, checked on every interior edge of a few meshes
