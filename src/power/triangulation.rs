@@ -989,7 +989,7 @@ impl RegularTriangulation {
     /// predicates). `None` if it passes.
     fn check_face(&self, f: FaceId) -> Option<String> {
         let v = self.hull.face(f);
-        if let Some(message) = self.check_face_vertices(f, v) {
+        if let Some(message) = self.check_face_vertices(f, v, false) {
             return Some(message);
         }
         if v.contains(&INFINITE) {
@@ -1001,7 +1001,7 @@ impl RegularTriangulation {
             if w.contains(&INFINITE) {
                 continue;
             }
-            if let Some(message) = self.check_edge(v, i, w) {
+            if let Some(message) = self.check_edge(v, i, w, false) {
                 return Some(message);
             }
         }
@@ -1010,8 +1010,10 @@ impl RegularTriangulation {
 
     /// The checks of face `f` (vertices `v`) on its own: at most one infinite vertex,
     /// every finite vertex with an incident face on record, counterclockwise if finite.
+    /// `grid`: every site is on the grid where plain float predicates are exact
+    /// ([`crate::predicates::on_exact_float_grid`]), so they are used.
     #[inline]
-    fn check_face_vertices(&self, f: FaceId, v: [VertexId; 3]) -> Option<String> {
+    fn check_face_vertices(&self, f: FaceId, v: [VertexId; 3], grid: bool) -> Option<String> {
         if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
             return Some(format!("face {f} has the infinite vertex twice"));
         }
@@ -1028,7 +1030,12 @@ impl RegularTriangulation {
             return None;
         }
         let [a, b, c] = v.map(|x| self.pos(x));
-        if orient2d(&a, &b, &c) != Sign::Positive {
+        let o = if grid {
+            crate::predicates::naive::orient2d(&a, &b, &c)
+        } else {
+            orient2d(&a, &b, &c)
+        };
+        if o != Sign::Positive {
             return Some(format!(
                 "triangle {:?} is not counterclockwise",
                 v.map(|x| self.idx(x))
@@ -1038,14 +1045,27 @@ impl RegularTriangulation {
     }
 
     /// Local regularity of the edge opposite `v[i]` of a finite face with vertices `v`,
-    /// whose finite neighbour across it has vertices `w` (exact, unperturbed).
+    /// whose finite neighbour across it has vertices `w` (exact, unperturbed; `grid` as in
+    /// [`Self::check_face_vertices`]).
     #[inline]
-    fn check_edge(&self, v: [VertexId; 3], i: usize, w: [VertexId; 3]) -> Option<String> {
+    fn check_edge(
+        &self,
+        v: [VertexId; 3],
+        i: usize,
+        w: [VertexId; 3],
+        grid: bool,
+    ) -> Option<String> {
         let Some(k) = (0..3).find(|&k| !v.contains(&w[k])) else {
             return Some(format!("faces {v:?} and {w:?} have the same vertices"));
         };
         let [pa, pb, pc] = v.map(|x| &self.by_vertex[x as usize]);
-        (power_test(pa, pb, pc, &self.by_vertex[w[k] as usize]) == Sign::Positive).then(|| {
+        let pd = &self.by_vertex[w[k] as usize];
+        let s = if grid {
+            crate::predicates::naive::power_test(pa, pb, pc, pd)
+        } else {
+            power_test(pa, pb, pc, pd)
+        };
+        (s == Sign::Positive).then(|| {
             format!(
                 "edge {}-{} is not locally regular",
                 self.idx(v[(i + 1) % 3]),
@@ -1063,6 +1083,8 @@ impl RegularTriangulation {
     /// ways (from the face with the smaller id), or the first failure.
     fn check_faces_once(&self, faces: Range<usize>) -> Result<(usize, usize), String> {
         let slots = self.hull.face_slots();
+        // Kept up to date by every insertion; only this trusting check relies on it.
+        let grid = self.float_exact;
         let (mut live, mut pairs) = (0, 0);
         for f in faces {
             let f = f as FaceId;
@@ -1074,7 +1096,7 @@ impl RegularTriangulation {
             if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
                 return Err(format!("face {f} repeats a vertex: {v:?}"));
             }
-            if let Some(message) = self.check_face_vertices(f, v) {
+            if let Some(message) = self.check_face_vertices(f, v, grid) {
                 return Err(message);
             }
             let n = self.hull.neighbours(f);
@@ -1104,7 +1126,7 @@ impl RegularTriangulation {
                 if newest != a && newest != b {
                     continue;
                 }
-                if let Some(message) = self.check_edge(v, i, w) {
+                if let Some(message) = self.check_edge(v, i, w, grid) {
                     return Err(message);
                 }
             }
