@@ -296,13 +296,15 @@ fn convex_mic_core<K: Kernel>(ring: &[Point2]) -> Result<Circle, MicError> {
 /// radians (a float construction: it only chooses the LP's lines); all of them when fewer
 /// than three would be left.
 fn lp_corners(ring: &[Point2]) -> Vec<usize> {
-    const BEND: f64 = 1e-9;
+    const BEND2: f64 = 1e-18;
     let n = ring.len();
+    // |u x v| <= 1e-9 |u| |v| (squared: no square roots) and u . v > 0.
     let turns = |i: usize| {
         let (a, b, c) = (&ring[(i + n - 1) % n], &ring[i], &ring[(i + 1) % n]);
         let (ux, uy, vx, vy) = (b.x - a.x, b.y - a.y, c.x - b.x, c.y - b.y);
         let cross = ux * vy - uy * vx;
-        !(cross.abs() <= BEND * ux.hypot(uy) * vx.hypot(vy) && ux * vx + uy * vy > 0.0)
+        !(cross * cross <= BEND2 * (ux * ux + uy * uy) * (vx * vx + vy * vy)
+            && ux * vx + uy * vy > 0.0)
     };
     let corners: Vec<usize> = (0..n).filter(|&i| turns(i)).collect();
     if corners.len() >= 3 {
