@@ -329,9 +329,9 @@ impl Neighbours {
         mobile: &Mobile,
     ) -> Neighbours {
         cells.rebuild(pos);
-        let cells = &*cells;
-        // One disc's pairs and edges, appended in the order of a sequential pass.
-        let scan = |i: u32, pairs: &mut Vec<(u32, u32)>, edges: &mut Vec<(u32, u32)>| {
+        let mut pairs = Vec::new();
+        let mut edges = Vec::new();
+        for &i in &mobile.list {
             let i = i as usize;
             let (p, ri) = (pos[i], r[i]);
             for j in cells.near(p) {
@@ -390,29 +390,6 @@ impl Neighbours {
                     edges.push((i as u32, k));
                 }
             }
-        };
-        let (mut pairs, mut edges) = (Vec::new(), Vec::new());
-        if mobile.list.len() >= PARALLEL_DISCS {
-            use rayon::prelude::*;
-            // Chunks scanned on all cores and joined in order: the same lists.
-            let parts: Vec<(IndexPairs, IndexPairs)> = mobile
-                .list
-                .par_chunks(1024)
-                .map(|chunk| {
-                    let (mut p, mut e) = (Vec::new(), Vec::new());
-                    chunk.iter().for_each(|&i| scan(i, &mut p, &mut e));
-                    (p, e)
-                })
-                .collect();
-            for (p, e) in parts {
-                pairs.extend(p);
-                edges.extend(e);
-            }
-        } else {
-            mobile
-                .list
-                .iter()
-                .for_each(|&i| scan(i, &mut pairs, &mut edges));
         }
         let touched = if mobile.list.len() == pos.len() {
             mobile.list.clone()
@@ -448,13 +425,6 @@ impl Neighbours {
         (p.x - a.x).powi(2) + (p.y - a.y).powi(2)
     }
 }
-
-/// Disc-disc or disc-edge index pairs.
-type IndexPairs = Vec<(u32, u32)>;
-
-/// Neighbour lists of at least this many mobile discs are built on all cores (the same
-/// lists either way).
-const PARALLEL_DISCS: usize = 4096;
 
 /// Forces of the energy `sum overlap^2` (pairs and boundary) at radii `r`, and, when
 /// `excess` is given, each disc's largest overlap relative to the smaller radius; returns
