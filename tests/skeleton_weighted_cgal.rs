@@ -399,10 +399,11 @@ fn known_difference(
     // node that differs is on those lines then (the far end of the face it ends).
     let lines = offset_lines(c);
     let on_line = |k: usize, n: &Node| (lines[k].time_at(n.0, n.1) - n.2).abs() <= tol;
+    let pairs = catch_ups(c);
     let at_catch_up = |n: &Node| {
-        catch_ups(c)
-            .into_iter()
-            .any(|(i, _, t)| (t - n.2).abs() <= tol && on_line(i, n))
+        pairs
+            .iter()
+            .any(|&(i, _, t)| (t - n.2).abs() <= tol && on_line(i, n))
     };
     let shared_catch_up_nodes: Vec<usize> = (0..sk.nodes.len())
         .filter(|&k| {
@@ -433,7 +434,7 @@ fn known_difference(
         (m.2 - first).abs() <= tol
             && passes_through(sk, &m, tol)
             && extra.map_or(true, |e| e.2 > first + tol)
-            && catch_ups(c).into_iter().any(|(i, j, t)| {
+            && pairs.iter().any(|&(i, j, t)| {
                 (t - first).abs() <= tol
                     && on_line(i, &m)
                     && shared_catch_up_nodes.iter().any(|&k| {
@@ -563,6 +564,17 @@ fn parallel_catch_up_is_a_known_difference() {
         .all(|(a, b)| close(a, b, tol)));
 }
 
+/// A committed known-difference case: the case, our skeleton, the matching tolerance,
+/// CGAL's distinct nodes and ours.
+fn known_case(stem: &str) -> (WeightedCase, StraightSkeleton, f64, Vec<Node>, Vec<Node>) {
+    let c = case(stem);
+    let sk = build(stem, &c);
+    let tol = 1e-7 * extent(&c);
+    let a = clusters(&cgal_nodes(stem).expect("CGAL built it"), tol);
+    let b = clusters(&event_nodes(&sk), tol);
+    (c, sk, tol, a, b)
+}
+
 /// The catch-up of `parallel_catch_up_is_a_known_difference` where another front arrives
 /// at the same instant: at t = 1 edge 8 (y = -5 + 3t) catches edge 10 (y = -4 + 2t) as the
 /// hole's edge 14 (y = -1 - t) reaches both. Both skeletons have every node of t = 1, so
@@ -571,13 +583,7 @@ fn parallel_catch_up_is_a_known_difference() {
 #[test]
 fn catch_up_behind_a_collision_is_a_known_difference() {
     let stem = "known_diff_catch_up_after_collision";
-    let c = case(stem);
-    let sk = build(stem, &c);
-    let tol = 1e-7 * extent(&c);
-    let (a, b) = (
-        clusters(&cgal_nodes(stem).expect("CGAL built it"), tol),
-        clusters(&event_nodes(&sk), tol),
-    );
+    let (c, sk, tol, a, b) = known_case(stem);
     assert!(catch_up_times(&c).iter().any(|&t| (t - 1.0).abs() <= 1e-12));
     let at_one = |v: &[Node]| v.iter().filter(|n| (n.2 - 1.0).abs() <= tol).count();
     assert_eq!((at_one(&a), at_one(&b)), (3, 3), "CGAL {a:?}\nours {b:?}");
@@ -616,13 +622,7 @@ fn catch_up_behind_a_collision_is_a_known_difference() {
 #[test]
 fn catch_up_as_the_slow_edge_vanishes_is_a_known_difference() {
     let stem = "known_diff_catch_up_slow_vanishes";
-    let c = case(stem);
-    let sk = build(stem, &c);
-    let tol = 1e-7 * extent(&c);
-    let (a, b) = (
-        clusters(&cgal_nodes(stem).expect("CGAL built it"), tol),
-        clusters(&event_nodes(&sk), tol),
-    );
+    let (c, sk, tol, a, b) = known_case(stem);
     assert!(!has_wall_arc(&sk, c.weights.len()));
     let (i, j, t) = catch_ups(&c)
         .into_iter()
