@@ -78,6 +78,20 @@ pub fn measure(packing: &Packing, domain: &Domain, psd: &Psd) -> Metrics {
                 let rel = (a.r + b.r - d) / a.r.min(b.r);
                 max_relative_overlap = max_relative_overlap.max(rel.max(0.0));
             }
+            PackingError::OverlapAcrossSeam {
+                first,
+                second,
+                image_x,
+                image_y,
+            } => {
+                overlaps += 1;
+                let (a, b) = (&ps[first], &ps[second]);
+                let p = domain.period().map_or((0.0, 0.0), |p| (p.width, p.height));
+                let d = (a.x - b.x - f64::from(image_x) * p.0)
+                    .hypot(a.y - b.y - f64::from(image_y) * p.1);
+                let rel = (a.r + b.r - d) / a.r.min(b.r);
+                max_relative_overlap = max_relative_overlap.max(rel.max(0.0));
+            }
             PackingError::CentreNotInside { .. } | PackingError::Protrudes { .. } => {
                 outside += 1;
             }

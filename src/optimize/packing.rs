@@ -10,6 +10,11 @@
 //! - [`BoundaryIndex`]: a bounding-volume hierarchy over the domain's segments with
 //!   the exact disc-inside test and exact containment of a point.
 //!
+//! In a periodic cell ([`Domain::periodic`]) the sides are seams, not walls: every
+//! centre must lie in the half-open cell `[0, W) x [0, H)`, and every disc must be apart
+//! from every *image* of every other disc (and of itself), by the exact
+//! [`crate::predicates::disc_separation_shifted`].
+//!
 //! Float arithmetic here only *selects candidates* (cell lists, box tests); every
 //! decision is one of [`crate::predicates::disc_separation`],
 //! [`crate::skeleton::exact::segment_clearance`] or [`crate::predicates::orient2d`]
@@ -20,8 +25,10 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 
 use crate::polygon::exact::{crossing, Crossing};
-use crate::polygon::{Containment, Domain};
-use crate::predicates::{disc_separation, domain as input_domain, Point2, Sign};
+use crate::polygon::{Containment, Domain, Period};
+use crate::predicates::{
+    disc_separation, disc_separation_shifted, domain as input_domain, Point2, Sign,
+};
 use crate::skeleton::exact::segment_clearance;
 
 /// One disc: centre `(x, y)`, radius `r`, and the radius the sampler aimed for.
@@ -75,6 +82,20 @@ pub enum PackingError {
          (xi-xj)^2 + (yi-yj)^2 >= (ri+rj)^2 fails); this is a bug"
     )]
     Overlap { first: usize, second: usize },
+    /// A periodic cell only: disc `first` overlaps the image of disc `second` moved by
+    /// `(image_x width, image_y height)` (`first == second`: a disc wider than the cell
+    /// overlaps its own image).
+    #[error(
+        "particle {first} overlaps the image of particle {second} shifted by \
+         ({image_x} width, {image_y} height) across the periodic seam (the exact test \
+         |ci - (cj + shift)|^2 >= (ri+rj)^2 fails); this is a bug"
+    )]
+    OverlapAcrossSeam {
+        first: usize,
+        second: usize,
+        image_x: i8,
+        image_y: i8,
+    },
     #[error(
         "particle {index}: its centre ({x:e}, {y:e}) is {} the domain, \
          not strictly inside; this is a bug",
@@ -101,7 +122,14 @@ impl PackingError {
     /// The particles the error is about (one, or two for an overlap).
     pub fn particles(&self) -> Vec<usize> {
         match *self {
-            PackingError::Overlap { first, second } => vec![first, second],
+            PackingError::Overlap { first, second }
+            | PackingError::OverlapAcrossSeam { first, second, .. } => {
+                if first == second {
+                    vec![first]
+                } else {
+                    vec![first, second]
+                }
+            }
             PackingError::InvalidValue { index, .. }
             | PackingError::CentreNotInside { index, .. }
             | PackingError::Protrudes { index, .. } => vec![index],
@@ -220,11 +248,29 @@ impl Packing {
                 },
             }));
         }
-        out.extend(
-            overlapping_pairs(&self.particles, &valid)
-                .into_iter()
-                .map(|(first, second)| PackingError::Overlap { first, second }),
-        );
+        match boundary.period {
+            None => out.extend(
+                overlapping_pairs(&self.particles, &valid)
+                    .into_iter()
+                    .map(|(first, second)| PackingError::Overlap { first, second }),
+            ),
+            Some(period) => out.extend(
+                overlapping_images(&self.particles, &valid, &period)
+                    .into_iter()
+                    .map(|(first, second, (i, j))| {
+                        if (i, j) == (0, 0) {
+                            PackingError::Overlap { first, second }
+                        } else {
+                            PackingError::OverlapAcrossSeam {
+                                first,
+                                second,
+                                image_x: i,
+                                image_y: j,
+                            }
+                        }
+                    }),
+            ),
+        }
         out
     }
 
@@ -412,6 +458,108 @@ fn overlapping_pairs(particles: &[Particle], valid: &[bool]) -> Vec<(usize, usiz
     pairs
 }
 
+/// The periodic [`overlapping_pairs`]: triples `(i, j, (a, b))`, `i <= j`, sorted, where
+/// disc `i` overlaps the image of disc `j` moved by `(a width, b height)`, decided by the
+/// exact [`disc_separation_shifted`] (the image is never rounded). `i == j` is a disc
+/// overlapping its own image (only the shifts `(1, 0)`, `(0, 1)`, `(1, 1)`, `(1, -1)`,
+/// the others being their mirrors).
+///
+/// Why no overlap is missed: centres lie in the cell (checked before, exactly), so
+/// `xi - xj` is in `(-W, W)`; an overlap with shift `k W` has `|xi - xj - k W| < ri + rj`,
+/// so `|k| <= 1` as long as `ri + rj <= W`. A disc with `2 r > W` (or `> H`) overlaps its
+/// own image, which the self test finds exactly; for such packings (already invalid) the
+/// search does not look beyond the nine shifts. Candidates: `cols = floor(W / h)` columns
+/// of width `hx = W / cols` (rounded), `h` as in [`overlapping_pairs`], so an overlap has
+/// real cell coordinates `x / hx` within 1 of each other modulo `cols` (up to a relative
+/// `2^-52` on `cols <= 2^30`); the computed ones are off by at most `2^-22` each, so their
+/// floors (clamped to `cols - 1`, which only pulls a value towards its real cell) are at
+/// most 2 apart, cyclically. Each disc is tested against the discs of the 5 x 5
+/// neighbouring cells (all of them when the cell has fewer than 5 columns or rows), with
+/// all nine shifts.
+fn overlapping_images(
+    particles: &[Particle],
+    valid: &[bool],
+    period: &Period,
+) -> Vec<(usize, usize, (i8, i8))> {
+    let idx: Vec<usize> = (0..particles.len()).filter(|&i| valid[i]).collect();
+    if idx.is_empty() {
+        return Vec::new();
+    }
+    let r_max = idx.iter().map(|&i| particles[i].r).fold(0.0, f64::max);
+    let (w, h_cell) = (period.width, period.height);
+    let h = (2.0 * r_max * (1.0 + 1.0 / 256.0))
+        .max(w.max(h_cell) / 1_073_741_824.0)
+        .max(f64::MIN_POSITIVE);
+    let axis = |len: f64| {
+        let n = ((len / h).floor() as usize).clamp(1, 1 << 30);
+        (n, len / n as f64)
+    };
+    let ((cols, hx), (rows, hy)) = (axis(w), axis(h_cell));
+    let key = |p: &Particle| {
+        (
+            ((p.x / hx).floor().max(0.0) as usize).min(cols - 1),
+            ((p.y / hy).floor().max(0.0) as usize).min(rows - 1),
+        )
+    };
+    let mut cells: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+    for &i in &idx {
+        cells.entry(key(&particles[i])).or_default().push(i);
+    }
+    let around = |k: usize, n: usize| -> Vec<usize> {
+        if n < 5 {
+            (0..n).collect()
+        } else {
+            (0..5).map(|d| (k + n + d - 2) % n).collect()
+        }
+    };
+    let shifts: Vec<(i8, i8)> = (-1..=1)
+        .flat_map(|a| (-1..=1).map(move |b| (a, b)))
+        .collect();
+    let own: [(i8, i8); 4] = [(1, 0), (0, 1), (1, 1), (1, -1)];
+    let shift = |(a, b): (i8, i8)| Point2::new(f64::from(a) * w, f64::from(b) * h_cell);
+    let mut found: Vec<(usize, usize, (i8, i8))> = idx
+        .par_iter()
+        .with_min_len(PARALLEL_CHUNK)
+        .flat_map_iter(|&i| {
+            let p = &particles[i];
+            let (kx, ky) = key(p);
+            let mut out = Vec::new();
+            for &s in &own {
+                if disc_separation_shifted(&p.centre(), p.r, &p.centre(), p.r, &shift(s))
+                    == Sign::Negative
+                {
+                    out.push((i, i, s));
+                }
+            }
+            for gy in around(ky, rows) {
+                for gx in around(kx, cols) {
+                    let Some(list) = cells.get(&(gx, gy)) else {
+                        continue;
+                    };
+                    for &j in list.iter().filter(|&&j| j > i) {
+                        let q = &particles[j];
+                        for &s in &shifts {
+                            if disc_separation_shifted(
+                                &p.centre(),
+                                p.r,
+                                &q.centre(),
+                                q.r,
+                                &shift(s),
+                            ) == Sign::Negative
+                            {
+                                out.push((i, j, s));
+                            }
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    found.sort_unstable();
+    found
+}
+
 /// How a disc fails the domain test.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DiscViolation {
@@ -449,6 +597,8 @@ const LEAF_SIZE: usize = 4;
 pub struct BoundaryIndex {
     segments: Vec<Segment>,
     nodes: Vec<Node>,
+    /// A periodic cell's period: no walls, a centre must lie in the half-open cell.
+    period: Option<Period>,
 }
 
 impl BoundaryIndex {
@@ -467,15 +617,34 @@ impl BoundaryIndex {
         let mut nodes = Vec::with_capacity(2 * segments.len() / LEAF_SIZE + 1);
         let n = segments.len();
         build(&mut segments, 0, n, &mut nodes);
-        BoundaryIndex { segments, nodes }
+        BoundaryIndex {
+            segments,
+            nodes,
+            period: domain.period(),
+        }
+    }
+
+    /// The period of a periodic domain ([`Domain::periodic`]).
+    pub fn period(&self) -> Option<Period> {
+        self.period
     }
 
     /// Exact position of `q` with respect to the domain, equal to
     /// [`Domain::contains`] (the same crossing rule), visiting only the segments whose
     /// box meets the ray from `q` to the right.
+    ///
+    /// In a periodic cell: `Inside` when `q` lies in the half-open cell
+    /// `[0, W) x [0, H)` (exact comparisons), `Outside` otherwise.
     pub fn contains(&self, q: &Point2) -> Containment {
         if !(q.x.is_finite() && q.y.is_finite()) {
             return Containment::Outside;
+        }
+        if let Some(p) = &self.period {
+            return if p.holds(q) {
+                Containment::Inside
+            } else {
+                Containment::Outside
+            };
         }
         let mut inside = false;
         let mut on_edge = false;
@@ -503,10 +672,15 @@ impl BoundaryIndex {
     /// `None` when the closed disc `(c, r)` lies in the domain as the contract asks
     /// (centre strictly inside, every segment at distance `>= r`), decided exactly;
     /// else the reason. Requires finite `c` and `r > 0` in the input domain.
+    ///
+    /// In a periodic cell there are no walls: only the centre is tested.
     pub fn disc_violation(&self, c: &Point2, r: f64) -> Option<DiscViolation> {
         let containment = self.contains(c);
         if containment != Containment::Inside {
             return Some(DiscViolation::Centre(containment));
+        }
+        if self.period.is_some() {
+            return None;
         }
         let mut worst: Option<(usize, usize)> = None;
         // A segment with a point p at distance <= r from c has lo.x <= p.x <= hi.x and

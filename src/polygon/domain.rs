@@ -2,6 +2,7 @@
 
 use super::error::DomainError;
 use super::exact::{ring_containment, ring_orientation, Containment};
+use super::periodic::Period;
 use super::validate::{bbox, validate_rings};
 use crate::predicates::{Point2, Sign};
 
@@ -20,12 +21,21 @@ pub struct Domain {
     reversed: Vec<bool>,
     name: Option<String>,
     bbox: (Point2, Point2),
+    /// For a periodic cell ([`Domain::periodic`]): its period; the rectangle's sides are
+    /// then glued, not walls.
+    period: Option<Period>,
 }
 
-/// Equal rings, name and box: how the input was oriented does not matter.
+/// Equal rings, name, box and period: how the input was oriented does not matter.
 impl PartialEq for Domain {
     fn eq(&self, o: &Domain) -> bool {
-        (&self.outer, &self.holes, &self.name, &self.bbox) == (&o.outer, &o.holes, &o.name, &o.bbox)
+        (
+            &self.outer,
+            &self.holes,
+            &self.name,
+            &self.bbox,
+            &self.period,
+        ) == (&o.outer, &o.holes, &o.name, &o.bbox, &o.period)
     }
 }
 
@@ -60,7 +70,36 @@ impl Domain {
             reversed,
             name: None,
             bbox,
+            period: None,
         })
+    }
+
+    /// The periodic cell `[0, width) x [0, height)`: opposite sides glued, no walls. Its
+    /// outer ring is the rectangle (for the area, the box and pictures); everything that
+    /// reads [`Domain::period`] treats the sides as seams: the sampler (minimum image),
+    /// [`crate::optimize::Packing::validate`] (image pairs, exactly; a centre must lie in
+    /// the half-open cell) and the exports (periodic boundaries). Named `periodic`.
+    ///
+    /// # Errors
+    /// [`DomainError::Period`] when a side is not a finite number `> 0` in the input
+    /// domain.
+    pub fn periodic(width: f64, height: f64) -> Result<Domain, DomainError> {
+        let period = Period::new(width, height)?;
+        let corners = vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(width, 0.0),
+            Point2::new(width, height),
+            Point2::new(0.0, height),
+        ];
+        let mut d = Domain::new(corners, Vec::new())?.with_name("periodic");
+        d.period = Some(period);
+        Ok(d)
+    }
+
+    /// The period of a periodic cell ([`Domain::periodic`]); `None` for a polygon with
+    /// walls.
+    pub fn period(&self) -> Option<Period> {
+        self.period
     }
 
     /// The same domain with a name (shown in listings and summaries).
@@ -75,6 +114,13 @@ impl Domain {
     /// # Errors
     /// What [`Domain::new`] finds wrong with the scaled rings (`k = 0` gives zero area).
     pub fn scaled(&self, k: f64) -> Result<Domain, DomainError> {
+        if let Some(p) = self.period {
+            let d = Domain::periodic(p.width * k, p.height * k)?;
+            return Ok(match &self.name {
+                Some(n) => d.with_name(n.clone()),
+                None => d,
+            });
+        }
         let scale = |r: &[Point2]| r.iter().map(|p| Point2::new(p.x * k, p.y * k)).collect();
         let d = Domain::new(
             scale(&self.outer),

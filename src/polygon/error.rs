@@ -167,6 +167,9 @@ pub enum DomainError {
         name: String,
         known: Vec<&'static str>,
     },
+    /// A periodic cell with a bad side ([`super::Domain::periodic`]).
+    #[error("{0}")]
+    Period(#[from] super::PeriodError),
     /// An internal consistency check failed.
     #[error("invalid domain (this is a bug): {0}")]
     Bug(String),

@@ -5,6 +5,8 @@
 //! - [`Domain::new`]: validation (domain of the values, vertex counts, repeated vertices,
 //!   zero area, self-intersections, rings touching, holes outside or nested) and
 //!   orientation normalisation;
+//! - [`Period`], [`Domain::periodic`]: periodic cells (opposite sides glued), minimum
+//!   image and the shifts of a disc's images;
 //! - [`Containment`]: inside, on the boundary, or outside, decided exactly;
 //! - [`DomainError`]: every way an input can fail, naming rings, edges and vertices;
 //! - [`ShapeFormat`]: the formats read, chosen by extension or content
@@ -43,6 +45,7 @@ mod format;
 #[cfg(feature = "geo-types")]
 mod geo;
 mod geojson;
+mod periodic;
 mod scan;
 mod shape_json;
 mod svg;
@@ -57,3 +60,4 @@ pub use embedded::{embedded_names, embedded_summary};
 pub use error::{DomainError, TextPosition};
 pub use exact::Containment;
 pub use format::ShapeFormat;
+pub use periodic::{Period, PeriodError};

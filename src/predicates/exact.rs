@@ -426,6 +426,23 @@ pub(crate) fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign 
     sign(&dx.mul(&dx).add(&dy.mul(&dy)).sub(&r.mul(&r)))
 }
 
+/// Sign of `|a - (b + shift)|^2 - (ra + rb)^2`, exactly: `b + shift` is never rounded.
+#[cold]
+#[inline(never)]
+pub(crate) fn disc_separation_shifted(
+    a: &Point2,
+    ra: f64,
+    b: &Point2,
+    rb: f64,
+    shift: &Point2,
+) -> Sign {
+    let s = common_shift(&[a.x, a.y, b.x, b.y, ra, rb, shift.x, shift.y], &[]);
+    let dx = int(a.x, s).sub(&int(b.x, s)).sub(&int(shift.x, s));
+    let dy = int(a.y, s).sub(&int(b.y, s)).sub(&int(shift.y, s));
+    let r = int(ra, s).add(&int(rb, s));
+    sign(&dx.mul(&dx).add(&dy.mul(&dy)).sub(&r.mul(&r)))
+}
+
 #[cfg(test)]
 mod rounded_tests {
     use super::*;

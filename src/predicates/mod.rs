@@ -16,7 +16,8 @@
 //! - [`orient2d`], [`orient3d`], [`incircle`], [`insphere`]: the classical predicates;
 //! - [`power_test`]: the in-power-circle test of regular triangulations;
 //! - [`power_test_collinear`]: its restriction to three collinear weighted points;
-//! - [`disc_separation`]: whether two discs overlap;
+//! - [`disc_separation`]: whether two discs overlap; [`disc_separation_shifted`]: a disc
+//!   and a periodic image of another;
 //! - [`power_compare`], [`power_compare_at_crossing`]: which site is nearer in power
 //!   distance at an input point, or where a segment crosses a power bisector;
 //! - [`perturbed`]: the symbolic perturbation that makes the power tests never zero;
@@ -288,6 +289,36 @@ pub fn disc_separation(a: &Point2, ra: f64, b: &Point2, rb: f64) -> Sign {
         }
     }
     exact::disc_separation(a, ra, b, rb)
+}
+
+/// [`disc_separation`] of `a` and the image of `b` moved by `shift` (a periodic image):
+/// the sign of `|a - (b + shift)|^2 - (ra + rb)^2`, exactly, with `b + shift` never
+/// rounded. `Negative` means the disc at `a` overlaps that image.
+pub fn disc_separation_shifted(a: &Point2, ra: f64, b: &Point2, rb: f64, shift: &Point2) -> Sign {
+    if shift.x == 0.0 && shift.y == 0.0 {
+        return disc_separation(a, ra, b, rb);
+    }
+    let (dx, dy, r) = (a.x - b.x - shift.x, a.y - b.y - shift.y, ra + rb);
+    let (d2, r2) = (dx * dx + dy * dy, r * r);
+    // Each difference takes two roundings, off by at most 2.01 u (|a| + |b| + |shift|)
+    // per axis, so its square is off by at most 4.1 u m^2 + O(u^2) (m that sum); the
+    // squares and sums add at most five roundings (6 u (d2 + r2), as in
+    // `disc_separation`). The bound below is twice that.
+    let (mx, my) = (
+        a.x.abs() + b.x.abs() + shift.x.abs(),
+        a.y.abs() + b.y.abs() + shift.y.abs(),
+    );
+    let bound = 8.0 * f64::EPSILON * (mx * mx + my * my + d2 + r2);
+    let f = d2 - r2;
+    if bound.is_finite() && d2 + r2 > 1e-290 {
+        if f > bound {
+            return Sign::Positive;
+        }
+        if -f > bound {
+            return Sign::Negative;
+        }
+    }
+    exact::disc_separation_shifted(a, ra, b, rb, shift)
 }
 
 /// Whether the power centre of the non-collinear `a, b, c` (the point with equal power

@@ -1,0 +1,152 @@
+//! Periodic cells: the exact check of image pairs, the sampler on a torus, bad cells.
+
+use powerpack::optimize::{Packing, PackingError, Particle};
+use powerpack::polygon::{Domain, DomainError};
+
+fn cell() -> Domain {
+    Domain::periodic(100.0, 60.0).unwrap()
+}
+
+fn disc(x: f64, y: f64, r: f64) -> Particle {
+    Particle::new(x, y, r, r)
+}
+
+#[test]
+fn discs_apart_across_the_seams_pass() {
+    // Near every side and corner, apart from every image of the others.
+    let p = Packing::new(vec![
+        disc(1.0, 30.0, 1.0),
+        disc(97.0, 30.0, 1.0), // 4 apart across x = 0: ok
+        disc(50.0, 0.5, 0.5),
+        disc(50.0, 58.0, 1.0), // 2.5 apart across y = 0, radii 1.5: ok
+        disc(0.0, 0.0, 0.2),
+        disc(99.5, 59.5, 0.2), // 0.5 * sqrt 2 apart across the corner: ok
+    ]);
+    p.validate(&cell()).unwrap();
+}
+
+#[test]
+fn an_overlap_only_across_the_seam_is_caught_exactly() {
+    // 2 apart across x = 0 (x = 0 and x = 98 in a cell of width 100), radii 1 + 1: they
+    // touch, which is fine; one ulp more of radius and they overlap. Without the seam the
+    // two are 98 apart.
+    let touching = Packing::new(vec![disc(0.0, 30.0, 1.0), disc(98.0, 30.0, 1.0)]);
+    touching.validate(&cell()).unwrap();
+    let mut broken = touching.clone();
+    broken.particles[1].r = f64::from_bits(1f64.to_bits() + 1);
+    assert_eq!(
+        broken.validate(&cell()),
+        Err(PackingError::OverlapAcrossSeam {
+            first: 0,
+            second: 1,
+            image_x: -1,
+            image_y: 0,
+        })
+    );
+    // The same discs in a rectangle with walls overlap nothing (the wall test fails
+    // instead): the seam is what the periodic check adds.
+    let walls = Domain::from_wkt("POLYGON ((0 0, 100 0, 100 60, 0 60, 0 0))").unwrap();
+    assert!(!broken
+        .violations(&walls)
+        .iter()
+        .any(|e| matches!(e, PackingError::Overlap { .. })));
+}
+
+#[test]
+fn corner_images_and_own_images_are_caught() {
+    // Across the corner: (0.5, 0.5) and (99.5, 59.5) are sqrt 2 apart.
+    let corner = Packing::new(vec![disc(0.5, 0.5, 0.8), disc(99.5, 59.5, 0.8)]);
+    assert_eq!(
+        corner.validate(&cell()),
+        Err(PackingError::OverlapAcrossSeam {
+            first: 0,
+            second: 1,
+            image_x: -1,
+            image_y: -1,
+        })
+    );
+    // A disc taller than the cell overlaps its own image.
+    let own = Packing::new(vec![disc(50.0, 30.0, 30.5)]);
+    assert_eq!(
+        own.validate(&cell()),
+        Err(PackingError::OverlapAcrossSeam {
+            first: 0,
+            second: 0,
+            image_x: 0,
+            image_y: 1,
+        })
+    );
+    // Exactly half the height: touches its image, fine.
+    Packing::new(vec![disc(50.0, 30.0, 30.0)])
+        .validate(&cell())
+        .unwrap();
+}
+
+#[test]
+fn a_centre_on_the_far_side_is_not_in_the_cell() {
+    // The cell is half open: x = 100 is the image of x = 0, stored as 0.
+    let p = Packing::new(vec![disc(100.0, 30.0, 1.0)]);
+    assert!(matches!(
+        p.validate(&cell()),
+        Err(PackingError::CentreNotInside { index: 0, .. })
+    ));
+}
+
+#[test]
+fn many_random_discs_agree_with_a_brute_force_image_check() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+    let d = cell();
+    for _ in 0..20 {
+        let ps: Vec<Particle> = (0..60)
+            .map(|_| {
+                disc(
+                    rng.gen_range(0.0..100.0),
+                    rng.gen_range(0.0..60.0),
+                    rng.gen_range(0.5..4.0),
+                )
+            })
+            .collect();
+        let mut want = Vec::new();
+        for i in 0..ps.len() {
+            for j in i + 1..ps.len() {
+                for a in -1i8..=1 {
+                    for b in -1i8..=1 {
+                        let (p, q) = (&ps[i], &ps[j]);
+                        let dx = p.x - q.x - f64::from(a) * 100.0;
+                        let dy = p.y - q.y - f64::from(b) * 60.0;
+                        // Far from touching in floats: the brute force is safe there.
+                        if dx.hypot(dy) < p.r + q.r - 1e-9 {
+                            want.push((i, j));
+                        }
+                    }
+                }
+            }
+        }
+        let got: Vec<(usize, usize)> = Packing::new(ps)
+            .violations(&d)
+            .into_iter()
+            .map(|e| match e {
+                PackingError::Overlap { first, second }
+                | PackingError::OverlapAcrossSeam { first, second, .. } => (first, second),
+                e => panic!("{e}"),
+            })
+            .collect();
+        assert_eq!(got, want);
+    }
+}
+
+#[test]
+fn bad_cells_are_typed_errors() {
+    for (w, h) in [
+        (0.0, 10.0),
+        (10.0, -1.0),
+        (f64::NAN, 10.0),
+        (10.0, f64::INFINITY),
+    ] {
+        assert!(
+            matches!(Domain::periodic(w, h), Err(DomainError::Period(_))),
+            "{w} x {h}"
+        );
+    }
+}
