@@ -150,3 +150,20 @@ fn bad_cells_are_typed_errors() {
         );
     }
 }
+
+#[test]
+fn the_advancing_front_packs_across_the_seams() {
+    use powerpack::optimize::front::{run, FrontOptions};
+    let d = Domain::periodic(900.0, 700.0).unwrap();
+    let psd = powerpack::Psd::parse("paper").unwrap();
+    let front = run(&d, &psd, &FrontOptions::default(), 3).unwrap();
+    let p = Packing::new(front.discs);
+    p.validate(&d).unwrap();
+    // Discs straddle both seams: the cell is packed as a torus, not as a box.
+    let (w, h) = (900.0, 700.0);
+    let straddle_x = p.particles.iter().filter(|q| q.x < q.r || q.x > w - q.r);
+    let straddle_y = p.particles.iter().filter(|q| q.y < q.r || q.y > h - q.r);
+    assert!(straddle_x.count() >= 5 && straddle_y.count() >= 5);
+    let porosity = 1.0 - p.disc_area() / (w * h);
+    assert!(porosity < 0.25, "{porosity}");
+}

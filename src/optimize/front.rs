@@ -23,12 +23,17 @@
 //! History rows: one per `history_every` placements; `porosity` so far, `loss` the
 //! fraction of discs still open, `particles`.
 //!
+//! In a periodic cell ([`Domain::periodic`]) there are no edges: neighbours are taken at
+//! their image nearest to the disc the front grows from, candidates past a seam are
+//! wrapped into the cell, distances to the origin are minimum-image, and acceptance tests
+//! every image exactly (`DiscGrid::periodic`).
+//!
 //! The sampler starts from this packing (`Start::Front`); `baselines` runs it alone as
 //! the `front` baseline.
 
 use super::{BoundaryIndex, DiscGrid, HistoryRow, Particle, Psd};
 use crate::polygon::Domain;
-use crate::predicates::{disc_separation, Point2, Sign};
+use crate::predicates::Point2;
 use rand::{Rng, SeedableRng};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -78,7 +83,12 @@ impl EdgeGrid {
             .max((hi.x - lo.x) / cols as f64)
             .max((hi.y - lo.y) / rows as f64);
         let mut g = EdgeGrid {
-            edges: domain.edges().map(|(_, _, a, b)| (a, b)).collect(),
+            // A periodic cell has seams, not walls.
+            edges: if domain.period().is_some() {
+                Vec::new()
+            } else {
+                domain.edges().map(|(_, _, a, b)| (a, b)).collect()
+            },
             x0: lo.x,
             y0: lo.y,
             side,
@@ -222,7 +232,16 @@ impl Builder<'_> {
     /// of it is closed.
     fn grow_from(&mut self, first: usize) {
         let origin = self.discs[first].centre();
-        let dist = |p: &Point2| (p.x - origin.x).hypot(p.y - origin.y);
+        let period = self.grid.period();
+        // The minimum-image distance in a periodic cell: the front grows as a disc on the
+        // torus and closes on the far side.
+        let dist = |p: &Point2| match &period {
+            None => (p.x - origin.x).hypot(p.y - origin.y),
+            Some(t) => {
+                let d = t.delta(p, &origin);
+                d.x.hypot(d.y)
+            }
+        };
         let key = |p: &Particle| dist(&p.centre()).to_bits();
         let mut open: BinaryHeap<Reverse<(u64, usize)>> = BinaryHeap::new();
         open.push(Reverse((key(&self.discs[first]), first)));
@@ -232,6 +251,7 @@ impl Builder<'_> {
         let mut keyed: Vec<(f64, Point2)> = Vec::new();
         let mut blockers: Vec<usize> = Vec::new();
         let mut near_dist: Vec<f64> = Vec::new();
+        let mut near_centre: Vec<Point2> = Vec::new();
         let mut by_gap: Vec<(f64, usize)> = Vec::new();
         let mut last_blocker = first;
         let gap = self.gap;
@@ -252,11 +272,15 @@ impl Builder<'_> {
             // `pool_max`) is among `neighbours` or is `a`: checked nearest first, they
             // reject most candidates at their first disc. Only a rejection by the exact
             // test counts, so the outcome is `fits` itself, which decides the rest.
+            // Each neighbour's image nearest to `a` (itself without a period).
+            near_centre.clear();
+            near_centre.extend(
+                neighbours
+                    .iter()
+                    .map(|&j| self.grid.image_near(&self.discs[j].centre(), &ac)),
+            );
             near_dist.clear();
-            near_dist.extend(neighbours.iter().map(|&j| {
-                let b = &self.discs[j];
-                (b.x - ac.x).hypot(b.y - ac.y)
-            }));
+            near_dist.extend(near_centre.iter().map(|b| (b.x - ac.x).hypot(b.y - ac.y)));
             by_gap.clear();
             by_gap.extend(
                 neighbours
@@ -278,9 +302,9 @@ impl Builder<'_> {
                 }
                 cands.clear();
                 let ra = a.r + r + gap;
-                for (&j, &d) in neighbours.iter().zip(&near_dist) {
+                for ((&j, &d), bc) in neighbours.iter().zip(&near_dist).zip(&near_centre) {
                     let b = &self.discs[j];
-                    circle_circle_at(&ac, ra, &b.centre(), b.r + r + gap, d, &mut cands);
+                    circle_circle_at(&ac, ra, bc, b.r + r + gap, d, &mut cands);
                 }
                 for &e in &near_edges {
                     let (p0, p1) = self.edges.edges[e];
@@ -298,12 +322,13 @@ impl Builder<'_> {
                 // the order of the rest, nearest the origin first (a stable sort on the
                 // distance, computed once), and so the first of them that fits.
                 keyed.clear();
+                if let Some(t) = &period {
+                    // Positions past a seam stand for their image in the cell.
+                    cands.iter_mut().for_each(|c| *c = t.wrap(c));
+                }
                 for &c in &cands {
                     self.candidates_tried += 1;
-                    let blocked = |j: usize| {
-                        let b = &self.discs[j];
-                        disc_separation(&c, r, &b.centre(), b.r) == Sign::Negative
-                    };
+                    let blocked = |j: usize| self.grid.overlaps(&c, r, &self.discs[j]);
                     if blocked(last_blocker) {
                         continue;
                     }
@@ -378,7 +403,10 @@ pub fn run(
         psd,
         boundary: BoundaryIndex::new(domain),
         edges: EdgeGrid::new(domain, 2.0 * r_max),
-        grid: DiscGrid::new(lo, hi, 2.0 * r_max),
+        grid: match domain.period() {
+            None => DiscGrid::new(lo, hi, 2.0 * r_max),
+            Some(p) => DiscGrid::periodic(p, 2.0 * r_max),
+        },
         rng,
         pool,
         discs: Vec::new(),
