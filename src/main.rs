@@ -49,6 +49,11 @@ enum Command {
         /// (.wkt), an SVG drawing (.svg) or a DXF drawing (.dxf).
         #[arg(long)]
         polygon: Option<PathBuf>,
+        /// A periodic cell instead of a shape: the rectangle [0, W) x [0, H) with opposite
+        /// sides glued (minimum image, no walls; the largest disc must fit half the cell).
+        /// The exports then write periodic boundaries.
+        #[arg(long, value_name = "W,H", conflicts_with = "polygon")]
+        periodic: Option<String>,
         /// Size distribution: a spec `p:a-b,...`, a preset (paper, small-rich, mono40,
         /// uniform, trimodal) or a CSV file of the cumulative distribution `radius,F`
         /// or `diameter,passing` (a sieve curve).
@@ -140,9 +145,14 @@ enum Command {
         /// SI units, so 0.001 reads the embedded shapes' units as millimetres.
         #[arg(long, default_value_t = 1.0, value_name = "S")]
         scale: f64,
+        /// The packing's periodic cell [0, W) x [0, H) (file units): periodic
+        /// boundaries in the exports. Default: read from RUN_DIR/summary.json.
+        #[arg(long, value_name = "W,H")]
+        periodic: Option<String>,
     },
     /// Settle a packing under gravity in LIGGGHTS (2D, Hertz, density 2500) and judge
-    /// it by its energy balance: STABLE, STORED_ENERGY or EXPLODES. Writes dem.json and
+    /// it by its energy balance: STABLE, STORED_ENERGY or EXPLODES. A periodic packing
+    /// sits in a periodic box without gravity instead. Writes dem.json and
     /// dem_energy.svg into RUN_DIR.
     DemCheck {
         /// A run folder: reads RUN_DIR/particles.csv, writes the results there.
@@ -175,6 +185,11 @@ enum Command {
         /// Keep LIGGGHTS's files (in.liggghts, particles.data, log, dump) in DIR.
         #[arg(long, value_name = "DIR")]
         keep: Option<PathBuf>,
+        /// Periodic mode: the packing's periodic cell [0, W) x [0, H) (file units); it
+        /// sits in a periodic box with no gravity and no walls, and STABLE means no
+        /// energy released. Default: read from RUN_DIR/summary.json.
+        #[arg(long, value_name = "W,H")]
+        periodic: Option<String>,
     },
     /// Regular triangulation of weighted points (`x y w` per line), written in the
     /// canonical text format (sorted, counterclockwise faces, smallest index first).
@@ -336,6 +351,7 @@ fn main() -> ExitCode {
         Command::Sample {
             name,
             polygon,
+            periodic,
             psd,
             psd_basis,
             method,
@@ -356,6 +372,7 @@ fn main() -> ExitCode {
         } => sample(&SampleArgs {
             name: name.as_deref(),
             polygon: polygon.as_deref(),
+            periodic: periodic.as_deref(),
             psd,
             psd_basis: psd_basis.as_deref(),
             method,
@@ -380,12 +397,14 @@ fn main() -> ExitCode {
             format,
             out,
             scale,
+            periodic,
         } => export(
             run_dir.as_deref(),
             particles.as_deref(),
             format,
             out.as_deref(),
             *scale,
+            periodic.as_deref(),
         ),
         Command::DemCheck {
             run_dir,
@@ -398,6 +417,7 @@ fn main() -> ExitCode {
             inflate,
             compare,
             keep,
+            periodic,
         } => dem_check(&DemArgs {
             run_dir,
             particles: particles.as_deref(),
@@ -409,6 +429,7 @@ fn main() -> ExitCode {
             inflate: *inflate,
             compare,
             keep: keep.as_deref(),
+            periodic: periodic.as_deref(),
         }),
         Command::Triangulate {
             input,

@@ -167,3 +167,80 @@ fn the_advancing_front_packs_across_the_seams() {
     let porosity = 1.0 - p.disc_area() / (w * h);
     assert!(porosity < 0.25, "{porosity}");
 }
+
+#[test]
+fn exports_write_the_periodic_cell() {
+    use powerpack::io::export::{export_periodic, ExportError, Format};
+    let d = cell();
+    let p = Packing::new(vec![disc(1.0, 30.0, 1.0), disc(97.0, 30.0, 1.0)]);
+    let files = export_periodic(&p, Format::Liggghts, 0.01, d.period()).unwrap();
+    let data = &files[0].1;
+    assert!(
+        data.contains("0.0 1.0 xlo xhi") && data.contains("0.0 0.6 ylo yhi"),
+        "{data}"
+    );
+    let script = &files[1].1;
+    assert!(script.contains("boundary p p p"), "{script}");
+    assert!(
+        !script.contains("gravity") && !script.contains("wall/gran"),
+        "{script}"
+    );
+    // Without the cell: walls, gravity, a box around the discs.
+    let walls = &powerpack::io::export::export(&p, Format::Liggghts, 0.01).unwrap()[1].1;
+    assert!(walls.contains("boundary f f p") && walls.contains("fix gravity"));
+    let yade = export_periodic(&p, Format::Yade, 0.01, d.period()).unwrap();
+    assert!(yade[0].1.contains("O.periodic = True"));
+    assert_eq!(yade[1].0, "particles.yade.py");
+    assert!(yade[1]
+        .1
+        .contains("O.cell.hSize = Matrix3(1.0, 0, 0, 0, 0.6, 0, 0, 0, 0.08)"));
+    // A centre outside the cell cannot be exported as periodic.
+    let outside = Packing::new(vec![disc(100.0, 30.0, 1.0)]);
+    assert!(matches!(
+        export_periodic(&outside, Format::Liggghts, 1.0, d.period()),
+        Err(ExportError::OutsideCell { index: 0, .. })
+    ));
+}
+
+/// Runs the binary and asserts a clean failure (exit status 2, `needle` in the message).
+fn cli_fails(args: &[&str], needle: &str) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_powerpack"))
+        .args(args)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+}
+
+#[test]
+fn bad_periodic_cells_on_the_command_line_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    for (spec, needle) in [
+        ("0,100", "the width must be a finite number > 0"),
+        ("100,-5", "the height must be a finite number > 0"),
+        ("nan,100", "the width must be a finite number > 0"),
+        ("100", "is not two numbers W,H"),
+        ("100,abc", "is not two numbers W,H"),
+    ] {
+        cli_fails(
+            &["sample", "--periodic", spec, "--quiet", "--out", out],
+            needle,
+        );
+    }
+    cli_fails(
+        &[
+            "sample",
+            "bunny",
+            "--periodic",
+            "100,100",
+            "--quiet",
+            "--out",
+            out,
+        ],
+        "one of them",
+    );
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+}

@@ -14,6 +14,7 @@ pub(crate) struct DemArgs<'a> {
     pub(crate) inflate: Option<f64>,
     pub(crate) compare: &'a [PathBuf],
     pub(crate) keep: Option<&'a Path>,
+    pub(crate) periodic: Option<&'a str>,
 }
 
 /// An earlier dem-check result: its label and report.
@@ -44,6 +45,8 @@ pub(crate) fn dem_check(a: &DemArgs) -> Result<(), CliError> {
         (None, false) => run_dir.join("particles.csv"),
     };
     let mut packing = read_particles(&path)?;
+    // The run folder's own packing carries its cell in summary.json.
+    let period = period_arg(a.periodic, a.particles.is_none().then_some(run_dir))?;
     // Read what is compared with before the (long) run.
     let earlier = a
         .compare
@@ -62,6 +65,7 @@ pub(crate) fn dem_check(a: &DemArgs) -> Result<(), CliError> {
         length_scale: a.scale,
         executable: a.liggghts.to_string(),
         keep: a.keep.map(Path::to_path_buf),
+        period,
         ..dem::DemOptions::default()
     };
     options.setup.steps = a.steps;

@@ -28,9 +28,11 @@ pub(crate) fn export(
     format: &str,
     out: Option<&Path>,
     scale: f64,
+    periodic: Option<&str>,
 ) -> Result<(), CliError> {
     let format = format.parse()?;
     let path = particles_path(run_dir, particles)?;
+    let period = period_arg(periodic, run_dir)?;
     let packing = read_particles(&path)?;
     let dir = match out {
         Some(d) => d.to_path_buf(),
@@ -40,7 +42,7 @@ pub(crate) fn export(
             .unwrap_or(Path::new("."))
             .join("export"),
     };
-    let written = export_files(&packing, format, scale, &dir)?;
+    let written = export_files(&packing, format, scale, period, &dir)?;
     print_lines(
         &written
             .iter()

@@ -99,6 +99,46 @@ pub(crate) enum CliError {
     DemJson { path: String, message: String },
     #[error("--inflate must be a finite number > 0, found {0}")]
     Inflate(f64),
+    #[error("--periodic: `{0}` is not two numbers W,H (the cell [0, W) x [0, H))")]
+    PeriodicSyntax(String),
+    #[error("give a shape name, --polygon FILE or --periodic W,H (one of them)")]
+    PeriodicChoice,
+    #[error("--periodic: {0} is not supported on a periodic cell yet")]
+    PeriodicUnsupported(&'static str),
+}
+
+/// `--periodic W,H`: the periodic cell, checked ([`powerpack::polygon::Domain::periodic`]).
+pub(crate) fn parse_periodic(spec: &str) -> Result<powerpack::polygon::Domain, CliError> {
+    let parts: Vec<&str> = spec.split(',').map(str::trim).collect();
+    let [w, h] = parts[..] else {
+        return Err(CliError::PeriodicSyntax(spec.to_string()));
+    };
+    let num = |t: &str| {
+        t.parse::<f64>()
+            .map_err(|_| CliError::PeriodicSyntax(spec.to_string()))
+    };
+    Ok(powerpack::polygon::Domain::periodic(num(w)?, num(h)?)?)
+}
+
+/// The period of a run folder's packing, from its summary.json (`"periodic": {"width",
+/// "height"}`), if it has one.
+pub(crate) fn run_period(run_dir: &Path) -> Option<powerpack::polygon::Period> {
+    let text = std::fs::read_to_string(run_dir.join("summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let p = v.get("periodic")?;
+    let (w, h) = (p.get("width")?.as_f64()?, p.get("height")?.as_f64()?);
+    powerpack::polygon::Period::new(w, h).ok()
+}
+
+/// `--periodic W,H` if given, else the run folder's period.
+pub(crate) fn period_arg(
+    spec: Option<&str>,
+    run_dir: Option<&Path>,
+) -> Result<Option<powerpack::polygon::Period>, CliError> {
+    match spec {
+        Some(s) => Ok(parse_periodic(s)?.period()),
+        None => Ok(run_dir.and_then(run_period)),
+    }
 }
 
 pub(crate) fn read_input(path: &Path) -> Result<String, CliError> {

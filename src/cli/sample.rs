@@ -6,6 +6,7 @@ use powerpack::optimize::Basis;
 pub(crate) struct SampleArgs<'a> {
     pub(crate) name: Option<&'a str>,
     pub(crate) polygon: Option<&'a Path>,
+    pub(crate) periodic: Option<&'a str>,
     pub(crate) psd: &'a str,
     pub(crate) psd_basis: Option<&'a str>,
     pub(crate) method: &'a str,
@@ -31,12 +32,22 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
     use powerpack::optimize::psd::Psd;
     use powerpack::optimize::sampler::{Method, SampleOptions, Start};
 
-    let name = if a.polygon.is_none() {
-        Some(a.name.unwrap_or("bunny"))
-    } else {
-        a.name
+    let domain = match a.periodic {
+        Some(spec) if a.name.is_none() && a.polygon.is_none() => parse_periodic(spec)?,
+        Some(_) => return Err(CliError::PeriodicChoice),
+        None => {
+            let name = if a.polygon.is_none() {
+                Some(a.name.unwrap_or("bunny"))
+            } else {
+                a.name
+            };
+            load_domain(name, a.polygon)?
+        }
     };
-    let domain = load_domain(name, a.polygon)?;
+    let period = domain.period();
+    if period.is_some() && a.porosity.is_some() {
+        return Err(CliError::PeriodicUnsupported("--porosity (thinning)"));
+    }
     let basis = a
         .psd_basis
         .map(str::parse::<powerpack::optimize::Basis>)
@@ -58,6 +69,9 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         other => match powerpack::baselines::Baseline::from_name(other) {
             Some(_) if a.porosity.is_some() || a.count.is_some() => {
                 return Err(CliError::TargetsNeedSampler(other.to_string()))
+            }
+            Some(_) if period.is_some() => {
+                return Err(CliError::PeriodicUnsupported("a baseline method"))
             }
             Some(b) => {
                 let limit = SampleOptions::default().with_max_particles(a.max_particles);
@@ -139,6 +153,7 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         "version": env!("CARGO_PKG_VERSION"),
         "shape": label,
         "domain_area": domain.area(),
+        "periodic": period,
         "psd": psd.to_string(),
         "psd_basis": psd.basis(),
         "psd_given": given.to_string(),
@@ -176,7 +191,13 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
         write_output(Some(&dir.join(file)), text)?;
     }
     for f in formats {
-        export_files(&result.packing, f, a.export_scale, &dir.join("export"))?;
+        export_files(
+            &result.packing,
+            f,
+            a.export_scale,
+            period,
+            &dir.join("export"),
+        )?;
     }
     let mut lines: Vec<String> = Vec::new();
     lines.push(format!(
@@ -238,6 +259,12 @@ pub(crate) fn sample(a: &SampleArgs) -> Result<(), CliError> {
                 "  frozen           from iteration {it}: every append removed at once{stopped}"
             ));
         }
+    }
+    if let Some(p) = &period {
+        lines.push(format!(
+            "  periodic cell    [0, {}) x [0, {}): no walls, overlaps checked across the seams",
+            p.width, p.height
+        ));
     }
     lines.push(format!("  output           {}", dir.display()));
     // A closed standard output (e.g. piped into `head`) is not an error of the run.
@@ -340,7 +367,13 @@ pub(crate) fn sample_baseline(
         write_output(Some(&dir.join(file)), text)?;
     }
     for f in parse_formats(a.export)? {
-        export_files(&result.packing, f, a.export_scale, &dir.join("export"))?;
+        export_files(
+            &result.packing,
+            f,
+            a.export_scale,
+            None,
+            &dir.join("export"),
+        )?;
     }
     print_lines(&[
         format!(
@@ -404,9 +437,10 @@ pub(crate) fn export_files(
     packing: &powerpack::optimize::Packing,
     format: powerpack::io::export::Format,
     scale: f64,
+    period: Option<powerpack::polygon::Period>,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
-    let files = powerpack::io::export::export(packing, format, scale)?;
+    let files = powerpack::io::export::export_periodic(packing, format, scale, period)?;
     std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
         path: dir.display().to_string(),
         source,

@@ -21,12 +21,21 @@
 //! thick: `density * pi * r^2`, so energies are per metre of thickness), and the
 //! rotational inertia LIGGGHTS integrates with, a sphere's `0.4 m r^2`. Potential
 //! energy `m g (y - floor)`.
+//!
+//! **Periodic mode** ([`DemOptions::period`]): the packing sits in its periodic cell
+//! (`boundary p p p`, the box is the cell) with no gravity and no walls. The discs start
+//! at rest, so `E(0) = 0` and the only energy source is the elastic energy of overlaps,
+//! across the seams included: `released = max_t (KE + KErot)`. The verdicts and their
+//! thresholds are the same, against the same `E_ref = M g r_mean` (g = 9.81 m/s^2 as a
+//! scale only), so STABLE means no energy released beyond `1e-3 E_ref`. Nothing can be
+//! thrown out of a periodic box; atoms LIGGGHTS loses still count.
 
 pub mod dump;
 pub mod plot;
 
 use crate::io::export::{self, ExportError, LiggghtsSetup, Walls};
 use crate::optimize::Packing;
+use crate::polygon::Period;
 use dump::{DumpError, Frame};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -90,6 +99,9 @@ pub struct DemOptions {
     pub executable: String,
     /// Copy LIGGGHTS's files (script, data, log, dump) here after the run.
     pub keep: Option<PathBuf>,
+    /// The periodic cell of the packing, in file units: periodic mode (module
+    /// documentation). Default: none (gravity, floor and side walls).
+    pub period: Option<Period>,
 }
 
 impl Default for DemOptions {
@@ -102,6 +114,7 @@ impl Default for DemOptions {
             },
             executable: "liggghts".to_string(),
             keep: None,
+            period: None,
         }
     }
 }
@@ -123,6 +136,9 @@ pub struct EnergyRow {
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct DemReport {
     pub verdict: Verdict,
+    /// Periodic mode: a periodic box, no gravity, no walls (module documentation).
+    #[serde(default)]
+    pub periodic: bool,
     pub particles: usize,
     pub steps: usize,
     pub timestep: f64,
@@ -199,6 +215,29 @@ pub fn run(packing: &Packing, options: &DemOptions) -> Result<DemReport, DemErro
     }
     let particles = export::scaled(packing, options.length_scale)?;
     let mut setup = options.setup.clone();
+    if let Some(p) = &options.period {
+        if let Some((index, q)) = packing
+            .particles
+            .iter()
+            .enumerate()
+            .find(|(_, q)| !p.holds(&q.centre()))
+        {
+            return Err(DemError::Export(ExportError::OutsideCell {
+                index,
+                x: q.x,
+                y: q.y,
+                width: p.width,
+                height: p.height,
+            }));
+        }
+        setup.period = Some(
+            Period::new(
+                p.width * options.length_scale,
+                p.height * options.length_scale,
+            )
+            .map_err(|_| ExportError::BadScale(options.length_scale))?,
+        );
+    }
     if setup.dump_every == 0 {
         setup.dump_every = (setup.steps / 200).max(1);
     }
@@ -272,6 +311,8 @@ pub fn run(packing: &Packing, options: &DemOptions) -> Result<DemReport, DemErro
 }
 
 /// The energy balance and verdict from dumped frames; `walls` of the scaled packing.
+/// With [`LiggghtsSetup::period`] set: no potential energy, nothing thrown out but what
+/// LIGGGHTS lost (periodic mode, module documentation).
 ///
 /// # Errors
 /// [`DemError::NoFrames`] for an empty dump.
@@ -292,6 +333,9 @@ pub fn analyse(
     let mut series = Vec::with_capacity(frames.len());
     let mut thrown = std::collections::BTreeSet::new();
     let mut e0 = None;
+    let periodic = setup.period.is_some();
+    // No gravity in a periodic cell: no potential energy.
+    let g = if periodic { 0.0 } else { G };
     for f in frames {
         let (mut ke, mut ke_rot, mut pe, mut vmax) = (0.0, 0.0, 0.0, 0.0f64);
         for a in &f.atoms {
@@ -299,11 +343,12 @@ pub fn analyse(
             ke += 0.5 * a.mass * v2;
             // LIGGGHTS treats 2D particles as spheres: I = 0.4 m r^2.
             ke_rot += 0.5 * 0.4 * a.mass * a.radius * a.radius * a.omegaz * a.omegaz;
-            pe += a.mass * G * (a.y - walls.floor);
+            pe += a.mass * g * (a.y - walls.floor);
             vmax = vmax.max(v2.sqrt());
-            let out = a.y - a.radius > walls.top
-                || a.x + a.radius < walls.left
-                || a.x - a.radius > walls.right;
+            let out = !periodic
+                && (a.y - a.radius > walls.top
+                    || a.x + a.radius < walls.left
+                    || a.x - a.radius > walls.right);
             if out {
                 thrown.insert(a.id);
             }
@@ -344,7 +389,7 @@ pub fn analyse(
         .or(series.last())
         .copied()
         .unwrap_or(series[0]);
-    let free_fall_ke = 0.5 * mass * G * G * early.t * early.t;
+    let free_fall_ke = 0.5 * mass * g * g * early.t * early.t;
     let early_ke_ratio = if free_fall_ke > 0.0 {
         (early.ke + early.ke_rot) / free_fall_ke
     } else {
@@ -361,6 +406,7 @@ pub fn analyse(
     let end = series.last().copied().unwrap_or(series[0]);
     Ok(DemReport {
         verdict,
+        periodic,
         particles: n0,
         steps: (last.step - step0) as usize,
         timestep: setup.timestep,
@@ -376,7 +422,7 @@ pub fn analyse(
         early_ke_ratio,
         early_t: early.t,
         max_speed,
-        free_fall_speed: (2.0 * G * (walls.top - walls.floor)).sqrt(),
+        free_fall_speed: (2.0 * g * (walls.top - walls.floor)).sqrt(),
         thrown_out,
         lost,
         thresholds: Thresholds {
@@ -391,8 +437,11 @@ pub fn analyse(
 impl DemReport {
     /// The figures as printed by `powerpack dem-check`, one per line.
     pub fn lines(&self) -> Vec<String> {
-        vec![
-            format!("verdict          {}", self.verdict),
+        let mut out = vec![format!("verdict          {}", self.verdict)];
+        if self.periodic {
+            out.push("mode             periodic box, no gravity, no walls".to_string());
+        }
+        out.extend([
             format!("particles        {}", self.particles),
             format!(
                 "simulated        {} steps of {:e} s = {:.3} s (LIGGGHTS {:.2} s wall)",
@@ -418,6 +467,7 @@ impl DemReport {
                 "thrown out       {} (lost by LIGGGHTS: {})",
                 self.thrown_out, self.lost
             ),
-        ]
+        ]);
+        out
     }
 }

@@ -5,6 +5,11 @@
 //! sampler's embedded shapes are 3000 units long, so `scale = 0.001` reads them as
 //! millimetres and writes metres, the SI units the LIGGGHTS script assumes.
 //!
+//! A periodic packing ([`crate::polygon::Domain::periodic`], exported with
+//! [`export_periodic`]) keeps its cell: the LIGGGHTS data file's box is the cell and the
+//! script has `boundary p p p`, no walls and no gravity; the Yade text names the cell in
+//! its header, and a `particles.yade.py` loader sets `O.periodic` and `O.cell.hSize`.
+//!
 //! An export is computed whole, as a list of `(file name, text)`, before anything is
 //! written, so a bad input never leaves a partial file.
 //!
@@ -19,6 +24,7 @@
 //! ```
 
 use crate::optimize::{Packing, Particle};
+use crate::polygon::Period;
 use std::fmt::Write as _;
 
 /// An export that cannot be made; nothing is written.
@@ -32,6 +38,17 @@ pub enum ExportError {
     Empty,
     #[error("particle {index}: a coordinate or radius is not a finite positive number after scaling by {scale}")]
     NotFinite { index: usize, scale: f64 },
+    #[error(
+        "particle {index}: its centre ({x}, {y}) is not in the periodic cell \
+         [0, {width}) x [0, {height})"
+    )]
+    OutsideCell {
+        index: usize,
+        x: f64,
+        y: f64,
+        width: f64,
+        height: f64,
+    },
 }
 
 /// The export formats.
@@ -100,6 +117,10 @@ pub struct LiggghtsSetup {
     pub dump_file: String,
     /// The data file the script reads.
     pub data_file: String,
+    /// A periodic cell `[0, width) x [0, height)` in scaled units (metres): the box is
+    /// the cell, `boundary p p p`, no walls, no gravity. Default: none (walls and
+    /// gravity).
+    pub period: Option<Period>,
 }
 
 impl Default for LiggghtsSetup {
@@ -119,6 +140,7 @@ impl Default for LiggghtsSetup {
             dump_every: 1000,
             dump_file: "dump.particles".to_string(),
             data_file: "particles.data".to_string(),
+            period: None,
         }
     }
 }
@@ -208,7 +230,44 @@ pub fn export(
     format: Format,
     scale: f64,
 ) -> Result<Vec<(String, String)>, ExportError> {
+    export_periodic(packing, format, scale, None)
+}
+
+/// [`export`] of a packing of the periodic cell `period` (in file units; `None`: walls),
+/// whose boundaries the files then carry (module documentation).
+///
+/// # Errors
+/// See [`scaled`]; [`ExportError::OutsideCell`] for a centre outside the cell.
+pub fn export_periodic(
+    packing: &Packing,
+    format: Format,
+    scale: f64,
+    period: Option<Period>,
+) -> Result<Vec<(String, String)>, ExportError> {
     let ps = scaled(packing, scale)?;
+    let period = match period {
+        None => None,
+        Some(p) => {
+            if let Some((index, q)) = packing
+                .particles
+                .iter()
+                .enumerate()
+                .find(|(_, q)| !p.holds(&q.centre()))
+            {
+                return Err(ExportError::OutsideCell {
+                    index,
+                    x: q.x,
+                    y: q.y,
+                    width: p.width,
+                    height: p.height,
+                });
+            }
+            Some(
+                Period::new(p.width * scale, p.height * scale)
+                    .map_err(|_| ExportError::BadScale(scale))?,
+            )
+        }
+    };
     let header = format!(
         "powerpack {} export: {} discs, lengths = file units x {scale:?}",
         env!("CARGO_PKG_VERSION"),
@@ -216,7 +275,10 @@ pub fn export(
     );
     Ok(match format {
         Format::Liggghts => {
-            let setup = LiggghtsSetup::default();
+            let setup = LiggghtsSetup {
+                period,
+                ..LiggghtsSetup::default()
+            };
             vec![
                 (setup.data_file.clone(), liggghts_data(&ps, &setup, &header)),
                 (
@@ -225,7 +287,19 @@ pub fn export(
                 ),
             ]
         }
-        Format::Yade => vec![("particles.yade.txt".to_string(), yade_text(&ps, &header))],
+        Format::Yade => match &period {
+            None => vec![("particles.yade.txt".to_string(), yade_text(&ps, &header))],
+            Some(p) => vec![
+                (
+                    "particles.yade.txt".to_string(),
+                    yade_text(&ps, &format!("{header}\n# {}", yade_cell_line(&ps, p))),
+                ),
+                (
+                    "particles.yade.py".to_string(),
+                    yade_periodic_script(&ps, p, &header),
+                ),
+            ],
+        },
         Format::Vtk => vec![("particles.vtp".to_string(), vtp(&ps, &header))],
         Format::Csv => vec![(
             "particles.csv".to_string(),
@@ -238,9 +312,14 @@ pub fn export(
 /// A LIGGGHTS `read_data` file for `atom_style sphere`: one atom type, lines
 /// `id type diameter density x y z` with z = 0, the box of [`Walls::simulation_box`].
 /// `particles` are already scaled.
+///
+/// With [`LiggghtsSetup::period`] the box is the periodic cell `[0, W] x [0, H]`.
 pub fn liggghts_data(particles: &[Particle], setup: &LiggghtsSetup, header: &str) -> String {
     let walls = Walls::of(particles);
-    let (xlo, xhi, ylo, yhi) = walls.simulation_box();
+    let (xlo, xhi, ylo, yhi) = match &setup.period {
+        None => walls.simulation_box(),
+        Some(p) => (0.0, p.width, 0.0, p.height),
+    };
     // 2D: z is periodic and its bounds must straddle 0.
     let z = 2.0 * walls.max_r;
     let mut s = String::with_capacity(200 + 80 * particles.len());
@@ -268,8 +347,12 @@ pub fn liggghts_data(particles: &[Particle], setup: &LiggghtsSetup, header: &str
 /// A ready-to-run LIGGGHTS 3.8 input script for the data file: SI units, 2D with
 /// `fix enforce2d`, Hertz contacts with tangential history, gravity along -y, a floor
 /// and two side walls at the packing's bounding box. `particles` are already scaled.
+///
+/// With [`LiggghtsSetup::period`]: `boundary p p p`, no walls and no gravity; the box is
+/// the data file's, the cell.
 pub fn liggghts_script(particles: &[Particle], setup: &LiggghtsSetup, header: &str) -> String {
     let w = Walls::of(particles);
+    let periodic = setup.period.is_some();
     let mut s = String::new();
     let _ = writeln!(s, "# {header}");
     let _ = writeln!(
@@ -280,8 +363,13 @@ pub fn liggghts_script(particles: &[Particle], setup: &LiggghtsSetup, header: &s
         "atom_style sphere".to_string(),
         "atom_modify map array".to_string(),
         "dimension 2".to_string(),
-        // z periodic (required in 2D); atoms leaving the box in x or y are lost.
-        "boundary f f p".to_string(),
+        // z periodic (required in 2D); atoms leaving the box in x or y are lost, unless
+        // the cell is periodic.
+        if periodic {
+            "boundary p p p".to_string()
+        } else {
+            "boundary f f p".to_string()
+        },
         "newton off".to_string(),
         "communicate single vel yes".to_string(),
         "units si".to_string(),
@@ -307,6 +395,8 @@ pub fn liggghts_script(particles: &[Particle], setup: &LiggghtsSetup, header: &s
         "pair_style gran model hertz tangential history".to_string(),
         "pair_coeff * *".to_string(),
         format!("timestep {:?}", setup.timestep),
+    ];
+    let walls = [
         "fix gravity all gravity 9.81 vector 0.0 -1.0 0.0".to_string(),
         format!(
             "fix floor all wall/gran model hertz tangential history primitive type 1 yplane {:?}",
@@ -320,6 +410,8 @@ pub fn liggghts_script(particles: &[Particle], setup: &LiggghtsSetup, header: &s
             "fix right all wall/gran model hertz tangential history primitive type 1 xplane {:?}",
             w.right
         ),
+    ];
+    let rest = [
         "fix integrate all nve/sphere".to_string(),
         "fix flat all enforce2d".to_string(),
         "compute rke all erotate/sphere".to_string(),
@@ -327,8 +419,9 @@ pub fn liggghts_script(particles: &[Particle], setup: &LiggghtsSetup, header: &s
         "thermo 1000".to_string(),
         "thermo_modify lost ignore norm no".to_string(),
     ];
-    for l in lines {
-        s.push_str(&l);
+    let walls: &[String] = if periodic { &[] } else { &walls };
+    for l in lines.iter().chain(walls).chain(&rest) {
+        s.push_str(l);
         s.push('\n');
     }
     if setup.dump_every > 0 {
@@ -354,6 +447,32 @@ pub fn yade_text(particles: &[Particle], header: &str) -> String {
         let _ = writeln!(s, "{:?} {:?} 0.0 {:?}", p.x, p.y, p.r);
     }
     s
+}
+
+/// The periodic cell as Yade sets it: `O.periodic = True` and `O.cell.hSize` with the
+/// cell's sides (scaled) and a z side of four largest diameters, so that no sphere
+/// touches its own image along z.
+pub fn yade_cell_line(particles: &[Particle], period: &Period) -> String {
+    let z = 8.0 * particles.iter().map(|p| p.r).fold(0.0, f64::max);
+    format!(
+        "periodic cell: O.periodic = True; O.cell.hSize = Matrix3({:?}, 0, 0, 0, {:?}, 0, 0, 0, {z:?})",
+        period.width, period.height
+    )
+}
+
+/// A Yade script that sets the periodic cell and imports `particles.yade.txt`: run it
+/// with `yade particles.yade.py` from the export's folder, then add the engines.
+pub fn yade_periodic_script(particles: &[Particle], period: &Period, header: &str) -> String {
+    let z = 8.0 * particles.iter().map(|p| p.r).fold(0.0, f64::max);
+    format!(
+        "# {header}\n\
+         # The periodic cell of the packing; spheres at z = 0 from particles.yade.txt.\n\
+         from yade import ymport\n\
+         O.periodic = True\n\
+         O.cell.hSize = Matrix3({:?}, 0, 0, 0, {:?}, 0, 0, 0, {z:?})\n\
+         O.bodies.append(ymport.text('particles.yade.txt'))\n",
+        period.width, period.height
+    )
 }
 
 /// VTK XML PolyData: one vertex per disc (z = 0), point data `radius` and
