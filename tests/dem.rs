@@ -182,3 +182,41 @@ fn dem_check_errors_are_typed() {
     assert_eq!(o.status.code(), Some(2));
     assert!(!dir.path().join("dem.json").exists());
 }
+
+#[test]
+fn periodic_mode_sees_an_overlap_across_the_seam_only() {
+    if skip() {
+        return;
+    }
+    use powerpack::polygon::Domain;
+    let cell = Domain::periodic(600.0, 600.0).unwrap();
+    // Two discs 60 apart across x = 0 (at x = 20 and x = 560), radii 30: touching. The
+    // second one 10 % larger overlaps the first across the seam, and nowhere else.
+    let pair = |r2: f64| {
+        Packing::new(vec![
+            Particle::new(20.0, 300.0, 30.0, 30.0),
+            Particle::new(560.0, 300.0, r2, r2),
+            Particle::new(300.0, 100.0, 40.0, 40.0),
+        ])
+    };
+    let options = DemOptions {
+        setup: LiggghtsSetup {
+            steps: 2000,
+            ..DemOptions::default().setup
+        },
+        period: cell.period(),
+        ..DemOptions::default()
+    };
+    pair(29.0).validate(&cell).unwrap();
+    let ok = dem::run(&pair(29.0), &options).unwrap();
+    assert!(ok.periodic);
+    assert_eq!(ok.verdict, Verdict::Stable, "{:#?}", ok.lines());
+    assert_eq!(
+        ok.released, 0.0,
+        "nothing moves without gravity or contacts"
+    );
+    assert!(pair(33.0).validate(&cell).is_err());
+    let bad = dem::run(&pair(33.0), &options).unwrap();
+    assert_ne!(bad.verdict, Verdict::Stable, "{:#?}", bad.lines());
+    assert!(bad.released > 0.0);
+}

@@ -12,6 +12,8 @@
 //!   [`window_porosity_estimate`]: how evenly the solid is spread;
 //! - [`budget`]: the disc count a run will make, known before it starts, and its limit;
 //! - [`thinning`]: a target porosity, by thinning the densest packing uniformly;
+//! - [`periodic`]: periodic cells: the size check of a PSD against the cell, the discs'
+//!   images across the seams;
 //! - [`front`]: the advancing-front packing the sampler starts from (also the `front`
 //!   baseline), over the exact acceptance test of `DiscGrid`.
 
@@ -22,6 +24,7 @@ pub mod jamming;
 pub mod metrics;
 pub mod packing;
 mod paper;
+pub mod periodic;
 pub mod psd;
 pub mod sampler;
 pub mod thinning;
