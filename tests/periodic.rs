@@ -244,3 +244,132 @@ fn bad_periodic_cells_on_the_command_line_are_clear_errors() {
     );
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 }
+
+mod torus_triangulation {
+    use powerpack::polygon::Period;
+    use powerpack::power::{PeriodicError, PeriodicTriangulation, PeriodicVertex};
+    use powerpack::predicates::{orient2d, power_test, Sign, WeightedPoint};
+    use std::collections::HashMap;
+
+    /// Every directed edge once, with its twin the other way: a closed surface.
+    fn check_twins(t: &PeriodicTriangulation) {
+        let mut edges: HashMap<(usize, usize, (i8, i8)), usize> = HashMap::new();
+        for tri in t.triangles() {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                let rel = (b.image.0 - a.image.0, b.image.1 - a.image.1);
+                *edges.entry((a.site, b.site, rel)).or_default() += 1;
+            }
+        }
+        for (&(a, b, (i, j)), &n) in &edges {
+            assert_eq!(n, 1, "edge {a} -> {b} {:?} twice", (i, j));
+            assert_eq!(
+                edges.get(&(b, a, (-i, -j))),
+                Some(&1),
+                "no twin of {a} -> {b}"
+            );
+        }
+    }
+
+    fn placed(t: &PeriodicTriangulation, v: PeriodicVertex) -> WeightedPoint {
+        let (p, s) = (t.sites()[v.site], t.period());
+        WeightedPoint::new(
+            p.x + f64::from(v.image.0) * s.width,
+            p.y + f64::from(v.image.1) * s.height,
+            p.w,
+        )
+    }
+
+    /// Each triangle counterclockwise as placed, and no image of any site strictly
+    /// inside its power circle (the exact, unperturbed test).
+    fn check_regular(t: &PeriodicTriangulation) {
+        let s = t.period();
+        for tri in t.triangles() {
+            let [a, b, c] = tri.map(|v| placed(t, v));
+            assert_eq!(
+                orient2d(&a.position(), &b.position(), &c.position()),
+                Sign::Positive
+            );
+            for (k, p) in t.sites().iter().enumerate() {
+                for i in -2..=2 {
+                    for j in -2..=2 {
+                        let q = WeightedPoint::new(
+                            p.x + f64::from(i) * s.width,
+                            p.y + f64::from(j) * s.height,
+                            p.w,
+                        );
+                        assert_ne!(power_test(&a, &b, &c, &q), Sign::Positive, "site {k}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn random_weighted_sites_make_a_torus() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(4);
+        let period = Period::new(100.0, 60.0).unwrap();
+        // Integer coordinates: every image is exact.
+        let sites: Vec<WeightedPoint> = (0..80)
+            .map(|_| {
+                WeightedPoint::new(
+                    f64::from(rng.gen_range(0..100)),
+                    f64::from(rng.gen_range(0..60)),
+                    rng.gen_range(0.0..20.0),
+                )
+            })
+            .collect();
+        let t = PeriodicTriangulation::new(&sites, period).unwrap();
+        assert_eq!(t.triangles().len(), 2 * (80 - t.hidden().len()));
+        check_twins(&t);
+        check_regular(&t);
+        // Some triangles cross the seams.
+        assert!(t
+            .triangles()
+            .iter()
+            .any(|tri| tri.iter().any(|v| v.image != (0, 0))));
+    }
+
+    #[test]
+    fn a_cocircular_grid_is_resolved_the_same_way_in_every_copy() {
+        let period = Period::new(100.0, 80.0).unwrap();
+        let sites: Vec<WeightedPoint> = (0..5)
+            .flat_map(|i| {
+                (0..4)
+                    .map(move |j| WeightedPoint::new(20.0 * f64::from(i), 20.0 * f64::from(j), 0.0))
+            })
+            .collect();
+        let t = PeriodicTriangulation::new(&sites, period).unwrap();
+        assert_eq!(t.triangles().len(), 40);
+        assert!(t.hidden().is_empty());
+        check_twins(&t);
+        check_regular(&t);
+        // Mean degree 6 on a torus (E = 3 V).
+        let degrees: usize = (0..20).map(|k| t.neighbours(k).len()).sum();
+        assert_eq!(degrees, 6 * 20);
+    }
+
+    #[test]
+    fn bad_sites_are_refused() {
+        let period = Period::new(100.0, 80.0).unwrap();
+        let outside = [WeightedPoint::new(100.0, 1.0, 0.0)];
+        assert!(matches!(
+            PeriodicTriangulation::new(&outside, period),
+            Err(PeriodicError::OutsideCell { index: 0, .. })
+        ));
+        // 0.1 + 2^60 rounds: the image would not be exact.
+        let wide = Period::new(2f64.powi(60), 1.0).unwrap();
+        let sites = [
+            WeightedPoint::new(0.1, 0.5, 0.0),
+            WeightedPoint::new(3.0, 0.25, 0.0),
+        ];
+        assert!(matches!(
+            PeriodicTriangulation::new(&sites, wide),
+            Err(PeriodicError::InexactImage {
+                index: 0,
+                axis: "x"
+            })
+        ));
+    }
+}
