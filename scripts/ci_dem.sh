@@ -2,7 +2,8 @@
 # DEM stability check in CI (issue #8): settles packings in LIGGGHTS and asserts that
 # ours is STABLE, that ours inflated by 15 % EXPLODES, that the SPH baseline's packing
 # before its overlap fix is not STABLE and that the Poisson baseline's (which never
-# overlaps) is.
+# overlaps) is; and, in periodic mode (issue #22: a periodic box, no gravity), that a
+# periodic packing is STABLE and the same packing inflated by 2 % is not.
 # Installs Debian's liggghts when missing. POWERPACK may name a prebuilt binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -55,4 +56,13 @@ for method in sph poisson; do
     poisson:*) echo "FAIL: the unfixed Poisson packing is ${v:-without a verdict}, expected STABLE (it never overlaps)"; exit 1 ;;
   esac
 done
+echo "== dem: a periodic cell (no gravity, boundary p p p)"
+"$POWERPACK" sample --periodic 3000,3000 --out "$work/periodic" --quiet >/dev/null
+grep -q '"width": 3000' "$work/periodic/summary.json"
+"$POWERPACK" dem-check "$work/periodic"
+v=$(verdict "$work/periodic/dem.json")
+[ "$v" = STABLE ] || { echo "FAIL: the periodic packing is $v, expected STABLE"; exit 1; }
+"$POWERPACK" dem-check "$work/periodic" --inflate 1.02 --steps 4000
+v=$(verdict "$work/periodic/dem_inflated.json")
+[ "$v" != STABLE ] || { echo "FAIL: the periodic packing inflated by 2% is STABLE"; exit 1; }
 echo "DEM OK"
