@@ -2,7 +2,9 @@
 //! overlap beyond its tolerance, nothing outside), respect each disc's cap, and reach
 //! the targets when there is room for them.
 
-use powerpack::optimize::jamming::{compress, compress_common, JamOptions};
+use powerpack::optimize::jamming::{
+    compress, compress_common, compress_tiled, JamOptions, TILED_FROM,
+};
 use powerpack::optimize::Particle;
 use powerpack::polygon::Domain;
 use powerpack::predicates::Point2;
@@ -130,4 +132,55 @@ fn local_below_zero_relaxes_every_disc_at_every_level() {
     assert_eq!(report.local_levels, 0, "{report:?}");
     assert!(report.levels > 0);
     assert!(worst_overlap(&ps, side) <= global.tolerance);
+}
+
+/// Tiles compressed on a pool of `threads`, rounds 0 and 1 (the second with shifted
+/// tiles), from a packing jammed at a common scale.
+fn tiled(start: &[Particle], side: f64, caps: &[f64], threads: usize) -> Vec<Particle> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut ps = start.to_vec();
+    pool.install(|| {
+        for round in 0..2 {
+            compress_tiled(&mut ps, &square(side), caps, &JamOptions::default(), round);
+        }
+    });
+    ps
+}
+
+#[test]
+fn tiled_compression_is_relaxed_across_seams_and_the_same_on_any_pool() {
+    // Enough discs for tiles: about five tiles a side.
+    let n = TILED_FROM + 500;
+    let side = 12.0 * (n as f64).sqrt() * 2.2;
+    let mut start = seeds(n, side, 4);
+    compress_common(&mut start, &square(side), 0.01, &JamOptions::default());
+    let caps: Vec<f64> = start.iter().map(|p| 1.05 * p.target_r).collect();
+    let one = tiled(&start, side, &caps, 1);
+    let two = tiled(&start, side, &caps, 2);
+    let bits = |ps: &[Particle]| -> Vec<[u64; 3]> {
+        ps.iter()
+            .map(|p| [p.x.to_bits(), p.y.to_bits(), p.r.to_bits()])
+            .collect()
+    };
+    assert!(
+        bits(&one) == bits(&two),
+        "the pool's size changed the packing"
+    );
+    let o = JamOptions::default();
+    let worst = worst_overlap(&one, side);
+    assert!(worst <= o.tolerance, "worst overlap {worst}");
+    for ((p, q), c) in one.iter().zip(&start).zip(&caps) {
+        assert!(p.r <= c * (1.0 + 1e-12));
+        assert!(
+            p.r >= q.r * (1.0 - 1e-12),
+            "a disc shrank: {} from {}",
+            p.r,
+            q.r
+        );
+    }
+    let covered = |ps: &[Particle]| ps.iter().map(|p| p.r * p.r).sum::<f64>();
+    assert!(covered(&one) > 1.01 * covered(&start), "no disc grew");
 }

@@ -53,7 +53,7 @@ impl Default for JamOptions {
 }
 
 /// What a compression reached.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct JamReport {
     /// The last scale whose level relaxed (0 when none did).
     pub scale: f64,
@@ -257,14 +257,21 @@ struct Mobile {
 
 impl Mobile {
     fn all(n: usize) -> Mobile {
+        Mobile::first(n, n)
+    }
+
+    /// The first `moving` of `n` discs.
+    fn first(moving: usize, n: usize) -> Mobile {
+        let mut is = vec![true; moving];
+        is.resize(n, false);
         Mobile {
-            is: vec![true; n],
-            list: (0..n as u32).collect(),
+            is,
+            list: (0..moving as u32).collect(),
         }
     }
 
     /// The discs in `seeds` and those within `hops` near-contacts (centres closer than
-    /// the radii plus `skin`) of them.
+    /// the radii plus `skin`) of them, among the first `moving`.
     fn around(
         seeds: &[u32],
         hops: usize,
@@ -272,6 +279,7 @@ impl Mobile {
         r: &[f64],
         cells: &mut CellList,
         skin: f64,
+        moving: usize,
     ) -> Mobile {
         let n = pos.len();
         let mut is = vec![false; n];
@@ -285,7 +293,7 @@ impl Mobile {
             for &i in &frontier {
                 let (p, ri) = (pos[i as usize], r[i as usize]);
                 for j in cells.near(p) {
-                    if is[j as usize] {
+                    if is[j as usize] || j as usize >= moving {
                         continue;
                     }
                     let q = pos[j as usize];
@@ -750,27 +758,161 @@ pub fn compress(
     caps: &[f64],
     options: &JamOptions,
 ) -> JamReport {
-    let n = particles.len();
-    let mut report = JamReport {
-        scale: 0.0,
-        steps: 0,
-        levels: 0,
-        local_levels: 0,
-    };
-    if n == 0 {
-        return report;
+    if particles.is_empty() {
+        return JamReport::default();
     }
-    let t_max = particles
+    let boundary = Boundary::new(domain, 2.0 * reach_radius(particles, caps));
+    let (lo, hi) = domain.bbox();
+    let n = particles.len();
+    compress_part(particles, n, &boundary, (lo, hi), caps, options)
+}
+
+/// The largest radius a disc has, aims at or may grow to.
+fn reach_radius(particles: &[Particle], caps: &[f64]) -> f64 {
+    particles
         .iter()
         .zip(caps)
         .map(|(p, &c)| p.target_r.max(p.r).max(c))
-        .fold(0.0, f64::max);
-    let reach = 2.0 * t_max;
+        .fold(0.0, f64::max)
+}
+
+/// Packings with fewer discs than this are compressed whole by [`compress_tiled`].
+pub const TILED_FROM: usize = 6000;
+
+/// Discs a tile of [`compress_tiled`] holds on average.
+const DISCS_PER_TILE: usize = 1500;
+
+/// [`compress`] on large packings, tile by tile on every core: the bounding box is cut
+/// into square tiles of about [`DISCS_PER_TILE`] discs, coloured like a 2 x 2
+/// checkerboard. The tiles of one colour are compressed at once, each with the discs
+/// within reach of it held fixed (tiles of one colour are a whole tile apart, so none
+/// moves a disc another sees), and the colours run one after the other. `round` shifts
+/// the tiles by half a tile on odd rounds, so the seams of one round lie inside the
+/// tiles of the next. The result does not depend on the number of threads.
+/// Below [`TILED_FROM`] discs this is [`compress`].
+pub fn compress_tiled(
+    particles: &mut [Particle],
+    domain: &Domain,
+    caps: &[f64],
+    options: &JamOptions,
+    round: usize,
+) -> JamReport {
+    use rayon::prelude::*;
+    let n = particles.len();
+    if n < TILED_FROM {
+        return compress(particles, domain, caps, options);
+    }
+    let reach = 2.0 * reach_radius(particles, caps);
     let boundary = Boundary::new(domain, reach);
     let (lo, hi) = domain.bbox();
+    // Discs held fixed around a tile: every disc a tile's disc can touch, with room for
+    // the tile's discs to drift a little past its edge.
+    let halo = 1.5 * reach;
+    let side = (DISCS_PER_TILE as f64 * domain.area() / n as f64)
+        .sqrt()
+        .max(3.0 * halo);
+    let shift = if round % 2 == 1 { 0.5 * side } else { 0.0 };
+    let origin = Point2::new(lo.x - shift, lo.y - shift);
+    let cols = ((hi.x - origin.x) / side).floor() as usize + 1;
+    let rows = ((hi.y - origin.y) / side).floor() as usize + 1;
+    let tile_of = |p: &Particle| {
+        let tx = (((p.x - origin.x) / side).max(0.0) as usize).min(cols - 1);
+        let ty = (((p.y - origin.y) / side).max(0.0) as usize).min(rows - 1);
+        (tx, ty)
+    };
+    let mut report = JamReport::default();
+    for colour in 0..4 {
+        let (cx, cy) = (colour % 2, colour / 2);
+        let mut by_tile: Vec<Vec<u32>> = vec![Vec::new(); cols * rows];
+        for (i, p) in particles.iter().enumerate() {
+            let (tx, ty) = tile_of(p);
+            by_tile[ty * cols + tx].push(i as u32);
+        }
+        let jobs: Vec<usize> = (0..cols * rows)
+            .filter(|&t| (t % cols) % 2 == cx && (t / cols) % 2 == cy && !by_tile[t].is_empty())
+            .collect();
+        let shared: &[Particle] = particles;
+        let done: Vec<(usize, Vec<Particle>, JamReport)> = jobs
+            .into_par_iter()
+            .map(|t| {
+                let (tx, ty) = (t % cols, t / cols);
+                let tile_lo = Point2::new(
+                    origin.x + tx as f64 * side - halo,
+                    origin.y + ty as f64 * side - halo,
+                );
+                let tile_hi = Point2::new(
+                    origin.x + (tx + 1) as f64 * side + halo,
+                    origin.y + (ty + 1) as f64 * side + halo,
+                );
+                let inside = &by_tile[t];
+                // The tile's own discs first (they move), then the fixed ones around it,
+                // which lie in the neighbouring tiles (the halo is narrower than a tile).
+                let mut local: Vec<Particle> = inside.iter().map(|&i| shared[i as usize]).collect();
+                let mut local_caps: Vec<f64> = inside.iter().map(|&i| caps[i as usize]).collect();
+                for ny in ty.saturating_sub(1)..=(ty + 1).min(rows - 1) {
+                    for nx in tx.saturating_sub(1)..=(tx + 1).min(cols - 1) {
+                        if (nx, ny) == (tx, ty) {
+                            continue;
+                        }
+                        for &j in &by_tile[ny * cols + nx] {
+                            let p = &shared[j as usize];
+                            if p.x >= tile_lo.x
+                                && p.x <= tile_hi.x
+                                && p.y >= tile_lo.y
+                                && p.y <= tile_hi.y
+                            {
+                                local.push(*p);
+                                local_caps.push(p.r);
+                            }
+                        }
+                    }
+                }
+                let moving = inside.len();
+                let rep = compress_part(
+                    &mut local,
+                    moving,
+                    &boundary,
+                    (tile_lo, tile_hi),
+                    &local_caps,
+                    options,
+                );
+                local.truncate(moving);
+                (t, local, rep)
+            })
+            .collect();
+        for (t, local, rep) in done {
+            for (&i, p) in by_tile[t].iter().zip(local) {
+                particles[i as usize] = p;
+            }
+            report.steps += rep.steps;
+            report.levels += rep.levels;
+            report.local_levels += rep.local_levels;
+        }
+    }
+    report.scale = particles.iter().map(|p| p.r / p.target_r).sum::<f64>() / n as f64;
+    report
+}
+
+/// [`compress`] of the first `moving` discs of `particles`; the others are obstacles
+/// that neither move nor grow. `extent` bounds the cell list (discs outside it share its
+/// border cells).
+fn compress_part(
+    particles: &mut [Particle],
+    moving: usize,
+    boundary: &Boundary,
+    extent: (Point2, Point2),
+    caps: &[f64],
+    options: &JamOptions,
+) -> JamReport {
+    let n = particles.len();
+    let mut report = JamReport::default();
+    if moving == 0 {
+        return report;
+    }
+    let reach = 2.0 * reach_radius(particles, caps);
     // Cells wider than any contact distance plus the skin (at most 0.3 of the largest
     // radius), so the pairs of a list are in neighbouring cells.
-    let mut cells = CellList::new(Grid::new(lo, hi, 1.2 * reach), n);
+    let mut cells = CellList::new(Grid::new(extent.0, extent.1, 1.2 * reach), n);
     let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let mut best = pos.clone();
     let mut scale: Vec<f64> = particles.iter().map(|p| p.r / p.target_r).collect();
@@ -781,12 +923,12 @@ pub fn compress(
     let mut lists_local = false;
     let mut r = vec![0.0; n];
     let mut growth = options.growth;
-    let everyone = Mobile::all(n);
-    let mut growing: Vec<u32> = Vec::with_capacity(n);
+    let everyone = Mobile::first(moving, n);
+    let mut growing: Vec<u32> = Vec::with_capacity(moving);
     while report.steps < options.total_steps {
         growing.clear();
         for i in 0..n {
-            trial[i] = if blocked[i] {
+            trial[i] = if blocked[i] || i >= moving {
                 scale[i]
             } else {
                 (scale[i] * (1.0 + growth)).min(caps[i] / particles[i].target_r)
@@ -808,11 +950,19 @@ pub fn compress(
             r[i] = trial[i] * particles[i].target_r;
         }
         // When few discs grow, only their neighbourhood needs relaxing.
-        let local = options.local_below > 0 && growing.len() * options.local_below < n;
+        let local = options.local_below > 0 && growing.len() * options.local_below < moving;
         report.local_levels += local as usize;
         let around;
         let mobile = if local {
-            around = Mobile::around(&growing, MOBILE_HOPS, &pos, &r, &mut cells, skin(&r));
+            around = Mobile::around(
+                &growing,
+                MOBILE_HOPS,
+                &pos,
+                &r,
+                &mut cells,
+                skin(&r),
+                moving,
+            );
             &around
         } else {
             &everyone
@@ -826,7 +976,7 @@ pub fn compress(
         let (relaxed, steps) = relax(
             &mut pos,
             &r,
-            &boundary,
+            boundary,
             &mut cells,
             &mut lists,
             mobile,
@@ -840,7 +990,7 @@ pub fn compress(
             scale.copy_from_slice(&trial);
         } else {
             let mut any = false;
-            for i in 0..n {
+            for i in 0..moving {
                 if excess[i] >= options.tolerance && trial[i] > scale[i] {
                     blocked[i] = true;
                     any = true;
@@ -852,12 +1002,12 @@ pub fn compress(
             pos.copy_from_slice(&best);
         }
     }
-    for i in 0..n {
+    for i in 0..moving {
         let p = &mut particles[i];
         p.x = best[i].x;
         p.y = best[i].y;
         p.r = scale[i] * p.target_r;
     }
-    report.scale = scale.iter().sum::<f64>() / n as f64;
+    report.scale = scale[..moving].iter().sum::<f64>() / moving as f64;
     report
 }

@@ -914,7 +914,8 @@ fn jamming_stage(
             )?;
             swap_targets_by_room(particles, domain);
             let c = caps(particles, psd, options.oversize);
-            super::jamming::compress(particles, domain, &c, &jam);
+            // Large packings: tile by tile on every core (small ones are compressed whole).
+            super::jamming::compress_tiled(particles, domain, &c, &jam, round);
             let now = covered(particles);
             if now > best_covered {
                 (best, best_covered, idle) = (particles.clone(), now, 0);
