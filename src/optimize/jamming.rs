@@ -779,11 +779,15 @@ fn reach_radius(particles: &[Particle], caps: &[f64]) -> f64 {
 /// Packings with fewer discs than this are compressed whole by [`compress_tiled`].
 pub const TILED_FROM: usize = 6000;
 
-/// Discs a tile of [`compress_tiled`] holds on average.
-const DISCS_PER_TILE: usize = 1500;
+/// Discs a tile of [`compress_tiled`] holds on average: about 32 tiles, so that each
+/// colour has work for several cores, but from 400 to 1500 discs a tile (smaller tiles
+/// cost as much CPU time per disc, measured on the bunny at 11 000 discs).
+fn discs_per_tile(n: usize) -> usize {
+    (n / 32).clamp(400, 1500)
+}
 
 /// [`compress`] on large packings, tile by tile on every core: the bounding box is cut
-/// into square tiles of about [`DISCS_PER_TILE`] discs, coloured like a 2 x 2
+/// into square tiles of about [`discs_per_tile`] discs, coloured like a 2 x 2
 /// checkerboard. The tiles of one colour are compressed at once, each with the discs
 /// within reach of it held fixed (tiles of one colour are a whole tile apart, so none
 /// moves a disc another sees), and the colours run one after the other. `round` shifts
@@ -808,7 +812,7 @@ pub fn compress_tiled(
     // Discs held fixed around a tile: every disc a tile's disc can touch, with room for
     // the tile's discs to drift a little past its edge.
     let halo = 1.5 * reach;
-    let side = (DISCS_PER_TILE as f64 * domain.area() / n as f64)
+    let side = (discs_per_tile(n) as f64 * domain.area() / n as f64)
         .sqrt()
         .max(3.0 * halo);
     let shift = if round % 2 == 1 { 0.5 * side } else { 0.0 };

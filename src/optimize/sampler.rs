@@ -35,7 +35,8 @@
 //! FIRE relaxation removes the overlaps between discs and with the boundary: first with
 //! one common scale, then each disc at its own pace, so one crowded spot does not hold
 //! the others back. The targets are handed out again by the room each disc has and the
-//! compression repeats (`swaps`). A settle pass gives each disc exactly the room it has,
+//! compression repeats (`swaps`). From `jamming::TILED_FROM` discs on, each compression
+//! but the common-scale one runs tile by tile on every core (`jamming::compress_tiled`). A settle pass gives each disc exactly the room it has,
 //! gaps (power centres of the discs' own power diagram) get extra discs drawn from the
 //! distribution, and the targets are matched to the radii by rank. Several attempts with
 //! different seeds (and, for the diagram start, site counts) run in parallel and the best
@@ -892,7 +893,9 @@ fn jamming_stage(
         report(progress, Progress::Stage("compressing"))?;
         super::jamming::compress_common(particles, domain, start, &jam);
         let c = caps(particles, psd, options.oversize);
-        super::jamming::compress(particles, domain, &c, &jam);
+        // Large packings are compressed tile by tile on every core (small ones whole);
+        // this pass's tiles are shifted against those of the first hand-out round.
+        super::jamming::compress_tiled(particles, domain, &c, &jam, 1);
         report(progress, Progress::Stage("handing out targets by room"))?;
         // Each round can undo some of the last one's gains: keep the best state, and stop
         // after half the rounds without a gain.
@@ -914,7 +917,6 @@ fn jamming_stage(
             )?;
             swap_targets_by_room(particles, domain);
             let c = caps(particles, psd, options.oversize);
-            // Large packings: tile by tile on every core (small ones are compressed whole).
             super::jamming::compress_tiled(particles, domain, &c, &jam, round);
             let now = covered(particles);
             if now > best_covered {
@@ -935,7 +937,7 @@ fn jamming_stage(
                 break;
             }
             let c = caps(particles, psd, options.oversize);
-            super::jamming::compress(particles, domain, &c, &jam);
+            super::jamming::compress_tiled(particles, domain, &c, &jam, 0);
             // Keep the newcomers that grew close to their targets; the others would
             // only carry size error.
             let mut k = 0;
@@ -1206,9 +1208,14 @@ fn swap_targets_by_room(particles: &mut [Particle], domain: &Domain) {
             .map(|p| p.r.max(p.target_r))
             .fold(0.0, f64::max);
     let grid = DiscGrid::new(domain, reach, particles);
-    let room: Vec<f64> = (0..n)
-        .map(|i| grid.room_except(particles, domain, i, margin))
-        .collect();
+    let room: Vec<f64> = {
+        use rayon::prelude::*;
+        (0..n)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|i| grid.room_except(particles, domain, i, margin))
+            .collect()
+    };
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| room[a].total_cmp(&room[b]).then(a.cmp(&b)));
     let mut sorted: Vec<f64> = particles.iter().map(|p| p.target_r).collect();
