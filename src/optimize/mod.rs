@@ -24,6 +24,7 @@ pub mod packing;
 mod paper;
 pub mod psd;
 pub mod sampler;
+mod shared;
 pub mod thinning;
 
 pub(crate) use disc_grid::DiscGrid;

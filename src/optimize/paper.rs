@@ -42,7 +42,7 @@ use super::metrics::HistoryRow;
 use super::packing::BoundaryIndex;
 use super::packing::Particle;
 use super::psd::Psd;
-use super::sampler::{cell_mic, interior_point_by};
+use super::shared::{cell_mic, interior_point_by};
 use crate::polygon::{Containment, Domain};
 use crate::power::{crosses_odd_approx, RegularTriangulation, RestrictedCell};
 use crate::predicates::{InputError, Point2, WeightedPoint};

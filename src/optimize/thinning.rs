@@ -155,7 +155,7 @@ pub fn spread_out(
             .cells
             .par_iter()
             .with_min_len(64)
-            .map(|c| c.as_ref().and_then(super::sampler::cell_mic))
+            .map(|c| c.as_ref().and_then(super::shared::cell_mic))
             .collect();
         for (p, mic) in particles.iter_mut().zip(mics) {
             if let Some(c) = mic.filter(|c| c.radius >= p.r) {
