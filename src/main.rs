@@ -90,10 +90,11 @@ enum Command {
         /// fewer for larger problems).
         #[arg(long)]
         attempts: Option<usize>,
-        /// Slower and denser on large packings (ours only): every compression level
-        /// relaxes every disc, and a relaxation gets 100 steps, not 25, to cut its worst
-        /// overlap by 1 %. The bunny scaled to 12 400 particles: porosity 0.111 in 57 s of
-        /// CPU, against 0.116 in 14 s by default.
+        /// Slower (ours only): every compression level relaxes every disc, and a
+        /// relaxation gets 100 steps, not 25, to cut its worst overlap by 1 %. It was the
+        /// dense choice for large packings; since those are compressed tile by tile (6000
+        /// discs and more) it is not: the bunny scaled to 12 900 discs gives porosity
+        /// 0.1112 in 46 s of CPU, against 0.1106 in 18 s by default.
         #[arg(long)]
         thorough: bool,
         /// Output folder (default: powerpack-out/NAME).

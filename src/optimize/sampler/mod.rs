@@ -140,8 +140,9 @@ pub struct SampleOptions {
     pub stall_window: usize,
     /// A compression level relaxes only around the growing discs when fewer than one in
     /// this many grow (`JamOptions::local_below`); 0: never. Default: 4. On the bunny
-    /// scaled to 12 400 particles the defaults gave porosity 0.116 in 14 s of CPU, and a
-    /// stall window of 100 with `local_below` 0 (`sample --thorough`) 0.111 in 57 s.
+    /// scaled to 12 900 discs (compressed tile by tile) the defaults give porosity 0.1106
+    /// in 18 s of CPU, and a stall window of 100 with `local_below` 0 (`sample
+    /// --thorough`) 0.1112 in 46 s; before the tiles, 0.116 in 14 s against 0.111 in 57 s.
     pub local_below: usize,
     /// Rounds of handing the targets out again by the room each disc has after a
     /// compression, each followed by another compression; the best state is kept, and
@@ -286,9 +287,9 @@ impl SampleOptions {
         self.stop_when_frozen = stop;
         self
     }
-    /// `sample --thorough`: slower and denser on large packings (every compression level
-    /// relaxes every disc, and a relaxation gets 100 steps, not 25, to cut its worst
-    /// overlap by 1 %).
+    /// `sample --thorough`: slower (every compression level relaxes every disc, and a
+    /// relaxation gets 100 steps, not 25, to cut its worst overlap by 1 %); no longer
+    /// denser on packings that are compressed tile by tile (README, "At DEM scale").
     pub fn with_thorough(mut self, on: bool) -> Self {
         if on {
             self.stall_window = 100;
