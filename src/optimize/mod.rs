@@ -27,6 +27,7 @@ mod paper;
 pub mod periodic;
 pub mod psd;
 pub mod sampler;
+mod shared;
 pub mod thinning;
 
 pub(crate) use disc_grid::DiscGrid;
