@@ -373,3 +373,99 @@ mod torus_triangulation {
         ));
     }
 }
+
+mod sampler_on_a_torus {
+    use super::*;
+    use powerpack::{Psd, SampleError, SampleOptions};
+
+    #[test]
+    fn the_sampler_packs_a_periodic_cell_without_walls() {
+        let psd = Psd::parse("paper").unwrap();
+        // One attempt, few hand-out rounds: a quick run, not the densest.
+        let mut options = SampleOptions::default().with_seed(1);
+        options.attempts = 1;
+        options.swaps = 20;
+        let (w, h) = (1500.0, 1200.0);
+        let d = Domain::periodic(w, h).unwrap();
+        let run = powerpack::sample(&d, &psd, &options).unwrap();
+        // The exact check with images, and the discs across both seams.
+        run.packing.validate(&d).unwrap();
+        assert_eq!(run.metrics.overlaps, 0);
+        let ps = &run.packing.particles;
+        assert!(ps.iter().filter(|q| q.x < q.r || q.x > w - q.r).count() >= 5);
+        assert!(ps.iter().filter(|q| q.y < q.r || q.y > h - q.r).count() >= 5);
+        // The compression works across the seams: denser than the front it starts from.
+        let front = powerpack::optimize::front::run(
+            &d,
+            &psd,
+            &powerpack::optimize::front::FrontOptions {
+                pool: 48,
+                ..Default::default()
+            },
+            1,
+        )
+        .unwrap();
+        let front_porosity = 1.0 - Packing::new(front.discs).disc_area() / (w * h);
+        assert!(
+            run.metrics.porosity + 0.01 < front_porosity,
+            "{} vs front {front_porosity}",
+            run.metrics.porosity
+        );
+    }
+
+    #[test]
+    fn a_psd_too_coarse_for_the_cell_is_a_typed_error() {
+        let psd = Psd::parse("paper").unwrap(); // diameter 300
+        let d = Domain::periodic(1000.0, 590.0).unwrap();
+        match powerpack::sample(&d, &psd, &SampleOptions::default()) {
+            Err(SampleError::CellTooSmall(e)) => assert_eq!((e.diameter, e.half), (300.0, 295.0)),
+            other => panic!("{:?}", other.map(|r| r.packing.len())),
+        }
+    }
+
+    #[test]
+    fn the_command_line_refuses_what_a_torus_cannot_do() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().to_str().unwrap();
+        let base = ["sample", "--quiet", "--out", out, "--periodic"];
+        let run = |extra: &[&str], needle: &str| {
+            let args: Vec<&str> = base.iter().chain(extra).copied().collect();
+            cli_fails(&args, needle);
+        };
+        run(&["500,3000"], "does not fit half the periodic cell");
+        run(
+            &["3000,3000", "--method", "paper"],
+            "not offered on a periodic cell",
+        );
+        run(
+            &["3000,3000", "--start", "diagram"],
+            "not offered on a periodic cell",
+        );
+        run(&["3000,3000", "--porosity", "0.2"], "--porosity");
+        run(&["3000,3000", "--method", "poisson"], "a baseline method");
+        assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+    }
+}
+
+#[test]
+fn the_compression_pushes_apart_across_the_seam() {
+    use powerpack::optimize::jamming::{compress, JamOptions};
+    let d = Domain::periodic(200.0, 200.0).unwrap();
+    // 6 apart across x = 0 (x = 2 and x = 196, the midpoint at x = -1), radii 2, allowed
+    // to grow to 8: they meet only across the seam and push each other apart
+    // symmetrically about that midpoint, to x = 7 and x = -9 (191). Walls at the seam
+    // would hold them at 8 and 192 instead.
+    let mut ps = vec![
+        Particle::new(2.0, 100.0, 2.0, 8.0),
+        Particle::new(196.0, 100.0, 2.0, 8.0),
+    ];
+    compress(&mut ps, &d, &[8.0, 8.0], &JamOptions::default());
+    assert!(ps.iter().all(|p| p.r > 7.9), "{ps:?}");
+    assert!(
+        (ps[0].x - 7.0).abs() < 0.2 && (ps[1].x - 191.0).abs() < 0.2,
+        "{ps:?}"
+    );
+    assert!(ps.iter().all(|p| (p.y - 100.0).abs() < 1e-6), "{ps:?}");
+    let gap = (ps[0].x - ps[1].x).rem_euclid(200.0);
+    assert!(gap >= (ps[0].r + ps[1].r) * (1.0 - 0.002), "{ps:?}");
+}

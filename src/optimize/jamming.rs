@@ -5,9 +5,13 @@
 //!
 //! Everything here is a float construction that only moves discs; the sampler's settle
 //! pass and the exact check decide what is written.
+//!
+//! On a periodic cell ([`Domain::periodic`]) there are no boundary edges, the cell list
+//! wraps around the seams, every pair distance is the minimum image, and the discs come
+//! back wrapped into the cell.
 
 use super::packing::Particle;
-use crate::polygon::{Containment, Domain};
+use crate::polygon::{Containment, Domain, Period};
 use crate::predicates::Point2;
 
 /// Knobs of the compression, with the sampler's defaults.
@@ -74,6 +78,8 @@ struct Boundary {
     cell_edges: Vec<Vec<u32>>,
     /// For cells no edge crosses: whether the cell lies inside the domain.
     cell_inside: Vec<bool>,
+    /// A periodic cell: no edges, minimum-image distances.
+    period: Option<Period>,
 }
 
 #[derive(Clone, Copy)]
@@ -91,8 +97,12 @@ struct Edge {
 struct Grid {
     lo: Point2,
     h: f64,
+    /// The rows' side: `h`, except on a periodic cell.
+    hy: f64,
     cols: usize,
     rows: usize,
+    /// A periodic cell: columns and rows divide its sides and wrap around.
+    wrap: Option<Period>,
 }
 
 impl Grid {
@@ -102,16 +112,73 @@ impl Grid {
         let h = h
             .max((hi.x - lo.x) / cols as f64)
             .max((hi.y - lo.y) / rows as f64);
-        Grid { lo, h, cols, rows }
+        Grid {
+            lo,
+            h,
+            hy: h,
+            cols,
+            rows,
+            wrap: None,
+        }
+    }
+    /// Cells of at least `h` over the periodic cell, `floor(W / h)` columns of width
+    /// `W / cols` (rows likewise), so the last meets the first at the seam.
+    fn periodic(period: Period, h: f64) -> Grid {
+        let cols = ((period.width / h).floor() as usize).clamp(1, 4096);
+        let rows = ((period.height / h).floor() as usize).clamp(1, 4096);
+        Grid {
+            lo: Point2::new(0.0, 0.0),
+            h: period.width / cols as f64,
+            hy: period.height / rows as f64,
+            cols,
+            rows,
+            wrap: Some(period),
+        }
+    }
+    /// A grid for the cell list of `boundary`'s domain over `lo..hi` (the periodic cell
+    /// itself when there is one).
+    fn for_domain(boundary: &Boundary, lo: Point2, hi: Point2, h: f64) -> Grid {
+        match boundary.period {
+            None => Grid::new(lo, hi, h),
+            Some(p) => Grid::periodic(p, h),
+        }
     }
     fn cell(&self, x: f64, y: f64) -> (usize, usize) {
+        let (x, y) = match &self.wrap {
+            None => (x, y),
+            // Discs drift past the seams while they relax: their image in the cell.
+            Some(p) => (x.rem_euclid(p.width), y.rem_euclid(p.height)),
+        };
         let cx = ((x - self.lo.x) / self.h).max(0.0) as usize;
-        let cy = ((y - self.lo.y) / self.h).max(0.0) as usize;
+        let cy = ((y - self.lo.y) / self.hy).max(0.0) as usize;
         (cx.min(self.cols - 1), cy.min(self.rows - 1))
     }
     fn index(&self, x: f64, y: f64) -> usize {
         let (cx, cy) = self.cell(x, y);
         cy * self.cols + cx
+    }
+}
+
+/// `q - p`, the minimum image on a periodic cell (positions may have drifted past the
+/// seams).
+#[inline]
+fn delta(period: &Option<Period>, p: Point2, q: Point2) -> (f64, f64) {
+    let (dx, dy) = (q.x - p.x, q.y - p.y);
+    match period {
+        None => (dx, dy),
+        Some(c) => (
+            dx - c.width * (dx / c.width).round(),
+            dy - c.height * (dy / c.height).round(),
+        ),
+    }
+}
+
+/// The three cells `c - 1, c, c + 1` of `n` around a periodic axis, each once.
+fn wrapped(c: usize, n: usize) -> ([usize; 3], usize) {
+    if n <= 3 {
+        ([0, 1, 2], n)
+    } else {
+        ([(c + n - 1) % n, c, (c + 1) % n], 3)
     }
 }
 
@@ -122,8 +189,10 @@ fn unit(x: f64, y: f64) -> Point2 {
 
 impl Boundary {
     fn new(domain: &Domain, h: f64) -> Boundary {
+        let period = domain.period();
         let mut edges = Vec::new();
-        for ring in domain.rings() {
+        // A periodic cell's sides are seams, not walls.
+        for ring in domain.rings().filter(|_| period.is_none()) {
             let m = ring.len();
             let normal = |k: usize| {
                 let (a, b) = (ring[k], ring[(k + 1) % m]);
@@ -142,7 +211,10 @@ impl Boundary {
             }
         }
         let (lo, hi) = domain.bbox();
-        let grid = Grid::new(lo, hi, h);
+        let grid = match period {
+            None => Grid::new(lo, hi, h),
+            Some(p) => Grid::periodic(p, h),
+        };
         let mut cell_edges = vec![Vec::new(); grid.cols * grid.rows];
         for (k, e) in edges.iter().enumerate() {
             let (x0, y0) = grid.cell(e.a.x.min(e.b.x), e.a.y.min(e.b.y));
@@ -160,7 +232,8 @@ impl Boundary {
                     grid.lo.x + (gx as f64 + 0.5) * grid.h,
                     grid.lo.y + (gy as f64 + 0.5) * grid.h,
                 );
-                cell_edges[c].is_empty() && domain.contains(&centre) == Containment::Inside
+                cell_edges[c].is_empty()
+                    && (period.is_some() || domain.contains(&centre) == Containment::Inside)
             })
             .collect();
         Boundary {
@@ -168,6 +241,7 @@ impl Boundary {
             grid,
             cell_edges,
             cell_inside,
+            period,
         }
     }
 
@@ -218,17 +292,34 @@ impl CellList {
             items: vec![0; n],
         }
     }
-    /// The discs in the 3 x 3 cells around `p`, row by row.
+    /// The discs in the 3 x 3 cells around `p`, row by row (wrapped around the seams of
+    /// a periodic cell, each cell once).
     fn near(&self, p: Point2) -> impl Iterator<Item = u32> + '_ {
         let g = self.grid;
         let (cx, cy) = g.cell(p.x, p.y);
-        (cy.saturating_sub(1)..=(cy + 1).min(g.rows - 1)).flat_map(move |gy| {
-            let row = gy * g.cols;
-            let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 1).min(g.cols - 1));
-            self.items[self.start[c0] as usize..self.start[c1 + 1] as usize]
-                .iter()
-                .copied()
-        })
+        let mut ranges = [(0usize, 0usize); 9];
+        let mut k = 0;
+        if g.wrap.is_none() {
+            for gy in cy.saturating_sub(1)..=(cy + 1).min(g.rows - 1) {
+                let row = gy * g.cols;
+                let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 1).min(g.cols - 1));
+                ranges[k] = (self.start[c0] as usize, self.start[c1 + 1] as usize);
+                k += 1;
+            }
+        } else {
+            let ((ys, ny), (xs, nx)) = (wrapped(cy, g.rows), wrapped(cx, g.cols));
+            for &gy in &ys[..ny] {
+                for &gx in &xs[..nx] {
+                    let c = gy * g.cols + gx;
+                    ranges[k] = (self.start[c] as usize, self.start[c + 1] as usize);
+                    k += 1;
+                }
+            }
+        }
+        ranges
+            .into_iter()
+            .take(k)
+            .flat_map(move |(a, b)| self.items[a..b].iter().copied())
     }
 
     fn rebuild(&mut self, xs: &[Point2]) {
@@ -296,9 +387,9 @@ impl Mobile {
                     if is[j as usize] || j as usize >= moving {
                         continue;
                     }
-                    let q = pos[j as usize];
+                    let (dx, dy) = delta(&cells.grid.wrap, p, pos[j as usize]);
                     let reach = ri + r[j as usize] + skin;
-                    if (q.x - p.x).powi(2) + (q.y - p.y).powi(2) < reach * reach {
+                    if dx.powi(2) + dy.powi(2) < reach * reach {
                         is[j as usize] = true;
                         next.push(j);
                     }
@@ -325,6 +416,8 @@ struct Neighbours {
     anchor: Vec<Point2>,
     anchor_r: Vec<f64>,
     skin: f64,
+    /// The periodic cell, if any: pair distances are minimum images.
+    period: Option<Period>,
 }
 
 impl Neighbours {
@@ -347,9 +440,9 @@ impl Neighbours {
                 if j as usize == i || (mobile.is[j as usize] && (j as usize) < i) {
                     continue;
                 }
-                let q = pos[j as usize];
+                let (dx, dy) = delta(&boundary.period, p, pos[j as usize]);
                 let reach = ri + r[j as usize] + skin;
-                if (q.x - p.x).powi(2) + (q.y - p.y).powi(2) < reach * reach {
+                if dx.powi(2) + dy.powi(2) < reach * reach {
                     pairs.push((i as u32, j));
                 }
             }
@@ -415,6 +508,7 @@ impl Neighbours {
             anchor: pos.to_vec(),
             anchor_r: r.to_vec(),
             skin,
+            period: boundary.period,
         }
     }
 
@@ -454,8 +548,7 @@ fn forces(
     let mut worst: f64 = 0.0;
     for &(i, j) in &lists.pairs {
         let (i, j) = (i as usize, j as usize);
-        let (p, q) = (pos[i], pos[j]);
-        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let (dx, dy) = delta(&lists.period, pos[i], pos[j]);
         let sum = r[i] + r[j];
         let d2 = dx * dx + dy * dy;
         if d2 >= sum * sum {
@@ -653,7 +746,13 @@ fn mark_pressing(
         if over[i] == over[j] {
             continue;
         }
-        let d2 = (pos[i].x - pos[j].x).powi(2) + (pos[i].y - pos[j].y).powi(2);
+        let d2 = match &lists.period {
+            None => (pos[i].x - pos[j].x).powi(2) + (pos[i].y - pos[j].y).powi(2),
+            Some(_) => {
+                let (dx, dy) = delta(&lists.period, pos[i], pos[j]);
+                dx.powi(2) + dy.powi(2)
+            }
+        };
         if d2 < (r[i] + r[j]).powi(2) {
             let k = if over[i] { j } else { i };
             excess[k] = excess[k].max(tolerance);
@@ -686,7 +785,7 @@ pub fn compress_common(
     let (lo, hi) = domain.bbox();
     // Cells wider than any contact distance plus the skin (at most 0.3 of the largest
     // radius), so the pairs of a list are in neighbouring cells.
-    let mut cells = CellList::new(Grid::new(lo, hi, 1.2 * reach), n);
+    let mut cells = CellList::new(Grid::for_domain(&boundary, lo, hi, 1.2 * reach), n);
     let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let mut best = pos.clone();
     let mut excess = vec![0.0; n];
@@ -742,7 +841,18 @@ pub fn compress_common(
         p.y = q.y;
         p.r = report.scale * p.target_r;
     }
+    wrap_into_cell(particles, &boundary);
     report
+}
+
+/// On a periodic cell, each disc's centre back in the cell (a float construction).
+fn wrap_into_cell(particles: &mut [Particle], boundary: &Boundary) {
+    if let Some(c) = &boundary.period {
+        for p in particles {
+            let q = c.wrap(&Point2::new(p.x, p.y));
+            (p.x, p.y) = (q.x, q.y);
+        }
+    }
 }
 
 /// Grows every disc towards `max_scale` times its target from its current radius (which
@@ -803,7 +913,8 @@ pub fn compress_tiled(
 ) -> JamReport {
     use rayon::prelude::*;
     let n = particles.len();
-    if n < TILED_FROM {
+    // The tiles do not wrap around a periodic cell's seams: it is compressed whole.
+    if n < TILED_FROM || domain.period().is_some() {
         return compress(particles, domain, caps, options);
     }
     let reach = 2.0 * reach_radius(particles, caps);
@@ -916,7 +1027,10 @@ fn compress_part(
     let reach = 2.0 * reach_radius(particles, caps);
     // Cells wider than any contact distance plus the skin (at most 0.3 of the largest
     // radius), so the pairs of a list are in neighbouring cells.
-    let mut cells = CellList::new(Grid::new(extent.0, extent.1, 1.2 * reach), n);
+    let mut cells = CellList::new(
+        Grid::for_domain(boundary, extent.0, extent.1, 1.2 * reach),
+        n,
+    );
     let mut pos: Vec<Point2> = particles.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let mut best = pos.clone();
     let mut scale: Vec<f64> = particles.iter().map(|p| p.r / p.target_r).collect();
@@ -1012,6 +1126,7 @@ fn compress_part(
         p.y = best[i].y;
         p.r = scale[i] * p.target_r;
     }
+    wrap_into_cell(&mut particles[..moving], boundary);
     report.scale = scale[..moving].iter().sum::<f64>() / moving as f64;
     report
 }

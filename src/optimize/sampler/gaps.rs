@@ -44,10 +44,25 @@ pub(super) fn largest_gaps(
     domain: &Domain,
     min_room: f64,
 ) -> Vec<(f64, Point2)> {
-    let sites: Vec<WeightedPoint> = particles
+    let mut sites: Vec<WeightedPoint> = particles
         .iter()
         .map(|p| WeightedPoint::new(p.x, p.y, p.r * p.r))
         .collect();
+    // On a periodic cell, the discs' images across the seams too (site `k` beyond the
+    // discs is an image of disc `of[k]`), far enough for every gap of the cell.
+    let mut of: Vec<usize> = (0..particles.len()).collect();
+    if let Some(period) = domain.period() {
+        let reach = 4.0 * particles.iter().map(|p| p.r).fold(0.0, f64::max);
+        for (i, q) in crate::optimize::periodic::seam_images(particles, &period, reach) {
+            let r = particles[i].r;
+            sites.push(WeightedPoint::new(q.x, q.y, r * r));
+            of.push(i);
+        }
+    }
+    let inside = |q: &Point2| match domain.period() {
+        None => domain.contains(q) == Containment::Inside,
+        Some(p) => p.holds(q),
+    };
     let Ok(tri) = RegularTriangulation::new(&sites) else {
         return Vec::new();
     };
@@ -56,14 +71,14 @@ pub(super) fn largest_gaps(
         .into_iter()
         .filter_map(|[a, b, c]| {
             let q = crate::power::power_center_approx(&sites[a], &sites[b], &sites[c]);
-            if !q.x.is_finite() || domain.contains(&q) != Containment::Inside {
+            if !q.x.is_finite() || !inside(&q) {
                 return None;
             }
             let g = [a, b, c]
                 .iter()
                 .map(|&k| {
-                    let p = &particles[k];
-                    ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - p.r
+                    let (p, r) = (&sites[k], particles[of[k]].r);
+                    ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt() - r
                 })
                 .fold(f64::MAX, f64::min);
             (g >= min_room).then_some((g, q))

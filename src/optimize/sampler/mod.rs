@@ -45,6 +45,13 @@
 //! Target radii are stratified inverse-transform draws, so the bin fractions of the
 //! targets follow the distribution to within one particle.
 //!
+//! On a periodic cell ([`Domain::periodic`]) every stage works on the torus: the front
+//! and the compression use minimum images and have no walls, the room of a disc is
+//! measured to the nearest image of each neighbour, the gaps come from the power diagram
+//! of the discs and their images across the seams, and the exact check tests every image
+//! pair. The largest disc must fit half the cell ([`super::periodic::CellTooSmall`]);
+//! the diagram start, method `paper` and a target porosity are not offered there.
+//!
 //! Both starts are valid packings, the compression's precondition. Later positions and
 //! radii are float constructions; the settle pass keeps a margin and the final packing
 //! is checked with exact arithmetic before it is returned.
@@ -149,7 +156,9 @@ pub struct SampleOptions {
     /// the rounds stop after half their number without a gain in disc area. 0 (the
     /// default) picks the count from the problem size: 40 000 / particles, between 20
     /// and 160, so small packings, where each round is cheap, get many (on the table's
-    /// shapes 160 rounds gave a mean porosity about 0.01 below 20).
+    /// shapes 160 rounds gave a mean porosity about 0.01 below 20). On a periodic cell 0
+    /// means [`PERIODIC_SWAPS`], the most the rule gives (no wall band there: the rounds
+    /// keep paying).
     pub swaps: usize,
     /// How far above its target a disc may grow where it has room, as a fraction of the
     /// target, never past the top of the target's bin. Default: 0.10.
@@ -351,6 +360,8 @@ pub enum SampleError {
     OverBudget(#[from] super::budget::OverBudget),
     #[error("{0}")]
     Porosity(#[from] super::thinning::ThinningError),
+    #[error("{0}")]
+    CellTooSmall(#[from] super::periodic::CellTooSmall),
 }
 
 /// The outcome of a run.
@@ -435,6 +446,12 @@ pub fn sample_reporting(
     })
 }
 
+/// Rounds of [`SampleOptions::swaps`] on a periodic cell when their count is automatic:
+/// the most the size rule gives. The 3000 x 3000 cell with `paper` (about 800 discs),
+/// seeds 1-3: porosity 0.1030 / 0.1007 / 0.1054 with the rule's 50 rounds,
+/// 0.0986 / 0.0960 / 0.0999 with 160.
+pub const PERIODIC_SWAPS: usize = 160;
+
 /// The run: the budget check (with the PSD scaled for a target count), the densest
 /// packing, then the thinning to a target porosity; `progress` may stop it at each event.
 fn sample_observed(
@@ -445,6 +462,34 @@ fn sample_observed(
 ) -> Result<SampleResult, SampleError> {
     let plan = super::budget::plan(domain, psd, options)?;
     let psd = &plan.psd;
+    let periodic_options;
+    let options = if domain.period().is_some() {
+        super::periodic::check_fits(domain, psd)?;
+        let unsupported = if options.method == Method::Paper {
+            Some("method paper")
+        } else if options.start == Start::Diagram {
+            Some("the diagram start")
+        } else if options.target_porosity.is_some() {
+            Some("a target porosity")
+        } else {
+            None
+        };
+        if let Some(what) = unsupported {
+            return Err(SampleError::Option(format!(
+                "{what} is not offered on a periodic cell (method ours, front start only)"
+            )));
+        }
+        periodic_options = SampleOptions {
+            swaps: match options.swaps {
+                0 => PERIODIC_SWAPS,
+                k => k,
+            },
+            ..options.clone()
+        };
+        &periodic_options
+    } else {
+        options
+    };
     let mut result = sample_densest(domain, psd, options, progress)?;
     result.psd_scale = plan.psd_scale;
     if let Some(target) = options.target_porosity {

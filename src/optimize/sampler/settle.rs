@@ -4,7 +4,7 @@
 use super::bins::*;
 use crate::optimize::packing::Particle;
 use crate::optimize::psd::Psd;
-use crate::polygon::Domain;
+use crate::polygon::{Domain, Period};
 use crate::predicates::Point2;
 
 /// The settle margin in the domain's coordinates (see [`SETTLE_MARGIN`]).
@@ -13,26 +13,45 @@ pub(super) fn settle_margin(domain: &Domain) -> f64 {
     SETTLE_MARGIN * lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs())
 }
 
-/// Discs by grid cell, for the room left at a point.
+/// Discs by grid cell, for the room left at a point. On a periodic cell the cells wrap
+/// around the seams and distances are to the nearest image.
 pub(super) struct DiscGrid {
     lo: Point2,
     reach: f64,
+    /// The rows' side: `reach`, except on a periodic cell.
+    reach_y: f64,
     cols: usize,
     rows: usize,
     cells: Vec<Vec<usize>>,
+    period: Option<Period>,
 }
 
 impl DiscGrid {
     pub(super) fn new(domain: &Domain, reach: f64, particles: &[Particle]) -> DiscGrid {
         let (lo, hi) = domain.bbox();
-        let cols = (((hi.x - lo.x) / reach).ceil() as usize).max(1);
-        let rows = (((hi.y - lo.y) / reach).ceil() as usize).max(1);
+        let period = domain.period();
+        let (cols, rows, reach, reach_y) = match &period {
+            None => (
+                (((hi.x - lo.x) / reach).ceil() as usize).max(1),
+                (((hi.y - lo.y) / reach).ceil() as usize).max(1),
+                reach,
+                reach,
+            ),
+            // Whole cells of at least `reach` dividing each side.
+            Some(p) => {
+                let cols = ((p.width / reach).floor() as usize).max(1);
+                let rows = ((p.height / reach).floor() as usize).max(1);
+                (cols, rows, p.width / cols as f64, p.height / rows as f64)
+            }
+        };
         let mut g = DiscGrid {
             lo,
             reach,
+            reach_y,
             cols,
             rows,
             cells: vec![Vec::new(); cols * rows],
+            period,
         };
         for (i, p) in particles.iter().enumerate() {
             g.push(i, &p.centre());
@@ -41,19 +60,53 @@ impl DiscGrid {
     }
     pub(super) fn cell(&self, q: &Point2) -> (usize, usize) {
         let cx = (((q.x - self.lo.x) / self.reach).max(0.0) as usize).min(self.cols - 1);
-        let cy = (((q.y - self.lo.y) / self.reach).max(0.0) as usize).min(self.rows - 1);
+        let cy = (((q.y - self.lo.y) / self.reach_y).max(0.0) as usize).min(self.rows - 1);
         (cx, cy)
+    }
+
+    /// The distance from `q` to `p`'s centre (its nearest image on a periodic cell).
+    fn distance(&self, p: &Particle, q: &Point2) -> f64 {
+        match &self.period {
+            None => ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt(),
+            Some(c) => {
+                let d = c.delta(&p.centre(), q);
+                (d.x.powi(2) + d.y.powi(2)).sqrt()
+            }
+        }
+    }
+
+    /// The distance from `q` to the domain's boundary: none on a periodic cell.
+    fn boundary_distance(&self, domain: &Domain, q: &Point2) -> f64 {
+        match &self.period {
+            None => domain.distance_to_boundary_approx(q),
+            Some(_) => f64::INFINITY,
+        }
     }
     pub(super) fn push(&mut self, i: usize, q: &Point2) {
         let (cx, cy) = self.cell(q);
         self.cells[cy * self.cols + cx].push(i);
     }
 
-    /// The discs in the 3 x 3 cells around `q`: every disc that can touch a disc at `q`.
+    /// The discs in the 3 x 3 cells around `q`: every disc that can touch a disc at `q`
+    /// (on a periodic cell the cells wrap around the seams, each once).
     pub(super) fn near(&self, q: &Point2) -> impl Iterator<Item = usize> + '_ {
         let (cx, cy) = self.cell(q);
-        (cy.saturating_sub(1)..=(cy + 1).min(self.rows - 1)).flat_map(move |gy| {
-            (cx.saturating_sub(1)..=(cx + 1).min(self.cols - 1))
+        // Up to three cells per axis, in increasing order without a period.
+        let span = |c: usize, n: usize| -> ([usize; 3], usize) {
+            match self.period {
+                None => {
+                    let (a, b) = (c.saturating_sub(1), (c + 1).min(n - 1));
+                    ([a, a + 1, a + 2], b + 1 - a)
+                }
+                Some(_) if n <= 3 => ([0, 1, 2], n),
+                Some(_) => ([(c + n - 1) % n, c, (c + 1) % n], 3),
+            }
+        };
+        let (xs, nx) = span(cx, self.cols);
+        let (ys, ny) = span(cy, self.rows);
+        ys.into_iter().take(ny).flat_map(move |gy| {
+            xs.into_iter()
+                .take(nx)
                 .flat_map(move |gx| self.cells[gy * self.cols + gx].iter().copied())
         })
     }
@@ -66,10 +119,10 @@ impl DiscGrid {
         q: &Point2,
         margin: f64,
     ) -> f64 {
-        let mut room = domain.distance_to_boundary_approx(q) - margin;
+        let mut room = self.boundary_distance(domain, q) - margin;
         for j in self.near(q) {
             let p = &particles[j];
-            let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+            let d = self.distance(p, q);
             room = room.min(d - p.r - margin);
         }
         room
@@ -89,13 +142,13 @@ impl DiscGrid {
         margin: f64,
     ) -> bool {
         let q = particles[i].centre();
-        if domain.distance_to_boundary_approx(&q) - margin < r {
+        if self.boundary_distance(domain, &q) - margin < r {
             return false;
         }
         let mut squeezed = Vec::new();
         for j in self.near(&q).filter(|&j| j != i) {
             let p = &particles[j];
-            let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+            let d = self.distance(p, &q);
             let fits = d - r - margin;
             if fits >= p.r {
                 continue;
@@ -120,10 +173,10 @@ impl DiscGrid {
         margin: f64,
     ) -> f64 {
         let q = particles[i].centre();
-        let mut room = domain.distance_to_boundary_approx(&q) - margin;
+        let mut room = self.boundary_distance(domain, &q) - margin;
         for j in self.near(&q).filter(|&j| j != i) {
             let p = &particles[j];
-            let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+            let d = self.distance(p, &q);
             room = room.min(d - p.r - margin);
         }
         room
