@@ -15,12 +15,116 @@ pub enum PointsError {
 }
 
 /// Parses the points format. The error names the first bad line (1-based).
+///
+/// Lines of ASCII text are split and read byte by byte, their numbers by
+/// [`fast_float2`] (correctly rounded: the same values as `str::parse::<f64>`); a
+/// field with any byte other than digits, signs, `.`, `e` or `E` (such as `inf`, `NaN`),
+/// and any line with a non-ASCII character, goes through `str::parse` and Unicode
+/// whitespace, as before.
 pub fn parse(text: &str) -> Result<Vec<WeightedPoint>, PointsError> {
-    let mut out = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        parse_line(k + 1, raw, &mut out)?;
-    }
+    let mut out = Vec::with_capacity(text.len() / 40);
+    parse_into(text, 1, &mut out)?;
     Ok(out)
+}
+
+/// [`parse`] onto `out`, numbering the text's first line `first_line`.
+fn parse_into(
+    text: &str,
+    first_line: usize,
+    out: &mut Vec<WeightedPoint>,
+) -> Result<(), PointsError> {
+    let bytes = text.as_bytes();
+    let mut line = first_line;
+    let mut at = 0;
+    while at < bytes.len() {
+        let end = memchr::memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |k| at + k);
+        let raw = &bytes[at..end];
+        if raw.is_ascii() {
+            parse_ascii_line(line, raw, out)?;
+        } else {
+            // Cut at a `\n`, so on character boundaries.
+            parse_line(line, &text[at..end], out)?;
+        }
+        line += 1;
+        at = end + 1;
+    }
+    Ok(())
+}
+
+/// The ASCII characters that `char::is_whitespace` accepts.
+#[inline]
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | b'\x0b' | b'\x0c' | b'\r')
+}
+
+/// One number field of an ASCII line: [`fast_float2`] when the field is made only of
+/// the characters of decimal numbers (where it accepts exactly what `str::parse` does,
+/// with the same, correctly rounded value: tested), `str::parse` otherwise.
+#[inline]
+fn parse_field(line: usize, f: &[u8]) -> Result<f64, PointsError> {
+    let plain = f
+        .iter()
+        .all(|&b| b.is_ascii_digit() || matches!(b, b'.' | b'-' | b'+' | b'e' | b'E'));
+    let value = if plain {
+        fast_float2::parse::<f64, _>(f).ok()
+    } else {
+        std::str::from_utf8(f).ok().and_then(|s| s.parse().ok())
+    };
+    value.ok_or_else(|| PointsError::NotANumber {
+        line,
+        text: String::from_utf8_lossy(f).into_owned(),
+    })
+}
+
+/// [`parse_line`] for a line of ASCII bytes (its `\n` removed).
+#[inline]
+fn parse_ascii_line(
+    line: usize,
+    raw: &[u8],
+    out: &mut Vec<WeightedPoint>,
+) -> Result<(), PointsError> {
+    let content = match memchr::memchr(b'#', raw) {
+        Some(k) => &raw[..k],
+        None => raw,
+    };
+    let mut fields: [&[u8]; 3] = [&[]; 3];
+    let mut found = 0;
+    let mut k = 0;
+    let n = content.len();
+    loop {
+        while k < n && is_space(content[k]) {
+            k += 1;
+        }
+        if k == n {
+            break;
+        }
+        let start = k;
+        while k < n && !is_space(content[k]) {
+            k += 1;
+        }
+        if found < 3 {
+            fields[found] = &content[start..k];
+        }
+        found += 1;
+    }
+    if found == 0 {
+        return Ok(());
+    }
+    if !(2..=3).contains(&found) {
+        return Err(PointsError::FieldCount { line, found });
+    }
+    let x = parse_field(line, fields[0])?;
+    let y = parse_field(line, fields[1])?;
+    let w = if found == 3 {
+        parse_field(line, fields[2])?
+    } else {
+        0.0
+    };
+    let p = WeightedPoint::new(x, y, w);
+    domain::validate_weighted(out.len(), &p)
+        .map_err(|source| PointsError::Domain { line, source })?;
+    out.push(p);
+    Ok(())
 }
 
 /// [`parse`] on every core: the text is cut at line ends into pieces of about a
@@ -175,6 +279,193 @@ mod tests {
 }
 
 #[cfg(test)]
+mod fast_parse_tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The reference: `str::parse` on the field.
+    fn std_field(f: &str) -> Option<f64> {
+        f.parse::<f64>().ok()
+    }
+
+    fn fast_field(f: &str) -> Option<f64> {
+        parse_field(1, f.as_bytes()).ok()
+    }
+
+    fn same(f: &str) {
+        let (a, b) = (std_field(f), fast_field(f));
+        match (a, b) {
+            (Some(a), Some(b)) if a.is_nan() && b.is_nan() => {}
+            (Some(a), Some(b)) => assert_eq!(a.to_bits(), b.to_bits(), "`{f}`"),
+            (None, None) => {}
+            _ => panic!("`{f}`: str::parse {a:?}, fast {b:?}"),
+        }
+    }
+
+    #[test]
+    fn fields_parse_as_str_parse_does_on_edge_cases() {
+        for f in [
+            "0",
+            "-0",
+            "+0",
+            "0.0",
+            "-0.0",
+            "00012",
+            "1",
+            "-1",
+            "+1",
+            ".5",
+            "5.",
+            "-.5",
+            "+.5e-3",
+            "1e5",
+            "1E5",
+            "1e+5",
+            "1e-5",
+            "1e308",
+            "1.7976931348623157e308",
+            "1.7976931348623159e308",
+            "1e309",
+            "-1e309",
+            "4.9e-324",
+            "5e-324",
+            "2e-324",
+            "3e-324",
+            "1e-400",
+            "2.2250738585072011e-308",
+            "2.2250738585072014e-308",
+            "9007199254740993",
+            "9007199254740992.5",
+            "0.1",
+            "0.30000000000000004",
+            "123456789012345678901234567890",
+            "0.000000000000000000000000000001",
+            "1.00000000000000011102230246251565404236316680908203125",
+            "1.00000000000000011102230246251565404236316680908203124",
+            "1.00000000000000011102230246251565404236316680908203126",
+            "7.2057594037927933e16",
+            "1e0000000000000000000001",
+            "1e-0000000000000000001",
+            "",
+            ".",
+            "-",
+            "+",
+            "e",
+            "e5",
+            ".e5",
+            "1e",
+            "1e+",
+            "1e-",
+            "--1",
+            "+-1",
+            "1..2",
+            "1.2.3",
+            "1e5e5",
+            "1e5.5",
+            "1-2",
+            "1+",
+            "0x10",
+            "1_000",
+            "inf",
+            "-inf",
+            "Infinity",
+            "NaN",
+            "nan",
+            "+nan",
+            "infinit",
+            "1f",
+            "1d",
+            " 1",
+            "1 ",
+        ] {
+            same(f);
+        }
+    }
+
+    #[test]
+    fn fields_parse_as_str_parse_does_on_random_strings() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(23);
+        let alphabet = b"0123456789.-+eE";
+        for _ in 0..300_000 {
+            let len = rng.gen_range(0..14);
+            let f: String = (0..len)
+                .map(|_| {
+                    // Digits most often, so that many strings are numbers.
+                    let k = if rng.gen_bool(0.6) {
+                        rng.gen_range(0..10)
+                    } else {
+                        rng.gen_range(0..alphabet.len())
+                    };
+                    alphabet[k] as char
+                })
+                .collect();
+            same(&f);
+        }
+    }
+
+    #[test]
+    fn fields_parse_as_str_parse_does_on_random_floats() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(1);
+        for k in 0..200_000 {
+            let v = if k % 2 == 0 {
+                f64::from_bits(rng.gen::<u64>())
+            } else {
+                rng.gen::<f64>() * 10f64.powi(rng.gen_range(-30..30))
+            };
+            if !v.is_finite() {
+                continue;
+            }
+            for f in [
+                format!("{v:?}"),
+                format!("{v:e}"),
+                format!("{v:.3}"),
+                format!("{v:.17e}"),
+                format!("{v:.25e}"),
+                format!("{:.20}", v.abs().fract()),
+            ] {
+                same(&f);
+            }
+        }
+    }
+
+    /// The reference: the whole text through `str::lines` and [`parse_line`] (the parser
+    /// before the byte-wise one).
+    fn parse_by_lines(text: &str) -> Result<Vec<WeightedPoint>, PointsError> {
+        let mut out = Vec::new();
+        for (k, raw) in text.lines().enumerate() {
+            parse_line(k + 1, raw, &mut out)?;
+        }
+        Ok(out)
+    }
+
+    #[test]
+    fn texts_parse_as_line_by_line_does() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let pieces = [
+            "1", "-2.5", "3e-7", ".5", "x", "#", "# c", " ", "\t", "\r", "\x0b", "\x0c", "\u{a0}",
+            "\u{2003}", "é", "inf", "NaN", "1e999", "0.1", "7", "\n", "\n", "\n", "\r\n", "1 2",
+            "3 4 5", "1e",
+        ];
+        for _ in 0..20_000 {
+            let n = rng.gen_range(0..12);
+            let mut text = String::new();
+            for _ in 0..n {
+                text.push_str(pieces[rng.gen_range(0..pieces.len())]);
+                if rng.gen_bool(0.5) {
+                    text.push(' ');
+                }
+            }
+            let (a, b) = (parse_by_lines(&text), parse(&text));
+            match (&a, &b) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{text:?}"),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{text:?}"),
+                _ => panic!("{text:?}: {a:?} / {b:?}"),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
 mod parallel_tests {
     use super::*;
 
@@ -195,6 +486,18 @@ mod parallel_tests {
         let line = bad.lines().position(|l| l.starts_with("150000 ")).unwrap() + 1;
         match parse_parallel(bad.clone()) {
             Err(PointsError::FieldCount { line: l, found: 4 }) => assert_eq!(l, line),
+            other => panic!("{other:?}"),
+        }
+        let bad = text.replacen("150000 ", "150000 1e+ ", 1);
+        match parse_parallel(bad) {
+            Err(PointsError::FieldCount { line: l, found: 4 }) => assert_eq!(l, line),
+            other => panic!("{other:?}"),
+        }
+        let bad = text.replacen("\n150000 ", "\n150000.5.5 ", 1);
+        match parse_parallel(bad) {
+            Err(PointsError::NotANumber { line: l, text }) => {
+                assert_eq!((l, text.as_str()), (line, "150000.5.5"))
+            }
             other => panic!("{other:?}"),
         }
     }
