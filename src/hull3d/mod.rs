@@ -351,7 +351,12 @@ impl Hull {
             .with_min_len(CHUNK)
             .filter(|&&f| f != NO_FACE)
             .count();
-        // Sphere: V - E + F = 2 with E = 3F / 2.
+        self.check_euler(vertices, live)
+    }
+
+    /// Euler's formula for a sphere, given the number of vertices with a face record and
+    /// of live faces: `V - E + F = 2` with `E = 3F / 2`.
+    pub fn check_euler(&self, vertices: usize, live: usize) -> Result<(), String> {
         if live % 2 != 0 || vertices as i64 - (3 * live / 2) as i64 + live as i64 != 2 {
             return Err(format!(
                 "Euler's formula fails: {vertices} vertices, {live} faces"

@@ -5,7 +5,7 @@ use super::cells::power_center_approx;
 use super::spatial_sort::brio_order;
 use crate::hull3d::lifted::{LiftedOracle, INFINITE};
 use crate::hull3d::naive_lifted::{NaiveLiftedOracle, NAIVE_WALK_CAP, NAIVE_WALK_CAP_MESSAGE};
-use crate::hull3d::{FaceId, Hull, Oracle, VertexId, NO_FACE};
+use crate::hull3d::{FaceId, FaceRecord, Hull, Oracle, VertexId, NO_FACE};
 use crate::predicates::{
     domain, orient2d, perturbed, power_test, power_test_collinear, InputError, Point2, Sign,
     WeightedPoint,
@@ -1079,59 +1079,156 @@ impl RegularTriangulation {
     /// ([`Self::check_face_vertices`]), its links (a live neighbour across each edge whose
     /// link comes back across the same edge reversed, as in [`Hull::check_topology`]),
     /// and the local regularity of the edges the build did not prove (see
-    /// [`Self::validate`]). Returns the number of live faces and of links checked both
-    /// ways (from the face with the smaller id), or the first failure.
-    fn check_faces_once(&self, faces: Range<usize>) -> Result<(usize, usize), String> {
-        let slots = self.hull.face_slots();
+    /// [`Self::validate`]). Returns the number of live faces, of links checked both
+    /// ways (from the face with the smaller id), and of vertices (the infinite one too)
+    /// whose face record is the face being looked at, or the first failure.
+    fn check_faces_once(&self, faces: Range<usize>) -> Result<(usize, usize, usize), String> {
+        // The faces are read in slot order, but their vertices, vertex records and
+        // neighbours lie all over memory. Each batch first gathers them, in loops whose
+        // loads are independent of one another (many cache misses in flight at once),
+        // then runs the checks face by face, in face order, on the copies.
+        const BATCH: usize = 64;
+        let recs = &self.hull.faces;
+        let slots = recs.len();
         // Kept up to date by every insertion; only this trusting check relies on it.
         let grid = self.float_exact;
-        let (mut live, mut pairs) = (0, 0);
-        for f in faces {
-            let f = f as FaceId;
-            if !self.hull.is_alive(f) {
-                continue;
+        let no_record = FaceRecord {
+            v: [INFINITE; 3],
+            n: [NO_FACE; 3],
+        };
+        let mut ids = [0 as FaceId; BATCH];
+        let mut records = [[NO_FACE; 3]; BATCH];
+        let mut sites = [[WeightedPoint::default(); 3]; BATCH];
+        let mut beyond = [[no_record; 3]; BATCH];
+        let mut opposite = [[WeightedPoint::default(); 3]; BATCH];
+        let (mut live, mut pairs, mut held) = (0, 0, 0);
+        let mut first = faces.start;
+        while first < faces.end {
+            let last = faces.end.min(first + BATCH);
+            let mut m = 0;
+            for f in first..last {
+                if self.hull.is_alive(f as FaceId) {
+                    ids[m] = f as FaceId;
+                    m += 1;
+                }
             }
-            live += 1;
-            let v = self.hull.face(f);
-            if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
-                return Err(format!("face {f} repeats a vertex: {v:?}"));
+            first = last;
+            for j in 0..m {
+                let f = ids[j];
+                let r = &recs[f as usize];
+                for i in 0..3 {
+                    let x = r.v[i] as usize;
+                    records[j][i] = self.hull.vertex_face[x];
+                    sites[j][i] = self.by_vertex[x];
+                    // Only the neighbours with larger ids are read below; in place of the
+                    // others, the face itself (no branch, no miss).
+                    let g = r.n[i].max(f);
+                    beyond[j][i] = recs.get(g as usize).copied().unwrap_or(no_record);
+                }
             }
-            if let Some(message) = self.check_face_vertices(f, v, grid) {
-                return Err(message);
+            for j in 0..m {
+                let v = recs[ids[j] as usize].v;
+                for i in 0..3 {
+                    // The vertex of the face beyond that is not on the shared edge (if the
+                    // link is right: checked below before it is used), read only for an
+                    // edge that is tested below (else vertex 0, no miss).
+                    let w = beyond[j][i].v;
+                    let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                    let newest = v[0].max(v[1]).max(v[2]).max(w[0]).max(w[1]).max(w[2]);
+                    let x = w[0]
+                        .wrapping_add(w[1])
+                        .wrapping_add(w[2])
+                        .wrapping_sub(a)
+                        .wrapping_sub(b);
+                    let x = if newest == a || newest == b { x } else { 0 };
+                    opposite[j][i] = self.by_vertex.get(x as usize).copied().unwrap_or_default();
+                }
             }
-            let n = self.hull.neighbours(f);
-            for i in 0..3 {
-                let g = n[i];
-                if g as usize >= slots {
-                    return Err(format!("face {f} has a dead neighbour {g}"));
+            for j in 0..m {
+                let f = ids[j];
+                live += 1;
+                let v = recs[f as usize].v;
+                if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
+                    return Err(format!("face {f} repeats a vertex: {v:?}"));
                 }
-                if g < f {
-                    // Seen from g, which counts it if it comes back here.
-                    continue;
+                held += records[j].iter().filter(|&&r| r == f).count();
+                // As check_face_vertices, on the gathered records and sites.
+                if v.iter().filter(|&&x| x == INFINITE).count() > 1 {
+                    return Err(format!("face {f} has the infinite vertex twice"));
                 }
-                if !self.hull.is_alive(g) {
-                    return Err(format!("face {f} has a dead neighbour {g}"));
+                if let Some(i) = (0..3).find(|&i| v[i] != INFINITE && records[j][i] == NO_FACE) {
+                    return Err(format!(
+                        "site {} is in face {f} but has no face on record",
+                        self.idx(v[i])
+                    ));
                 }
-                let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
-                let w = self.hull.face(g);
-                match (0..3).find(|&k| w[(k + 1) % 3] == b && w[(k + 2) % 3] == a) {
-                    Some(k) if self.hull.neighbours(g)[k] == f => pairs += 1,
-                    _ => return Err(format!("edge {a}-{b} of face {f} has no twin in {g}")),
+                let infinite = v.contains(&INFINITE);
+                let [pa, pb, pc] = &sites[j];
+                if !infinite {
+                    let (a, b, c) = (pa.position(), pb.position(), pc.position());
+                    let o = if grid {
+                        crate::predicates::naive::orient2d(&a, &b, &c)
+                    } else {
+                        orient2d(&a, &b, &c)
+                    };
+                    if o != Sign::Positive {
+                        return Err(format!(
+                            "triangle {:?} is not counterclockwise",
+                            v.map(|x| self.idx(x))
+                        ));
+                    }
                 }
-                if v.contains(&INFINITE) || w.contains(&INFINITE) {
-                    continue;
-                }
-                // Proven by the build unless the newest of the four vertices is on the edge.
-                let newest = v[0].max(v[1]).max(v[2]).max(w[0]).max(w[1]).max(w[2]);
-                if newest != a && newest != b {
-                    continue;
-                }
-                if let Some(message) = self.check_edge(v, i, w, grid) {
-                    return Err(message);
+                let n = recs[f as usize].n;
+                for i in 0..3 {
+                    let g = n[i];
+                    if g as usize >= slots {
+                        return Err(format!("face {f} has a dead neighbour {g}"));
+                    }
+                    if g < f {
+                        // Seen from g, which counts it if it comes back here.
+                        continue;
+                    }
+                    let rg = &beyond[j][i];
+                    if !self.hull.is_alive(g) {
+                        return Err(format!("face {f} has a dead neighbour {g}"));
+                    }
+                    let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                    let w = rg.v;
+                    match (0..3).find(|&k| w[(k + 1) % 3] == b && w[(k + 2) % 3] == a) {
+                        Some(k) if rg.n[k] == f => pairs += 1,
+                        _ => return Err(format!("edge {a}-{b} of face {f} has no twin in {g}")),
+                    }
+                    if infinite || w.contains(&INFINITE) {
+                        continue;
+                    }
+                    // Proven by the build unless the newest of the four vertices is on the
+                    // edge.
+                    let newest = v[0].max(v[1]).max(v[2]).max(w[0]).max(w[1]).max(w[2]);
+                    if newest != a && newest != b {
+                        continue;
+                    }
+                    // As check_edge, with the gathered sites.
+                    let Some(k) = (0..3).find(|&k| !v.contains(&w[k])) else {
+                        return Err(format!("faces {v:?} and {w:?} have the same vertices"));
+                    };
+                    debug_assert_eq!(opposite[j][i], self.by_vertex[w[k] as usize]);
+                    let pd = &opposite[j][i];
+                    let s = if grid {
+                        crate::predicates::naive::power_test(pa, pb, pc, pd)
+                    } else {
+                        power_test(pa, pb, pc, pd)
+                    };
+                    if s == Sign::Positive {
+                        return Err(format!(
+                            "edge {}-{} is not locally regular",
+                            self.idx(a),
+                            self.idx(b)
+                        ));
+                    }
                 }
             }
         }
-        Ok((live, pairs))
+        Ok((live, pairs, held))
     }
 
     /// Checks the result with exact, unperturbed predicates: mesh topology and Euler's
@@ -1164,10 +1261,19 @@ impl RegularTriangulation {
     ///
     /// The links between faces are what this argument reads, so they are checked in
     /// full, in the same pass (each link both ways, from the face with the smaller id,
-    /// and all `3F / 2` of them, with the vertices' face records and Euler's formula as
-    /// in [`Hull::check_topology`]); so are the orientations, the statuses, the convex
-    /// hull and the hidden sites. The naive build, which proves nothing, and
-    /// [`Self::validate_full`] test every edge from both sides.
+    /// and all `3F / 2` of them); so are the orientations, the vertices' face records,
+    /// Euler's formula, the statuses, the convex hull and the hidden sites. The records
+    /// are checked as in [`Hull::check_topology`], but counted: the face pass counts the
+    /// vertices whose record is the face at hand, and one pass in vertex-id order counts
+    /// the vertices with a record and compares every site's status with it; every record
+    /// names a live face holding its vertex exactly when the two counts agree. The naive
+    /// build, which proves nothing, and [`Self::validate_full`] test every edge from both
+    /// sides.
+    ///
+    /// The face pass reads each batch of faces' vertices, records and neighbours into
+    /// local copies first (independent loads, many cache misses in flight at once), then
+    /// checks the batch in face order; it runs on every core, and a failure is reported
+    /// for the first failing face in face order, as a sequential check would.
     ///
     /// What is not checked again is a predicate's value the build relied on: the check
     /// finds any wrong mesh the code could make from right predicate values (a missed
@@ -1220,18 +1326,20 @@ impl RegularTriangulation {
             // One pass, each edge seen once: links, orientations, unproven edges. Links
             // checked both ways from the smaller face, 3F / 2 of them, are all the links:
             // no face has a link that does not come back.
-            let chunks: Vec<Result<(usize, usize), String>> = (0..faces.div_ceil(VALIDATE_CHUNK))
+            let chunks: Vec<Result<(usize, usize, usize), String>> = (0..faces
+                .div_ceil(VALIDATE_CHUNK))
                 .into_par_iter()
                 .map(|c| {
                     let start = c * VALIDATE_CHUNK;
                     self.check_faces_once(start..faces.min(start + VALIDATE_CHUNK))
                 })
                 .collect();
-            let (mut live, mut pairs) = (0, 0);
+            let (mut live, mut pairs, mut held) = (0, 0, 0);
             for chunk in chunks {
-                let (l, p) = chunk.map_err(ValidationError)?;
+                let (l, p, h) = chunk.map_err(ValidationError)?;
                 live += l;
                 pairs += p;
+                held += h;
             }
             if 2 * pairs != 3 * live {
                 return err(format!(
@@ -1239,9 +1347,44 @@ impl RegularTriangulation {
                     3 * live / 2
                 ));
             }
+            // The vertex records and statuses in one pass in vertex-id order (memory in
+            // sequence): the vertices with a record, and whether some site's status
+            // disagrees with its record. Each vertex whose record is a live face holding
+            // it was counted once in `held` (faces repeat no vertex), so `held` equal to
+            // the number of records means every record is such a face; if not, or if a
+            // status is wrong, the full checks below name the first culprit.
+            let records = &self.hull.vertex_face;
+            let (recorded, wrong) = (0..records.len().div_ceil(VALIDATE_CHUNK))
+                .into_par_iter()
+                .map(|c| {
+                    let range = c * VALIDATE_CHUNK..records.len().min((c + 1) * VALIDATE_CHUNK);
+                    let (mut recorded, mut wrong) = (0, false);
+                    for v in range {
+                        let seen = records[v] != NO_FACE;
+                        recorded += usize::from(seen);
+                        if v != INFINITE as usize {
+                            let i = self.input_of[v] as usize;
+                            wrong |= (self.status[i] == SiteStatus::Vertex) != seen;
+                        }
+                    }
+                    (recorded, wrong)
+                })
+                .reduce(|| (0, false), |a, b| (a.0 + b.0, a.1 | b.1));
+            if held != recorded {
+                self.hull
+                    .check_vertex_records(live)
+                    .map_err(ValidationError)?;
+                return err(format!(
+                    "{recorded} vertex records but {held} point at a live face holding their vertex"
+                ));
+            }
             self.hull
-                .check_vertex_records(live)
+                .check_euler(recorded, live)
                 .map_err(ValidationError)?;
+            if wrong {
+                self.check_statuses()?;
+                return err("a site's status disagrees with its vertex record".into());
+            }
         } else {
             self.hull.check_topology().map_err(ValidationError)?;
             let first_failure = (0..faces)
@@ -1254,24 +1397,7 @@ impl RegularTriangulation {
             if let Some(message) = first_failure {
                 return err(message);
             }
-        }
-        // A site is in the mesh exactly when it has an incident face on record: the
-        // topology check proved every record holds its vertex, the face checks that every
-        // vertex of a face has a record.
-        let wrong_status = (0..n)
-            .into_par_iter()
-            .with_min_len(VALIDATE_CHUNK)
-            .find_first(|&i| {
-                let seen = self.hull.vertex_face(self.vertex_of[i]) != NO_FACE;
-                (self.status[i] == SiteStatus::Vertex) != seen
-            });
-        if let Some(i) = wrong_status {
-            let seen = self.hull.vertex_face(self.vertex_of[i]) != NO_FACE;
-            return err(format!(
-                "site {i} is {:?} but {} in the mesh",
-                self.status[i],
-                if seen { "appears" } else { "does not appear" }
-            ));
+            self.check_statuses()?;
         }
         // Convex hull: left turns, and collinear hull vertices not above their chord.
         let hull = self.convex_hull();
@@ -1302,6 +1428,29 @@ impl RegularTriangulation {
             .flatten();
         if let Some(message) = hidden_failure {
             return err(message);
+        }
+        Ok(())
+    }
+
+    /// Every site's status against its vertex record, in input order: a site is in the
+    /// mesh exactly when it has an incident face on record (the topology checks proved
+    /// every record holds its vertex, the face checks that every vertex of a face has a
+    /// record). Reports the first wrong site.
+    fn check_statuses(&self) -> Result<(), ValidationError> {
+        let wrong_status = (0..self.vertex_of.len())
+            .into_par_iter()
+            .with_min_len(VALIDATE_CHUNK)
+            .find_first(|&i| {
+                let seen = self.hull.vertex_face(self.vertex_of[i]) != NO_FACE;
+                (self.status[i] == SiteStatus::Vertex) != seen
+            });
+        if let Some(i) = wrong_status {
+            let seen = self.hull.vertex_face(self.vertex_of[i]) != NO_FACE;
+            return Err(ValidationError(format!(
+                "site {i} is {:?} but {} in the mesh",
+                self.status[i],
+                if seen { "appears" } else { "does not appear" }
+            )));
         }
         Ok(())
     }
@@ -1454,6 +1603,76 @@ mod validate_tests {
         bad.status[i] = SiteStatus::Hidden;
         let e = bad.validate().unwrap_err();
         assert!(e.0.contains("appears"), "{e}");
+        // A record that names a live face without its vertex (the count of records that
+        // do name such a face falls short).
+        let other = faces
+            .iter()
+            .copied()
+            .find(|&h| !t.hull.face(h).contains(&v))
+            .unwrap();
+        let mut bad = t.clone();
+        bad.hull.vertex_face[v as usize] = other;
+        let e = bad.validate().unwrap_err();
+        assert!(e.0.contains("does not hold it"), "{e}");
+        // A record that names a dead face slot.
+        let mut bad = t.clone();
+        let dead = bad.hull.faces.len() as FaceId;
+        bad.hull.vertex_face[v as usize] = dead + 5;
+        assert!(bad.validate().is_err());
+        // Two vertices marked as not in the mesh: the message names the first in input
+        // order.
+        let mut bad = t.clone();
+        bad.status[i] = SiteStatus::Duplicate;
+        bad.status[i + 1] = SiteStatus::Hidden;
+        let e = bad.validate().unwrap_err();
+        assert!(
+            e.0.starts_with(&format!("site {i} is Duplicate but appears")),
+            "{e}"
+        );
+    }
+
+    /// An edge `validate` tests (not proven by the build: the newest of its four
+    /// vertices is on it) made not locally regular, by making the far vertex of one of
+    /// its faces much heavier: the trusting check sees it.
+    #[test]
+    fn validate_tests_the_edges_the_build_did_not_prove() {
+        let pts: Vec<WeightedPoint> = (0..400)
+            .map(|k| {
+                let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                WeightedPoint::new(i + 0.013 * j * j, j + 0.011 * i * i, 0.0)
+            })
+            .collect();
+        let t = RegularTriangulation::new(&pts).unwrap();
+        t.validate().unwrap();
+        let mut tested = 0;
+        for f in t.hull.live_faces() {
+            let v = t.hull.face(f);
+            if v.contains(&INFINITE) {
+                continue;
+            }
+            for i in 0..3 {
+                let g = t.hull.neighbours(f)[i];
+                let w = t.hull.face(g);
+                if w.contains(&INFINITE) || g < f {
+                    continue;
+                }
+                let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                let newest = v.iter().chain(&w).copied().max().unwrap();
+                if newest != a && newest != b {
+                    continue;
+                }
+                let k = (0..3).find(|&k| !v.contains(&w[k])).unwrap();
+                let mut bad = t.clone();
+                bad.by_vertex[w[k] as usize].w = 1e6;
+                let e = bad.validate().unwrap_err();
+                assert!(e.0.contains("not locally regular"), "{e}");
+                tested += 1;
+                if tested == 20 {
+                    return;
+                }
+            }
+        }
+        panic!("only {tested} tested edges");
     }
 
     /// The claims `validate` rests on, checked on every interior edge of a few meshes
