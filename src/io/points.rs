@@ -23,27 +23,35 @@ pub enum PointsError {
 /// whitespace, as before.
 pub fn parse(text: &str) -> Result<Vec<WeightedPoint>, PointsError> {
     let mut out = Vec::with_capacity(text.len() / 40);
-    parse_into(text, 1, &mut out)?;
+    parse_each(text, 1, |p| out.push(p))?;
     Ok(out)
 }
 
-/// [`parse`] onto `out`, numbering the text's first line `first_line`.
-fn parse_into(
+/// The points of `text` in order, each handed to `sink` (lines numbered from
+/// `first_line`; the domain error's index counts the points of this text).
+fn parse_each(
     text: &str,
     first_line: usize,
-    out: &mut Vec<WeightedPoint>,
+    mut sink: impl FnMut(WeightedPoint),
 ) -> Result<(), PointsError> {
     let bytes = text.as_bytes();
     let mut line = first_line;
     let mut at = 0;
+    let mut count = 0;
     while at < bytes.len() {
         let end = memchr::memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |k| at + k);
         let raw = &bytes[at..end];
-        if raw.is_ascii() {
-            parse_ascii_line(line, raw, out)?;
+        let p = if raw.is_ascii() {
+            ascii_line_point(line, raw)?
         } else {
             // Cut at a `\n`, so on character boundaries.
-            parse_line(line, &text[at..end], out)?;
+            line_point(line, &text[at..end])?
+        };
+        if let Some(p) = p {
+            domain::validate_weighted(count, &p)
+                .map_err(|source| PointsError::Domain { line, source })?;
+            count += 1;
+            sink(p);
         }
         line += 1;
         at = end + 1;
@@ -76,13 +84,9 @@ fn parse_field(line: usize, f: &[u8]) -> Result<f64, PointsError> {
     })
 }
 
-/// [`parse_line`] for a line of ASCII bytes (its `\n` removed).
+/// [`line_point`] for a line of ASCII bytes (its `\n` removed).
 #[inline]
-fn parse_ascii_line(
-    line: usize,
-    raw: &[u8],
-    out: &mut Vec<WeightedPoint>,
-) -> Result<(), PointsError> {
+fn ascii_line_point(line: usize, raw: &[u8]) -> Result<Option<WeightedPoint>, PointsError> {
     let content = match memchr::memchr(b'#', raw) {
         Some(k) => &raw[..k],
         None => raw,
@@ -108,7 +112,7 @@ fn parse_ascii_line(
         found += 1;
     }
     if found == 0 {
-        return Ok(());
+        return Ok(None);
     }
     if !(2..=3).contains(&found) {
         return Err(PointsError::FieldCount { line, found });
@@ -120,19 +124,17 @@ fn parse_ascii_line(
     } else {
         0.0
     };
-    let p = WeightedPoint::new(x, y, w);
-    domain::validate_weighted(out.len(), &p)
-        .map_err(|source| PointsError::Domain { line, source })?;
-    out.push(p);
-    Ok(())
+    Ok(Some(WeightedPoint::new(x, y, w)))
 }
 
 /// [`parse`] on every core: the text is cut at line ends into pieces of about a
-/// megabyte, parsed at once and joined in order. Any bad line sends the whole text back
+/// megabyte; their lines are counted, and each piece is parsed at once into its own
+/// stretch of one vector of that many points, then the stretches are moved together in
+/// order (a no-op when every line holds a point). Any bad line sends the whole text back
 /// through [`parse`], so the error (first bad line, its number) is the sequential one.
 ///
-/// Takes the text and frees it before joining the pieces, so the peak is the text and
-/// the points, or the points twice, whichever is larger.
+/// Takes the text and frees it as soon as it is parsed: the peak is the text and the
+/// points (24 bytes a line), with no other copy of them.
 pub fn parse_parallel(text: String) -> Result<Vec<WeightedPoint>, PointsError> {
     use rayon::prelude::*;
     const PIECE: usize = 1 << 20;
@@ -143,7 +145,7 @@ pub fn parse_parallel(text: String) -> Result<Vec<WeightedPoint>, PointsError> {
     let mut bounds = vec![0];
     let mut at = PIECE;
     while at < bytes.len() {
-        match bytes[at..].iter().position(|&b| b == b'\n') {
+        match memchr::memchr(b'\n', &bytes[at..]) {
             Some(k) => {
                 at += k + 1;
                 bounds.push(at);
@@ -155,17 +157,52 @@ pub fn parse_parallel(text: String) -> Result<Vec<WeightedPoint>, PointsError> {
     if *bounds.last().expect("starts with 0") < bytes.len() {
         bounds.push(bytes.len());
     }
-    let pieces: Result<Vec<Vec<WeightedPoint>>, PointsError> = bounds
+    // Lines of each piece (a last line without its `\n` counts too): at most one point
+    // each.
+    let lines: Vec<usize> = bounds
         .par_windows(2)
-        .map(|w| parse(&text[w[0]..w[1]]))
+        .map(|w| {
+            let piece = &bytes[w[0]..w[1]];
+            memchr::memchr_iter(b'\n', piece).count()
+                + usize::from(piece.last().is_some_and(|&b| b != b'\n'))
+        })
         .collect();
-    match pieces {
-        Ok(pieces) => {
-            drop(text);
-            Ok(pieces.concat())
-        }
-        Err(_) => parse(&text),
+    let mut out = vec![WeightedPoint::default(); lines.iter().sum()];
+    let mut stretches = Vec::with_capacity(lines.len());
+    let mut rest = out.as_mut_slice();
+    for &count in &lines {
+        let (stretch, tail) = rest.split_at_mut(count);
+        stretches.push(stretch);
+        rest = tail;
     }
+    let counts: Result<Vec<usize>, PointsError> = bounds
+        .par_windows(2)
+        .zip(stretches)
+        .map(|(w, stretch)| {
+            let mut k = 0;
+            parse_each(&text[w[0]..w[1]], 1, |p| {
+                stretch[k] = p;
+                k += 1;
+            })?;
+            Ok(k)
+        })
+        .collect();
+    let Ok(counts) = counts else {
+        return parse(&text);
+    };
+    drop(text);
+    // Move the stretches together.
+    let (mut from, mut to) = (0, 0);
+    for (&count, &room) in counts.iter().zip(&lines) {
+        if from != to {
+            out.copy_within(from..from + count, to);
+        }
+        from += room;
+        to += count;
+    }
+    out.truncate(to);
+    out.shrink_to_fit();
+    Ok(out)
 }
 
 /// [`parse`] reading line by line, so a large file is never held in memory whole. The
@@ -190,9 +227,20 @@ pub fn parse_reader<R: std::io::BufRead>(
 
 /// Parses one line (any line ending is trimmed with the other whitespace) onto `out`.
 fn parse_line(line: usize, raw: &str, out: &mut Vec<WeightedPoint>) -> Result<(), PointsError> {
+    if let Some(p) = line_point(line, raw)? {
+        domain::validate_weighted(out.len(), &p)
+            .map_err(|source| PointsError::Domain { line, source })?;
+        out.push(p);
+    }
+    Ok(())
+}
+
+/// The point of one line, if any, not yet checked against the input domain (any line
+/// ending is trimmed with the other whitespace).
+fn line_point(line: usize, raw: &str) -> Result<Option<WeightedPoint>, PointsError> {
     let content = raw.split('#').next().unwrap_or("").trim();
     if content.is_empty() {
-        return Ok(());
+        return Ok(None);
     }
     let mut fields = [""; 3];
     let mut found = 0;
@@ -212,11 +260,7 @@ fn parse_line(line: usize, raw: &str, out: &mut Vec<WeightedPoint>) -> Result<()
             text: f.to_string(),
         })?;
     }
-    let p = WeightedPoint::new(v[0], v[1], v[2]);
-    domain::validate_weighted(out.len(), &p)
-        .map_err(|source| PointsError::Domain { line, source })?;
-    out.push(p);
-    Ok(())
+    Ok(Some(WeightedPoint::new(v[0], v[1], v[2])))
 }
 
 /// Writes points in the same format, shortest round-trip decimals.
@@ -482,6 +526,18 @@ mod parallel_tests {
         }
         assert!(text.len() > 2 << 20, "{}", text.len());
         assert_eq!(parse_parallel(text.clone()).unwrap(), parse(&text).unwrap());
+        // No final line end, a non-ASCII line, blank lines at a piece's start and end.
+        let mut other = text.replacen("\n170000 ", "\n\u{a0}170000 ", 1);
+        let cut = (1 << 20) + other[1 << 20..].find('\n').unwrap() + 1;
+        other.insert_str(cut, "\n\n\n# é\n\n");
+        let other = other.trim_end().to_string();
+        let (a, b) = (
+            parse_parallel(other.clone()).unwrap(),
+            parse(&other).unwrap(),
+        );
+        assert_eq!(a.len(), 200_000);
+        assert_eq!(a, b);
+        assert_eq!(a.capacity(), a.len());
         let bad = text.replacen("150000 ", "150000 x ", 1);
         let line = bad.lines().position(|l| l.starts_with("150000 ")).unwrap() + 1;
         match parse_parallel(bad.clone()) {
