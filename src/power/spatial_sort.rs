@@ -9,6 +9,7 @@
 use crate::predicates::WeightedPoint;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
+use rayon::prelude::*;
 
 /// Smallest round; smaller inputs are one Hilbert-sorted round.
 const FIRST_ROUND: usize = 64;
@@ -96,8 +97,10 @@ pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
     // Keys in input order (sequential reads), packed with the id as `key << 32 | id`
     // (the key has 32 bits), then shuffled and sorted themselves: 8 bytes per point, and
     // sorting never chases indices into the point array.
+    // On every core: each key depends on its point alone, and the keys (with their
+    // ids) are distinct, so any sort gives the one order the sequential sort gives.
     let mut keyed: Vec<u64> = ids
-        .iter()
+        .par_iter()
         .map(|&i| {
             let p = &points[i as usize];
             (hilbert_key(q(p.x, lo_x), q(p.y, lo_y)) << 32) | u64::from(i)
@@ -109,7 +112,7 @@ pub fn brio_order(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
     let mut start = 0;
     let mut end = FIRST_ROUND.min(keyed.len());
     while start < keyed.len() {
-        keyed[start..end].sort_unstable();
+        keyed[start..end].par_sort_unstable();
         start = end;
         end = (end * 2).min(keyed.len());
     }
@@ -168,5 +171,56 @@ mod tests {
         let mut o = brio_order(&pts, &ids);
         o.sort_unstable();
         assert_eq!(o, ids);
+    }
+
+    /// The order of the keys made and sorted on every core is the sequential one (a
+    /// copy of the code before), on inputs with many equal keys (a grid, duplicates).
+    #[test]
+    fn the_parallel_order_is_the_sequential_one() {
+        fn sequential(points: &[WeightedPoint], ids: &[u32]) -> Vec<u32> {
+            let (mut lo_x, mut lo_y, mut hi_x, mut hi_y) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+            for &i in ids {
+                let p = &points[i as usize];
+                lo_x = lo_x.min(p.x);
+                lo_y = lo_y.min(p.y);
+                hi_x = hi_x.max(p.x);
+                hi_y = hi_y.max(p.y);
+            }
+            let span = ((hi_x * 0.5 - lo_x * 0.5).max(hi_y * 0.5 - lo_y * 0.5) * 2.0)
+                .max(f64::MIN_POSITIVE);
+            let q = |v: f64, lo: f64| {
+                ((((v * 0.5 - lo * 0.5) * 2.0) / span) * 65535.0).clamp(0.0, 65535.0) as u32
+            };
+            let mut keyed: Vec<u64> = ids
+                .iter()
+                .map(|&i| {
+                    let p = &points[i as usize];
+                    (hilbert_key(q(p.x, lo_x), q(p.y, lo_y)) << 32) | u64::from(i)
+                })
+                .collect();
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(0x005e_ed0f_b210 ^ ids.len() as u64);
+            keyed.shuffle(&mut rng);
+            let mut start = 0;
+            let mut end = FIRST_ROUND.min(keyed.len());
+            while start < keyed.len() {
+                keyed[start..end].sort_unstable();
+                start = end;
+                end = (end * 2).min(keyed.len());
+            }
+            keyed.into_iter().map(|k| k as u32).collect()
+        }
+        let grid: Vec<WeightedPoint> = (0..300_000)
+            .map(|i| WeightedPoint::new((i % 700) as f64, (i / 700) as f64, 0.0))
+            .collect();
+        let scattered: Vec<WeightedPoint> = (0..200_000u64)
+            .map(|i| {
+                let h = |k: u64| ((i * 2654435761 + k * 40503) % 1_000_003) as f64 * 1e-6;
+                WeightedPoint::new(h(1), h(2) * 1e-3, 0.0)
+            })
+            .collect();
+        for pts in [grid, scattered] {
+            let ids: Vec<u32> = (0..pts.len() as u32).rev().step_by(3).collect();
+            assert_eq!(brio_order(&pts, &ids), sequential(&pts, &ids));
+        }
     }
 }
