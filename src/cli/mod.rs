@@ -109,7 +109,25 @@ pub(crate) fn read_input(path: &Path) -> Result<String, CliError> {
             .map_err(|source| CliError::Read { path: name, source })?;
         return Ok(s);
     }
-    std::fs::read_to_string(path).map_err(|source| CliError::Read { path: name, source })
+    let read = || -> std::io::Result<String> {
+        let mut file = std::fs::File::open(path)?;
+        let len = file.metadata().map_or(0, |m| m.len() as usize);
+        // A large text gets room past 32 MiB (address space only: pages never written
+        // are never resident). glibc raises its mmap threshold, up to 32 MiB, to the
+        // size of any larger block freed; freeing a text of, say, 16 MiB would make the
+        // build's arrays of a few MiB come from the heap, whose freed holes stay
+        // resident (11 MB more peak at 1e6 grid points). A block over 32 MiB leaves the
+        // threshold alone.
+        let room = if len > 1 << 20 {
+            len.max((32 << 20) + (1 << 16))
+        } else {
+            len
+        };
+        let mut s = String::with_capacity(room + 1);
+        std::io::Read::read_to_string(&mut file, &mut s)?;
+        Ok(s)
+    };
+    read().map_err(|source| CliError::Read { path: name, source })
 }
 
 /// Writes `text` to `path` atomically (a temporary file renamed into place), so a failed
