@@ -4,7 +4,9 @@
 //! RMSPE and bin RMSPE as a Markdown table (issue #20).
 //!
 //! `cargo build --release && cargo run --release --example dem_scale [-- 1000 10000 100000]`
-//! (the sizes default to 1e3, 1e4 and 1e5; 1e6 takes tens of minutes).
+//! (the sizes default to 1e3, 1e4 and 1e5; 1e6 takes tens of minutes). With
+//! `DEM_SCALE_KEEP=DIR` the shapes and run folders (summary.json has each stage's time)
+//! are kept in DIR.
 
 use powerpack::polygon::Domain;
 use std::path::{Path, PathBuf};
@@ -28,14 +30,17 @@ fn main() {
     };
     let exe = powerpack_binary();
     let work = tempfile::tempdir().expect("a temporary folder");
+    let keep = std::env::var_os("DEM_SCALE_KEEP").map(PathBuf::from);
+    let folder = keep.unwrap_or_else(|| work.path().to_path_buf());
+    std::fs::create_dir_all(&folder).expect("the output folder");
     let bunny = Domain::embedded("bunny").expect("the embedded bunny");
     println!("| n asked | discs | wall s | CPU s | CPU / wall | peak MB | bytes / disc | porosity | RMSPE | bin RMSPE |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for n in sizes {
         let k = (n / BUNNY_DISCS).sqrt();
-        let shape = work.path().join(format!("bunny_{n}.json"));
+        let shape = folder.join(format!("bunny_{n}.json"));
         write_shape(&bunny.scaled(k).expect("a scaled bunny"), &shape);
-        let out = work.path().join(format!("out_{n}"));
+        let out = folder.join(format!("out_{n}"));
         let run = timed(
             Command::new(&exe)
                 .arg("sample")

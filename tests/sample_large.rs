@@ -32,7 +32,10 @@ fn a_tiled_packing_is_valid_dense_and_the_same_on_any_pool() {
             .map(|p| [p.x.to_bits(), p.y.to_bits(), p.r.to_bits()])
             .collect()
     };
-    assert!(bits(&one) == bits(&two), "the pool's size changed the packing");
+    assert!(
+        bits(&one) == bits(&two),
+        "the pool's size changed the packing"
+    );
     let m = &r1.metrics;
     assert_eq!((m.overlaps, m.outside, m.invalid), (0, 0, 0), "{m:?}");
     r1.packing.validate(&domain).unwrap();
