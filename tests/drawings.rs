@@ -96,7 +96,19 @@ fn an_inkscape_drawing_in_mm_reads_in_mm() {
 
 #[test]
 fn a_dxf_with_bulges_and_a_circle_is_read_within_the_tolerance() {
-    let d = read("mounting_plate.dxf").unwrap();
+    // The fixture has a centreline through the bore: a LINE that joins nothing, which
+    // is an open outline now that LINEs are read (it is not dropped silently).
+    let e = read("mounting_plate.dxf").unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("is open") && msg.contains("layer `Centerlines`") && msg.contains("(30, 20)"),
+        "{msg}"
+    );
+    let text = std::fs::read_to_string(fixture("mounting_plate.dxf")).unwrap();
+    // (The file has CRLF line ends, as CAD programs on Windows write.)
+    let line = text.find("  0\r\nLINE\r\n").unwrap();
+    let plate_dxf = format!("{}  0\r\nENDSEC\r\n  0\r\nEOF\r\n", &text[..line]);
+    let d = Domain::from_dxf(plate_dxf.as_bytes()).unwrap();
     assert_eq!(d.holes().len(), 2);
     let (lo, hi) = d.bbox();
     assert_eq!((lo.x, lo.y, hi.x, hi.y), (0.0, 0.0, 120.0, 80.0));
@@ -119,7 +131,9 @@ fn a_dxf_with_bulges_and_a_circle_is_read_within_the_tolerance() {
         "flattening left no trace: {area}"
     );
     // The CLI reads it too.
-    let path = fixture("mounting_plate.dxf");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("plate.dxf");
+    std::fs::write(&path, plate_dxf).unwrap();
     let out = powerpack(&["mic", "--polygon", path.to_str().unwrap()]);
     assert!(out.status.success(), "{out:?}");
 }
@@ -352,4 +366,225 @@ fn what_usvg_and_the_dxf_crate_would_drop_is_an_error() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// The outline of a DXF, as the CLI reads it.
+fn cli_mic(path: &std::path::Path) -> f64 {
+    let out = powerpack(&["mic", "--polygon", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{out:?}");
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    stdout.split_whitespace().nth(2).unwrap().parse().unwrap()
+}
+
+#[test]
+fn lines_and_half_circle_arcs_chain_into_a_square_with_a_bore() {
+    let d = read("lines_and_arcs.dxf").unwrap();
+    assert_eq!(d.holes().len(), 1);
+    let (lo, hi) = d.bbox();
+    assert_eq!((lo.x, lo.y, hi.x, hi.y), (0.0, 0.0, 100.0, 100.0));
+    // The bore's chords lie inside its circle by at most the tolerance: the domain
+    // gains at most tol times the circumference, and does gain.
+    let r = 20.0;
+    let exact = 10_000.0 - PI * r * r;
+    let bound = tolerance(&d) * 2.0 * PI * r;
+    let area = d.area();
+    assert!(
+        area >= exact - 1e-9 && area <= exact + bound,
+        "area {area}, exact {exact}, bound {bound}"
+    );
+    // Every vertex of the hole is on the circle (float constructions).
+    for p in &d.holes()[0] {
+        assert!(((p.x - 50.0).hypot(p.y - 50.0) - r).abs() < 1e-12, "{p:?}");
+    }
+    // The CLI reads the file and agrees with the library.
+    let c = polygon_mic(d.outer(), d.holes()).unwrap();
+    assert!((cli_mic(&fixture("lines_and_arcs.dxf")) - c.radius).abs() < 1e-6);
+}
+
+#[test]
+fn pieces_with_gaps_of_1e_9_of_the_size_close_but_an_open_chain_is_an_error() {
+    let d = read("gapped_plate.dxf").unwrap();
+    assert!(d.holes().is_empty());
+    // 120 x 80 with one corner of radius 10 rounded (chords inside the arc).
+    let exact = 120.0 * 80.0 - (1.0 - PI / 4.0) * 100.0;
+    let bound = tolerance(&d) * PI / 2.0 * 10.0 + 1e-5;
+    assert!((d.area() - exact).abs() <= bound, "{} vs {exact}", d.area());
+
+    // Without the last LINE the chain is open: the error names the entity, its line
+    // and the open end.
+    let text = std::fs::read_to_string(fixture("gapped_plate.dxf")).unwrap();
+    let last = text.rfind("  0\nLINE\n").unwrap();
+    let end = last + text[last + 1..].find("  0\n").unwrap() + 1;
+    let open = format!("{}{}", &text[..last], &text[end..]);
+    let e = Domain::from_dxf(open.as_bytes()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            DomainError::Parse {
+                format: ShapeFormat::Dxf,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let msg = e.to_string();
+    assert!(msg.contains("is open"), "{msg}");
+    assert!(msg.contains("DXF LINE (handle"), "{msg}");
+    assert!(msg.contains(", line "), "{msg}");
+    // The open ends: the first LINE starts at (0, 0), the one before the removed one
+    // ends at (0, 80).
+    assert!(msg.contains("(0, 0)") || msg.contains("(0, 80)"), "{msg}");
+    // A gap of 1e-3 of the size is not joined either.
+    let wide = text.replacen("\n-1.4422205101855958e-07\n", "\n-0.15\n", 1);
+    assert_ne!(wide, text);
+    let e = Domain::from_dxf(wide.as_bytes()).unwrap_err();
+    assert!(e.to_string().contains("is open"), "{e}");
+    // A joint of three pieces is an error that says so.
+    let branch = text.replace(
+        "  0\nENDSEC\n  0\nEOF",
+        "  0\nLINE\n  5\nFF\n  8\n0\n 10\n0\n 20\n0\n 11\n50\n 21\n50\n  0\nENDSEC\n  0\nEOF",
+    );
+    let e = Domain::from_dxf(branch.as_bytes()).unwrap_err();
+    assert!(e.to_string().contains("3 piece ends meet at (0, 0)"), "{e}");
+}
+
+#[test]
+fn a_closed_nurbs_spline_and_an_ellipse_are_flattened_within_the_tolerance() {
+    let d = read("spline_circle.dxf").unwrap();
+    assert_eq!(d.holes().len(), 1);
+    // The spline is exactly the circle of radius 50: its vertices are on it (float
+    // de Boor), and the chords of a convex curve lie inside it by at most tol, so the
+    // area lost is at most tol times the circumference. The ellipse hole (semi-axes 20
+    // and 10) shrinks likewise by at most tol times its perimeter (< 2 pi 20).
+    let r = 50.0;
+    for p in d.outer() {
+        assert!((p.x.hypot(p.y) - r).abs() < 1e-9, "{p:?}");
+    }
+    let tol = tolerance(&d);
+    let (disc, hole) = (PI * r * r, PI * 20.0 * 10.0);
+    let lost_outer = disc - powerpack_area(d.outer());
+    assert!(
+        lost_outer >= 0.0 && lost_outer <= tol * 2.0 * PI * r,
+        "outer ring lost {lost_outer}, bound {}",
+        tol * 2.0 * PI * r
+    );
+    let lost_hole = hole - powerpack_area(&d.holes()[0]);
+    assert!(
+        lost_hole >= 0.0 && lost_hole <= tol * 2.0 * PI * 20.0,
+        "hole lost {lost_hole}"
+    );
+    // Not a polygon of its 9 control points: far more vertices, yet not absurdly many.
+    assert!(
+        d.outer().len() > 20 && d.outer().len() < 2000,
+        "{}",
+        d.outer().len()
+    );
+}
+
+fn powerpack_area(ring: &[powerpack::predicates::Point2]) -> f64 {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (p, q) = (ring[i], ring[(i + 1) % n]);
+            p.x * q.y - q.x * p.y
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0
+}
+
+#[test]
+fn a_block_inserted_twice_with_scale_and_rotation_gives_two_holes_in_place() {
+    let d = read("inserted_blocks.dxf").unwrap();
+    assert_eq!(d.holes().len(), 2);
+    // The 10 x 4 slot about its base point (5, 2): scaled (2, 1), turned 90 degrees and
+    // moved to (30, 50) it spans x 28..32, y 40..60.
+    let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    let first = d
+        .holes()
+        .iter()
+        .find(|h| h.iter().all(|p| p.x < 50.0))
+        .expect("a hole left of x = 50");
+    let (lo, hi) = crate_bbox(first);
+    assert!(
+        near(lo.0, 28.0) && near(hi.0, 32.0) && near(lo.1, 40.0) && near(hi.1, 60.0),
+        "{lo:?} {hi:?}"
+    );
+    // Scaled 1.5 and turned 45 degrees about (70, 50): corners at distance
+    // 1.5 hypot(5, 2) from it, area 1.5^2 * 40.
+    let second = d
+        .holes()
+        .iter()
+        .find(|h| h.iter().all(|p| p.x > 50.0))
+        .expect("a hole right of x = 50");
+    for p in second {
+        assert!(
+            near((p.x - 70.0).hypot(p.y - 50.0), 1.5 * 29f64.sqrt()),
+            "{p:?}"
+        );
+    }
+    // The corner (5, -2) of the block goes to 70 + 1.5 (5 cos 45 + 2 sin 45), ...
+    let (c, s) = (PI / 4.0).sin_cos();
+    let want = (
+        70.0 + 1.5 * (5.0 * s + 2.0 * c),
+        50.0 + 1.5 * (5.0 * c - 2.0 * s),
+    );
+    assert!(
+        second
+            .iter()
+            .any(|p| near(p.x, want.0) && near(p.y, want.1)),
+        "{second:?} lacks {want:?}"
+    );
+    assert!(near(powerpack_area(second), 2.25 * 40.0));
+    assert!(near(d.area(), 10_000.0 - 80.0 - 90.0), "{}", d.area());
+
+    // A block that places itself stops at the depth limit with an error.
+    let text = std::fs::read_to_string(fixture("inserted_blocks.dxf")).unwrap();
+    let looped = text.replacen(
+        "  0\nENDBLK",
+        "  0\nINSERT\n  5\nEE\n  8\n0\n  2\nSLOT\n 10\n0\n 20\n0\n  0\nENDBLK",
+        1,
+    );
+    let e = Domain::from_dxf(looped.as_bytes()).unwrap_err();
+    assert!(e.to_string().contains("nests blocks more than"), "{e}");
+    // An unknown block is named.
+    let unknown = text.replacen("  2\nSLOT\n 10\n30.0", "  2\nNOPE\n 10\n30.0", 1);
+    let e = Domain::from_dxf(unknown.as_bytes()).unwrap_err();
+    assert!(e.to_string().contains("`NOPE`"), "{e}");
+}
+
+#[test]
+fn a_dxf_written_by_ezdxf_is_read_and_sampled() {
+    // ezdxf 1.4.5 (make_ezdxf.py): a 200 x 120 gasket of LINEs and ARC corners of radius
+    // 15, a BOLT block (circle r 6) INSERTed 4 times turned 30 degrees, a closed
+    // uniform cubic B-spline (8 control points, the first 3 repeated, knots 0..11) and
+    // an ellipse (semi-axes 15 and 6).
+    let d = read("ezdxf_gasket.dxf").unwrap();
+    assert_eq!(d.holes().len(), 6);
+    // The spline's area (620.83333) by ezdxf's own BSpline at 2e5 points over the valid
+    // knots [3, 8]; circles and ellipse exact. Chords lie inside each curve by at most
+    // tol: the outline's corners (length 2 pi 15) lose area, the holes shrink; the
+    // hole curves are shorter than 4 (2 pi 6) + 2 pi 15 + 100.
+    let exact = 200.0 * 120.0 - (4.0 - PI) * 225.0 - 4.0 * PI * 36.0 - PI * 90.0 - 620.833_333;
+    let tol = tolerance(&d);
+    let (lost, gained) = (tol * 2.0 * PI * 15.0, tol * (48.0 * PI + 30.0 * PI + 100.0));
+    let area = d.area();
+    assert!(
+        area > exact - lost && area < exact + gained,
+        "area {area}, exact {exact}, -{lost} +{gained}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = fixture("ezdxf_gasket.dxf");
+    let out = powerpack(&[
+        "sample",
+        "--polygon",
+        path.to_str().unwrap(),
+        "--count",
+        "300",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let summary = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
+    assert!(summary.contains("\"domain_area\""), "{summary}");
 }

@@ -29,7 +29,7 @@ pub(crate) struct DrawnRing {
 
 /// A ring being built: consecutive equal points merged, a closing duplicate dropped.
 #[derive(Default)]
-pub(crate) struct RingBuilder(Vec<Point2>);
+pub(crate) struct RingBuilder(pub(crate) Vec<Point2>);
 
 impl RingBuilder {
     pub fn push(&mut self, p: Point2) {

@@ -53,6 +53,7 @@ mod wkt;
 
 pub use domain::Domain;
 pub use drawing::CURVE_TOLERANCE;
+pub use dxf::DXF_JOIN_TOLERANCE;
 pub use embedded::{embedded_names, embedded_summary};
 pub use error::{DomainError, TextPosition};
 pub use exact::Containment;
