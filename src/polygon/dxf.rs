@@ -883,7 +883,10 @@ fn chain(pieces: Vec<DrawnRing>, join: f64) -> Result<Vec<DrawnRing>, DomainErro
             if m.contains(&start) {
                 break;
             }
-            let other = if m[0] == cur { m[1] } else { m[0] };
+            // Checked above: two ends at every joint.
+            let Some(&other) = m.iter().find(|&&o| o != cur) else {
+                break;
+            };
             let next = other / 2;
             if used[next] {
                 break; // Not reached: every joint has two ends.
