@@ -263,6 +263,11 @@ impl Reader<'_> {
         let (cos, sin) = (rot.cos(), rot.sin());
         let base = &block.base_point;
         let (cols, rows) = (ins.column_count.max(1), ins.row_count.max(1));
+        if i32::from(cols) * i32::from(rows) > 10_000 || out.len() > 1_000_000 {
+            return Err(parse_error(format!(
+                "{name} places its block {cols} x {rows} times, or the drawing has more                  than 10^6 entities placed: too many to read"
+            )));
+        }
         for col in 0..cols {
             for row in 0..rows {
                 // Block point p: loc + R (S (p - base) + spacing offset).
