@@ -152,7 +152,7 @@ fn tiled(start: &[Particle], side: f64, caps: &[f64], threads: usize) -> Vec<Par
 
 #[test]
 fn tiled_compression_is_relaxed_across_seams_and_the_same_on_any_pool() {
-    // Enough discs for tiles: about five tiles a side.
+    // Enough discs for tiles: 400 discs a tile, so about 16 tiles, 4 a side.
     let n = TILED_FROM + 500;
     let side = 12.0 * (n as f64).sqrt() * 2.2;
     let mut start = seeds(n, side, 4);
